@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.22)
+project(cellstress VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CELLSTRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CELLSTRESS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(CELLSTRESS_TESTS "Build the tests" ON)
+option(CELLSTRESS_BENCH "Build the benchmarks" ON)
+
+if(CELLSTRESS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CellstressDependencies)
+
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cellstress/version.hpp @ONLY)
+add_library(cellstress_version INTERFACE)
+target_include_directories(cellstress_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+if(CELLSTRESS_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# io: the files between stages (packing formats, LAMMPS dumps, atomic writes, progress).
+add_subdirectory(io)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/io)
+endif()

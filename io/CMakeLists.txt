@@ -1,0 +1,9 @@
+add_library(cellstress_io
+  src/packing.cpp
+  src/input_error.cpp
+  src/atomic_file.cpp
+  src/progress.cpp
+)
+target_include_directories(cellstress_io PUBLIC include)
+target_link_libraries(cellstress_io PUBLIC cellstress_version)
+add_library(cellstress::io ALIAS cellstress_io)

@@ -1,0 +1,54 @@
+#pragma once
+// The packing: what every stage exchanges. Plain data, no behaviour.
+//
+// Conventions (see data/FORMATS.md):
+// - The box is the rectangle [0, lx) x [0, ly), periodic in both directions.
+// - Disc centres are wrapped into the box.
+// - A contact (i, j, sx, sy) joins disc i to the image of disc j displaced by
+//   (sx * lx, sy * ly): its branch vector is
+//       d = (x_j + sx * lx - x_i, y_j + sy * ly - y_i).
+//   A disc touching its own image has i == j and (sx, sy) != (0, 0).
+// - (fx, fy) is the total contact force (normal + tangential) exerted on
+//   disc i by disc j. Compression makes it point from j towards i.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cellstress::io {
+
+struct Disc {
+  std::int64_t id = 0;  // user-visible, unique within a packing
+  double x = 0, y = 0;  // centre, wrapped into the box
+  double r = 0;         // radius, > 0
+  double vx = 0, vy = 0, omega = 0;
+};
+
+struct Contact {
+  std::size_t i = 0, j = 0;  // indices into Packing::discs
+  int sx = 0, sy = 0;        // periodic image of j, in box lengths
+  double fx = 0, fy = 0;     // force on disc i from disc j
+  bool has_point = false;    // whether (px, py) was given
+  double px = 0, py = 0;     // contact point, unwrapped, next to disc i
+};
+
+struct Packing {
+  double lx = 0, ly = 0;
+  std::vector<Disc> discs;
+  std::vector<Contact> contacts;
+  bool has_velocities = false;
+  bool has_forces = false;  // contacts carry measured forces (not derived from overlaps)
+  // Free key/value records of how the packing was made: protocol, mu, seed,
+  // program version, parameters. Order is kept as written.
+  std::vector<std::pair<std::string, std::string>> metadata;
+  // What a reader changed or noticed (discs wrapped into the box, ...),
+  // for the user's summary.
+  std::vector<std::string> notes;
+};
+
+// The metadata value for key, or nullptr.
+const std::string* find_metadata(const Packing& packing, const std::string& key);
+
+}  // namespace cellstress::io
