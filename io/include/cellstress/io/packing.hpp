@@ -24,6 +24,7 @@ struct Disc {
   double x = 0, y = 0;  // centre, wrapped into the box
   double r = 0;         // radius, > 0
   double vx = 0, vy = 0, omega = 0;
+  long line = 0;  // line of the input file that gave this disc (0: not from a file)
 };
 
 struct Contact {
@@ -32,9 +33,12 @@ struct Contact {
   double fx = 0, fy = 0;     // force on disc i from disc j
   bool has_point = false;    // whether (px, py) was given
   double px = 0, py = 0;     // contact point, unwrapped, next to disc i
+  long line = 0;             // line of the input file that gave this contact (0: not from a file)
 };
 
 struct Packing {
+  std::string source;  // file the packing was read from (for messages), "" if made in memory
+  std::string contacts_source;  // file the contacts came from, when not `source`
   double lx = 0, ly = 0;
   std::vector<Disc> discs;
   std::vector<Contact> contacts;
