@@ -39,3 +39,10 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+
+# geometry: contact network, backbone, cells on the torus, disc and cell
+# stresses and shapes; the cellify program.
+add_subdirectory(geometry)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/geometry)
+endif()

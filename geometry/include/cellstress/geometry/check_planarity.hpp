@@ -1,0 +1,26 @@
+#pragma once
+// check_planarity: verifies that the backbone, drawn on the torus with
+// straight segments along the branch vectors, is a plane graph
+// (METHOD.md section 3).
+//
+// Inputs: packing (positions, box), the contact edges and the indices of the
+// edges to check.
+// Every segment is placed at each periodic image that meets the box; candidate
+// pairs come from CGAL::box_self_intersection_d and are decided with exact
+// predicates (Exact_predicates_inexact_constructions_kernel). Two segments may
+// meet only at a shared end (same disc at the same image), and there only if
+// they leave it in different directions. Anything else, collinear overlap
+// included, throws io::InputError naming the discs of both contacts.
+
+#include <cstddef>
+#include <vector>
+
+#include "cellstress/geometry/contact_network.hpp"
+#include "cellstress/io/packing.hpp"
+
+namespace cellstress::geometry {
+
+void check_planarity(const io::Packing& packing, const std::vector<ContactEdge>& edges,
+                     const std::vector<std::size_t>& edge_ids);
+
+}  // namespace cellstress::geometry

@@ -1,0 +1,52 @@
+#pragma once
+// build_contact_network: the contacts of a packing as edges of a graph on
+// the torus (METHOD.md section 2).
+//
+// Inputs: packing (discs wrapped into the box), options (contact source,
+// kn, gap tolerance).
+// Output: one ContactEdge per contact. With listed contacts (the packing has
+// forces and options.contacts_from_overlaps is false) each listed contact is
+// validated and kept when its normal force is repulsive; otherwise every
+// overlapping pair, at every periodic image, is found with a cell grid in
+// O(N) and gets the force kn * overlap along the line of centres.
+// Throws io::InputError (file and line of the contact) for a contact naming
+// a missing disc, a disc in contact with itself at the same image, coincident
+// centres, a contact listed twice, or a gap beyond the tolerance.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellstress/geometry/options.hpp"
+#include "cellstress/io/packing.hpp"
+
+namespace cellstress::geometry {
+
+struct ContactEdge {
+  std::size_t i = 0, j = 0;  // disc indices; i == j for a disc touching its own image
+  int sx = 0, sy = 0;        // j's image: branch = x_j + (sx lx, sy ly) - x_i
+  Eigen::Vector2d branch{0, 0};  // from the centre of i to the centre of j's image
+  Eigen::Vector2d force{0, 0};   // on i from j (compression: along -branch)
+  double overlap = 0;            // ri + rj - |branch|; negative for a small gap
+  long line = 0;                 // input line of a listed contact, 0 otherwise
+};
+
+struct ContactNetwork {
+  std::vector<ContactEdge> edges;
+  bool from_overlaps = false;
+  std::size_t n_small_gaps = 0;          // listed contacts accepted with a gap > 0
+  std::size_t n_nonrepulsive_dropped = 0;  // listed contacts with fn <= 0, left out
+  double gap_tolerance = 0;              // the tolerance applied
+};
+
+ContactNetwork build_contact_network(const io::Packing& packing, const Options& options);
+
+// Distance from the centre of disc i (or of j, for at_j) to the contact
+// point: r - overlap/2 (METHOD.md section 2).
+double contact_arm(const io::Packing& packing, const ContactEdge& edge, bool at_j);
+
+// The file a contact came from, for messages.
+const std::string& contacts_file(const io::Packing& packing);
+
+}  // namespace cellstress::geometry

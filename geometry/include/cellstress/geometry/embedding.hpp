@@ -1,0 +1,77 @@
+#pragma once
+// The backbone embedded on the torus as a half-edge structure, and its faces
+// (METHOD.md section 3).
+//
+// build_embedding: inputs are the number of discs, the contact edges and the
+// ids of the edges to embed (the backbone). The k-th embedded edge gives
+// half-edge 2k (i -> j) and 2k+1 (j -> i). Each disc's outgoing half-edges
+// are sorted counterclockwise by the direction of their branch vectors with
+// exact CGAL Direction_2 comparisons (the reverse half-edge carries exactly
+// the negated vector, so the rotation system is consistent). Throws
+// std::invalid_argument when two half-edges leave a disc in the same
+// direction (check_planarity reports that case first, with disc names).
+//
+// trace_faces: the faces of the rotation system. The successor of half-edge
+// u -> v is the half-edge that precedes its twin v -> u in v's
+// counterclockwise order, so every face lies to the left of its walk and an
+// ordinary cell is walked counterclockwise (positive area). The image offset
+// of the walk's current disc is accumulated along the way; a non-zero net
+// offset marks a non-contractible face.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellstress/geometry/contact_network.hpp"
+
+namespace cellstress::geometry {
+
+// A periodic image, in box lengths.
+struct Image {
+  int x = 0, y = 0;
+  friend bool operator==(Image a, Image b) { return a.x == b.x && a.y == b.y; }
+  friend bool operator!=(Image a, Image b) { return !(a == b); }
+  friend Image operator+(Image a, Image b) { return {a.x + b.x, a.y + b.y}; }
+};
+
+struct Embedding {
+  std::size_t n_discs = 0;
+  std::vector<std::size_t> edge_ids;     // network edge of half-edges 2k and 2k+1
+  std::vector<std::size_t> source;       // per half-edge
+  std::vector<std::size_t> target;       // per half-edge
+  std::vector<Image> shift;              // per half-edge: target's image relative to source
+  std::vector<Eigen::Vector2d> branch;   // per half-edge: source centre to target image centre
+  // Rotation system, compressed by disc: the outgoing half-edges of disc g
+  // are ring[ring_start[g] .. ring_start[g+1]), counterclockwise.
+  std::vector<std::size_t> ring_start;
+  std::vector<std::size_t> ring;
+  std::vector<std::size_t> ring_position;  // per half-edge: index into ring
+
+  std::size_t n_half_edges() const { return source.size(); }
+  static std::size_t twin(std::size_t h) { return h ^ 1u; }
+  // The half-edge after h in the counterclockwise order around its source.
+  std::size_t ccw_next(std::size_t h) const;
+  // The half-edge before h in the counterclockwise order around its source.
+  std::size_t ccw_prev(std::size_t h) const;
+};
+
+Embedding build_embedding(std::size_t n_discs, const std::vector<ContactEdge>& edges,
+                          const std::vector<std::size_t>& edge_ids);
+
+struct Faces {
+  // Face f's boundary walk is walk[face_start[f] .. face_start[f+1]).
+  std::vector<std::size_t> face_start;
+  std::vector<std::size_t> walk;          // half-edges, face on the left
+  std::vector<Image> walk_image;          // image of each walk half-edge's source disc
+  std::vector<Image> net_image;           // per face: accumulated offset, {0,0} if contractible
+  std::vector<std::size_t> face_of;       // per half-edge
+  std::vector<std::size_t> walk_index;    // per half-edge: its index into walk
+
+  std::size_t n_faces() const { return net_image.size(); }
+  std::size_t order(std::size_t f) const { return face_start[f + 1] - face_start[f]; }
+};
+
+Faces trace_faces(const Embedding& embedding);
+
+}  // namespace cellstress::geometry

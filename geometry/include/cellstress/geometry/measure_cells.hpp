@@ -1,0 +1,91 @@
+#pragma once
+// measure_cells: every per-cell and per-disc quantity of METHOD.md sections
+// 3-5 and the invariants that check them.
+//
+// Inputs: the packing, its contact network, backbone, embedding and faces,
+// and the options (cell stress and shape choices).
+// Outputs (Measures):
+// - per cell (face): boundary walk of (disc, image), order, simple and
+//   contractible flags, centre (mean of the boundary contact points, wrapped
+//   into the box; the unwrapped one in the walk's frame too), area V^c of the polygon through the unwrapped disc
+//   centres, both shape fits, both cell stresses and the chosen ones with
+//   dtheta and tau/p;
+// - per disc: z, rattler flag, area A^g (signed polygon of its contact points
+//   and the centres of the cells between them), full disc stress
+//   sigma^g = -(1/A^g) sum l (x) f, torque residual;
+// - cell neighbours: one pair of faces per backbone contact edge;
+// - system stresses over all and over backbone contacts, z statistics, the
+//   order histogram and the invariants.
+
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cellstress/geometry/backbone.hpp"
+#include "cellstress/geometry/contact_network.hpp"
+#include "cellstress/geometry/embedding.hpp"
+#include "cellstress/geometry/options.hpp"
+#include "cellstress/geometry/tensor_measures.hpp"
+#include "cellstress/io/packing.hpp"
+
+namespace cellstress::geometry {
+
+// Cell c is face c of Faces; its boundary walk (discs and images) is there.
+struct CellMeasures {
+  std::size_t order = 0;           // number of boundary edges
+  bool simple = true;              // no disc met twice
+  bool contractible = true;        // net image offset of the walk is zero
+  Eigen::Vector2d centre{0, 0};    // wrapped into the box
+  Eigen::Vector2d walk_centre{0, 0};  // the same point in the frame of the boundary walk
+  double area = 0;                 // V^c, signed
+  ShapeFit shape_centres, shape_contacts;
+  PrincipalStress stress_discs, stress_boundary;
+  // The choices of Options::cell_shape and Options::cell_stress:
+  ShapeFit shape;
+  PrincipalStress stress;
+  double dtheta = NAN;      // stress.theta - shape.theta in [-pi/2, pi/2)
+  double tau_over_p = NAN;  // stress.h * sin(2 dtheta)
+};
+
+struct DiscMeasures {
+  int z = 0;             // Backbone::z
+  bool rattler = true;
+  double area = 0;       // A^g; 0 for rattlers
+  Eigen::Matrix2d stress = Eigen::Matrix2d::Constant(NAN);  // full sigma^g; NaN for rattlers
+  double torque_residual = NAN;  // |sum l x f| / sum |l||f|; NaN for rattlers or no force
+  double net_force = NAN;        // |sum f|
+};
+
+struct Invariants {
+  long euler = 0;                    // V - E + F of the backbone
+  std::size_t sum_order = 0;         // sum over cells of n
+  std::size_t twice_edges = 0;       // 2E
+  double area_sum_residual = 0;      // |sum A^g - lx ly| / (lx ly)
+  double stress_sum_residual = 0;    // |sum A^g sigma^g - lx ly Sigma_bb| / |lx ly Sigma_bb| (Frobenius)
+  double max_torque_residual = 0;    // max over backbone discs of DiscMeasures::torque_residual
+  double max_net_force_ratio = 0;    // max |net force| on a backbone disc / mean backbone |f|
+  std::size_t n_noncontractible_faces = 0;
+};
+
+struct Measures {
+  std::vector<CellMeasures> cells;
+  std::vector<DiscMeasures> discs;
+  std::vector<std::pair<std::size_t, std::size_t>> cell_neighbours;  // per backbone edge
+  Eigen::Matrix2d system_stress = Eigen::Matrix2d::Zero();           // all contacts
+  Eigen::Matrix2d system_stress_backbone = Eigen::Matrix2d::Zero();  // backbone contacts
+  double z_mean = NAN, z_std = NAN;  // over backbone discs (population standard deviation)
+  std::map<std::size_t, std::size_t> order_histogram;
+  std::size_t n_nonsimple_cells = 0;
+  std::size_t n_cells_p_nonpositive = 0;  // chosen cell stress with p <= 0 (h is NaN)
+  Invariants invariants;
+};
+
+Measures measure_cells(const io::Packing& packing, const ContactNetwork& network, const Backbone& backbone,
+                       const Embedding& embedding, const Faces& faces, const Options& options);
+
+}  // namespace cellstress::geometry

@@ -1,0 +1,44 @@
+#pragma once
+// Options: every choice METHOD.md leaves open, with its documented default.
+
+#include <optional>
+
+namespace cellstress::geometry {
+
+// Which tensor is a cell's stress (METHOD.md section 4).
+enum class CellStress {
+  discs,     // area-weighted mean of the disc stresses around the cell (default)
+  boundary,  // from the cell's own boundary contacts, divided by V^c
+};
+
+// How a disc met twice on a cell's boundary counts in the `discs` cell stress.
+enum class DiscWeighting {
+  distinct,       // once (default)
+  per_occurrence  // once per occurrence on the boundary walk
+};
+
+// Which polygon gives a cell's second-moment ellipse (METHOD.md section 5).
+enum class CellShape {
+  centres,   // polygon through the boundary disc centres (default)
+  contacts,  // polygon through the boundary contact points
+};
+
+struct Options {
+  // Contacts from overlaps (fn = kn * overlap along the line of centres)
+  // instead of the listed contacts. Used as well whenever the packing
+  // carries no forces.
+  bool contacts_from_overlaps = false;
+  double kn = 1.0;  // normal stiffness for contacts from overlaps; only ratios matter
+  // A listed contact whose gap |d| - (ri + rj) exceeds this is an error;
+  // smaller gaps are accepted and counted. Unset: 1e-3 * mean radius.
+  std::optional<double> gap_tolerance;
+  // Discs with fewer contacts are removed repeatedly (self-contact counts 2).
+  int rattler_threshold = 2;
+  CellStress cell_stress = CellStress::discs;
+  DiscWeighting disc_weighting = DiscWeighting::distinct;
+  CellShape cell_shape = CellShape::centres;
+  // Print one progress line per stage to stderr.
+  bool show_progress = false;
+};
+
+}  // namespace cellstress::geometry
