@@ -3,6 +3,9 @@ add_library(cellstress_io
   src/input_error.cpp
   src/atomic_file.cpp
   src/progress.cpp
+  src/text_input.cpp
+  src/box_wrap.cpp
+  src/native_format.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
 target_link_libraries(cellstress_io PUBLIC cellstress_version)

@@ -1,0 +1,57 @@
+#include "box_wrap.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "cellstress/io/input_error.hpp"
+
+namespace cellstress::io::detail {
+namespace {
+
+// Moves x into [0, length) by a whole number of lengths and returns that
+// number (x_new = x_old - shift * length), or false if it is too large.
+bool wrap_coordinate(double& x, double length, int& shift) {
+  double k = std::floor(x / length);
+  if (!(std::fabs(k) <= max_wrap_box_lengths)) return false;
+  x -= k * length;
+  // Rounding can leave x just outside [0, length).
+  if (x < 0) {
+    x += length;
+    k -= 1;
+  }
+  if (x >= length) {
+    x -= length;
+    k += 1;
+  }
+  shift = static_cast<int>(k);
+  return true;
+}
+
+}  // namespace
+
+void wrap_discs_into_box(Packing& packing, const std::string& file) {
+  const std::size_t n = packing.discs.size();
+  std::vector<int> shift_x(n, 0), shift_y(n, 0);
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    Disc& disc = packing.discs[k];
+    if (!wrap_coordinate(disc.x, packing.lx, shift_x[k]) || !wrap_coordinate(disc.y, packing.ly, shift_y[k]))
+      throw InputError(file, disc.line,
+                       "disc " + std::to_string(disc.id) + " lies more than 1e6 box lengths outside the box");
+    if (shift_x[k] != 0 || shift_y[k] != 0) ++moved;
+  }
+  if (moved == 0) return;
+  for (Contact& contact : packing.contacts) {
+    // d = x_j + s L - x_i is kept: x_i and x_j moved by -k_i L and -k_j L.
+    contact.sx += shift_x[contact.j] - shift_x[contact.i];
+    contact.sy += shift_y[contact.j] - shift_y[contact.i];
+    if (contact.has_point) {
+      contact.px -= shift_x[contact.i] * packing.lx;
+      contact.py -= shift_y[contact.i] * packing.ly;
+    }
+  }
+  packing.notes.push_back(std::to_string(moved) + " disc" + (moved == 1 ? "" : "s") +
+                          " lay outside the box and were wrapped into it");
+}
+
+}  // namespace cellstress::io::detail

@@ -1,0 +1,94 @@
+#include "text_input.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+namespace cellstress::io::detail {
+
+LineReader::LineReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
+
+bool LineReader::next(std::string& line) {
+  if (!std::getline(in_, line)) return false;
+  ++line_number_;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
+bool LineReader::next_content(std::string& line) {
+  while (next(line)) {
+    std::string_view content = trim(line);
+    if (!content.empty() && content.front() != '#') return true;
+  }
+  return false;
+}
+
+void LineReader::fail(const std::string& message) const { throw InputError(name_, line_number_, message); }
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t pos = 0;
+  while (pos < line.size()) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    if (pos == line.size()) break;
+    std::size_t end = pos;
+    while (end < line.size() && line[end] != ' ' && line[end] != '\t') ++end;
+    fields.push_back(line.substr(pos, end - pos));
+    pos = end;
+  }
+  return fields;
+}
+
+std::string_view trim(std::string_view text) {
+  const char* blanks = " \t";
+  auto first = text.find_first_not_of(blanks);
+  if (first == std::string_view::npos) return {};
+  auto last = text.find_last_not_of(blanks);
+  return text.substr(first, last - first + 1);
+}
+
+std::string quoted(std::string_view text) {
+  constexpr std::size_t shown = 40;
+  if (text.size() <= shown) return "'" + std::string(text) + "'";
+  return "'" + std::string(text.substr(0, shown)) + "...'";
+}
+
+double parse_real(const LineReader& reader, std::string_view token, const std::string& what) {
+  // from_chars rejects a leading '+', which other tools may write.
+  std::string_view digits = token;
+  if (digits.size() > 1 && digits.front() == '+' && digits[1] != '-') digits.remove_prefix(1);
+  double value = 0;
+  auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (error == std::errc::result_out_of_range)
+    reader.fail(what + ": " + quoted(token) + " is out of the range of a double");
+  if (error != std::errc() || end != digits.data() + digits.size())
+    reader.fail(what + ": " + quoted(token) + " is not a number");
+  if (!std::isfinite(value)) reader.fail(what + ": " + quoted(token) + " is not finite");
+  return value;
+}
+
+std::int64_t parse_int(const LineReader& reader, std::string_view token, const std::string& what) {
+  std::string_view digits = token;
+  if (digits.size() > 1 && digits.front() == '+' && digits[1] != '-') digits.remove_prefix(1);
+  std::int64_t value = 0;
+  auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (error == std::errc::result_out_of_range) reader.fail(what + ": " + quoted(token) + " is too large");
+  if (error != std::errc() || end != digits.data() + digits.size())
+    reader.fail(what + ": " + quoted(token) + " is not an integer");
+  return value;
+}
+
+std::int64_t parse_count(const LineReader& reader, std::string_view token, const std::string& what,
+                         std::int64_t limit) {
+  std::int64_t count = parse_int(reader, token, what);
+  if (count < 0) reader.fail(what + ": " + quoted(token) + " is negative");
+  if (count > limit) reader.fail(what + ": " + quoted(token) + " exceeds the limit of " + std::to_string(limit));
+  return count;
+}
+
+std::size_t reserve_for_count(std::int64_t count) {
+  constexpr std::int64_t trusted = 1 << 16;
+  return static_cast<std::size_t>(count < trusted ? count : trusted);
+}
+
+}  // namespace cellstress::io::detail
