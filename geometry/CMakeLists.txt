@@ -8,9 +8,11 @@ add_library(cellstress_geometry
   src/measure_cells.cpp
   src/tensor_measures.cpp
   src/trace_faces.cpp
+  src/write_cell_tables.cpp
+  src/write_svg.cpp
 )
 target_include_directories(cellstress_geometry PUBLIC include)
 target_link_libraries(cellstress_geometry
-  PUBLIC cellstress::io Eigen3::Eigen
-  PRIVATE CGAL::CGAL Boost::graph)
+  PUBLIC cellstress::io Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL Boost::graph cellstress_version)
 add_library(cellstress::geometry ALIAS cellstress_geometry)

@@ -106,5 +106,201 @@ TEST(SquareLattice, CoCircularCentresGiveSquareCells) {
   }
 }
 
+
+// Axial angles are compared modulo pi.
+void expect_axial_near(double angle, double expected, double tolerance) {
+  EXPECT_NEAR(std::cos(2 * angle), std::cos(2 * expected), tolerance);
+  EXPECT_NEAR(std::sin(2 * angle), std::sin(2 * expected), tolerance);
+}
+
+std::size_t hexagonal_index(int nx, int i, int j) { return static_cast<std::size_t>(j * nx + i); }
+
+TEST(HexagonalLattice, OneVacancyOpensOneHexagonalCell) {
+  const int nx = 6, ny = 6;
+  const io::Packing full = hexagonal_lattice(nx, ny, 0.99, 0.5);
+  const std::size_t n = full.discs.size();
+  const CellDecomposition d = analyse(testing::remove_discs(full, {hexagonal_index(nx, 2, 2)}));
+  expect_exact_invariants(d);
+  EXPECT_EQ(d.backbone.n_discs, n - 1);
+  EXPECT_EQ(d.network.edges.size(), 3 * n - 6);
+  EXPECT_EQ(d.measures.order_histogram.at(3), 2 * n - 6);
+  EXPECT_EQ(d.measures.order_histogram.at(6), 1u);
+  EXPECT_EQ(d.measures.order_histogram.size(), 2u);
+  int five = 0;
+  for (const DiscMeasures& disc : d.measures.discs) five += disc.z == 5;
+  EXPECT_EQ(five, 6);
+  for (const CellMeasures& cell : d.measures.cells)
+    if (cell.order == 6) {
+      EXPECT_NEAR(cell.area, 6 * std::sqrt(3.0) / 4 * 0.99 * 0.99, kTight);
+    }
+}
+
+TEST(HexagonalLattice, TwoVacanciesApartOrNextToEachOther) {
+  const int nx = 8, ny = 8;
+  const io::Packing full = hexagonal_lattice(nx, ny, 0.99, 0.5);
+  const std::size_t n = full.discs.size();
+  const CellDecomposition apart =
+      analyse(testing::remove_discs(full, {hexagonal_index(nx, 1, 2), hexagonal_index(nx, 5, 5)}));
+  expect_exact_invariants(apart);
+  EXPECT_EQ(apart.measures.order_histogram.at(6), 2u);
+  EXPECT_EQ(apart.measures.order_histogram.at(3), 2 * n - 12);
+  // Neighbours in a row: their two hexagons and the two triangles between
+  // them merge into one cell of order 8.
+  const CellDecomposition adjacent =
+      analyse(testing::remove_discs(full, {hexagonal_index(nx, 3, 3), hexagonal_index(nx, 4, 3)}));
+  expect_exact_invariants(adjacent);
+  EXPECT_EQ(adjacent.network.edges.size(), 3 * n - 11);
+  EXPECT_EQ(adjacent.measures.order_histogram.at(8), 1u);
+  EXPECT_EQ(adjacent.measures.order_histogram.at(3), 2 * n - 10);
+  EXPECT_EQ(adjacent.measures.order_histogram.size(), 2u);
+}
+
+TEST(SquareTriangleTiling, StripsOfSquaresAndTriangles) {
+  const int nx = 5, periods = 2;
+  const double a = 0.99, r = 0.5, fn = 2 * r - a;
+  const io::Packing p = testing::square_triangle_tiling(nx, periods, a, r);
+  const CellDecomposition d = analyse(p);
+  expect_exact_invariants(d);
+  EXPECT_EQ(d.measures.order_histogram.at(3), static_cast<std::size_t>(4 * nx * periods));
+  EXPECT_EQ(d.measures.order_histogram.at(4), static_cast<std::size_t>(2 * nx * periods));
+  EXPECT_DOUBLE_EQ(d.measures.z_mean, 5);
+  const double area = a * a * (0.5 + std::sqrt(3.0) / 4);
+  for (const DiscMeasures& disc : d.measures.discs) {
+    EXPECT_EQ(disc.z, 5);
+    EXPECT_NEAR(disc.area, area, kTight);
+    // Two contacts along x, one along y, two at 60 and 120 degrees: the
+    // fabric sum n (x) n is 5/2 I, so the disc stress is isotropic.
+    expect_isotropic(disc.stress, 1.25 * a * fn / area, kTight);
+  }
+  for (const CellMeasures& cell : d.measures.cells)
+    EXPECT_NEAR(cell.area, cell.order == 4 ? a * a : std::sqrt(3.0) / 4 * a * a, kTight);
+}
+
+// Isosceles triangles of base b and height c in a rectangular box, loaded
+// by overlaps of two sizes: disc stress derived in data/handmade/README.md.
+TEST(CentredRectangularLattice, LoadedLatticeMatchesTheHandDerivation) {
+  const double b = 0.96, c = 0.7, r = 0.5;
+  const io::Packing p = testing::centred_rectangular_lattice(6, 4, b, c, r);
+  const CellDecomposition d = analyse(p);
+  expect_exact_invariants(d);
+  EXPECT_EQ(d.measures.order_histogram.at(3), 2 * p.discs.size());
+  const double leg = std::sqrt(b * b / 4 + c * c);
+  const double overlap_row = 2 * r - b, overlap_leg = 2 * r - leg;
+  const double sxx = (overlap_row + overlap_leg * b / (2 * leg)) / c;
+  const double syy = 2 * overlap_leg * c / (leg * b);
+  const double h = (syy - sxx) / (syy + sxx);
+  for (const DiscMeasures& disc : d.measures.discs) {
+    EXPECT_NEAR(disc.area, b * c, kTight);
+    EXPECT_NEAR(disc.stress(0, 0), sxx, kTight);
+    EXPECT_NEAR(disc.stress(1, 1), syy, kTight);
+    EXPECT_NEAR(disc.stress(0, 1), 0, kTight);
+    EXPECT_NEAR(disc.stress(1, 0), 0, kTight);
+  }
+  const double aspect = b / c * std::sqrt(3.0) / 2;  // sqrt((b^2/24) / (c^2/18))
+  for (const CellMeasures& cell : d.measures.cells) {
+    EXPECT_NEAR(cell.area, b * c / 2, kTight);
+    EXPECT_NEAR(cell.shape_centres.aspect, aspect, 1e-12);
+    expect_axial_near(cell.shape_centres.theta, 0, 1e-12);
+    // Equal discs: the contact points are the edge midpoints, a triangle
+    // similar to the centre triangle, with the same axis.
+    EXPECT_NEAR(cell.shape_contacts.aspect, aspect, 1e-12);
+    expect_axial_near(cell.shape_contacts.theta, 0, 1e-12);
+    EXPECT_NEAR(cell.stress.s1, syy, kTight);
+    EXPECT_NEAR(cell.stress.s2, sxx, kTight);
+    EXPECT_NEAR(cell.stress.h, h, 1e-12);
+    expect_axial_near(cell.stress.theta, M_PI / 2, 1e-12);
+    EXPECT_NEAR(std::abs(cell.dtheta), M_PI / 2, 1e-9);
+    EXPECT_GE(cell.dtheta, -M_PI / 2);
+    EXPECT_LT(cell.dtheta, M_PI / 2);
+    EXPECT_NEAR(cell.tau_over_p, 0, 1e-9);
+    EXPECT_NEAR(cell.stress_boundary.tensor(0, 0), 2 * sxx, kTight);
+    EXPECT_NEAR(cell.stress_boundary.tensor(1, 1), 2 * syy, kTight);
+  }
+  EXPECT_NEAR(d.measures.system_stress(0, 0), sxx, kTight);
+  EXPECT_NEAR(d.measures.system_stress(1, 1), syy, kTight);
+}
+
+TEST(ShiftedLattice, DiscsStraddlingTheBoundaryChangeNothing) {
+  const double a = 0.99;
+  const CellDecomposition base = analyse(hexagonal_lattice(6, 4, a, 0.5));
+  const io::Packing shifted = hexagonal_lattice(6, 4, a, 0.5, 0.37 * a, 0.21 * a);
+  int straddling = 0;
+  for (const io::Disc& disc : shifted.discs)
+    straddling += disc.x < 0.5 || disc.x > shifted.lx - 0.5 || disc.y < 0.5 || disc.y > shifted.ly - 0.5;
+  EXPECT_GE(straddling, 8);  // the precondition of this test
+  const CellDecomposition d = analyse(shifted);
+  expect_exact_invariants(d);
+  EXPECT_EQ(d.measures.order_histogram, base.measures.order_histogram);
+  for (std::size_t g = 0; g < shifted.discs.size(); ++g) {
+    EXPECT_NEAR(d.measures.discs[g].area, base.measures.discs[g].area, kTight);
+    EXPECT_NEAR((d.measures.discs[g].stress - base.measures.discs[g].stress).norm(), 0, kTight);
+  }
+  for (const CellMeasures& cell : d.measures.cells) {
+    EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
+    EXPECT_GE(cell.centre.x(), 0);
+    EXPECT_LT(cell.centre.x(), shifted.lx);
+    EXPECT_GE(cell.centre.y(), 0);
+    EXPECT_LT(cell.centre.y(), shifted.ly);
+  }
+}
+
+io::Packing single_disc(double lx, double ly) {
+  io::Packing p;
+  p.lx = lx;
+  p.ly = ly;
+  p.discs.push_back(io::Disc{7, lx / 3, ly / 4, 0.5});
+  return p;
+}
+
+TEST(SelfContact, OneDiscTouchingItsFourImagesIsOneSquareCell) {
+  const double l = 0.99, fn = 1 - l, arm = 0.5 - fn / 2;
+  const CellDecomposition d = analyse(single_disc(l, l));
+  ASSERT_EQ(d.network.edges.size(), 2u);
+  for (const ContactEdge& e : d.network.edges) {
+    EXPECT_EQ(e.i, 0u);
+    EXPECT_EQ(e.j, 0u);
+    EXPECT_EQ(std::abs(e.sx) + std::abs(e.sy), 1);
+  }
+  expect_exact_invariants(d);
+  EXPECT_EQ(d.measures.discs[0].z, 4);
+  ASSERT_EQ(d.measures.cells.size(), 1u);
+  const CellMeasures& cell = d.measures.cells[0];
+  EXPECT_EQ(cell.order, 4u);
+  EXPECT_FALSE(cell.simple);
+  EXPECT_TRUE(cell.contractible);
+  EXPECT_NEAR(cell.area, l * l, kTight);
+  EXPECT_NEAR(cell.centre.x(), l / 3 + l / 2, kTight);
+  EXPECT_NEAR(cell.centre.y(), l / 4 + l / 2, kTight);
+  EXPECT_NEAR(d.measures.discs[0].area, l * l, kTight);
+  expect_isotropic(d.measures.discs[0].stress, 2 * arm * fn / (l * l), kTight);
+  EXPECT_EQ(d.measures.n_nonsimple_cells, 1u);
+  ASSERT_EQ(d.measures.cell_neighbours.size(), 2u);
+  EXPECT_EQ(d.measures.cell_neighbours[0], std::make_pair(std::size_t{0}, std::size_t{0}));
+}
+
+TEST(SelfContact, TouchingOnlyAlongXLeavesTwoNonContractibleFaces) {
+  const CellDecomposition d = analyse(single_disc(0.99, 3.0));
+  ASSERT_EQ(d.network.edges.size(), 1u);
+  EXPECT_EQ(d.measures.discs[0].z, 2);
+  EXPECT_EQ(d.measures.cells.size(), 2u);
+  EXPECT_EQ(d.measures.invariants.n_noncontractible_faces, 2u);
+  EXPECT_EQ(d.measures.invariants.euler, 2);
+  EXPECT_EQ(d.measures.invariants.sum_order, d.measures.invariants.twice_edges);
+}
+
+TEST(TwoImages, TwoDiscsTouchingThroughTwoImagesHaveTwoEdges) {
+  io::Packing p;
+  p.lx = 2 * 0.99;
+  p.ly = 3;
+  p.discs.push_back(io::Disc{0, 0.2, 1.0, 0.5});
+  p.discs.push_back(io::Disc{1, 0.2 + 0.99, 1.0, 0.5});
+  const CellDecomposition d = analyse(p);
+  ASSERT_EQ(d.network.edges.size(), 2u);
+  EXPECT_NE(d.network.edges[0].sx, d.network.edges[1].sx);
+  EXPECT_EQ(d.measures.discs[0].z, 2);
+  EXPECT_EQ(d.measures.discs[1].z, 2);
+  EXPECT_EQ(d.measures.invariants.n_noncontractible_faces, 2u);
+}
+
 }  // namespace
 }  // namespace cellstress::geometry

@@ -1,0 +1,27 @@
+#pragma once
+// write_cell_tables: the cellify output folder, format version 1
+// (docs/cell-tables.md): cells.csv, discs.csv, cell_neighbours.csv and
+// summary.json.
+//
+// Inputs: the packing, its decomposition, the output folder (created when
+// missing). Each file is written atomically; summary.json comes last, so a
+// folder with a summary.json is complete. Numbers have 17 significant
+// digits, NaN is written `nan`, booleans 0/1.
+// Throws std::runtime_error naming the path when a file cannot be written.
+
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/io/packing.hpp"
+
+namespace cellstress::geometry {
+
+void write_cell_tables(const io::Packing& packing, const CellDecomposition& decomposition,
+                       const std::string& folder);
+
+// The content of summary.json.
+nlohmann::json cell_summary(const io::Packing& packing, const CellDecomposition& decomposition);
+
+}  // namespace cellstress::geometry

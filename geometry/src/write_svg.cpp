@@ -1,0 +1,155 @@
+#include "cellstress/geometry/write_svg.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include "cellstress/io/atomic_file.hpp"
+
+namespace cellstress::geometry {
+namespace {
+
+// Colours for orders 3..10; larger orders take the last one.
+constexpr std::array<const char*, 8> order_colours{"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
+                                                   "#b07aa1", "#edc948", "#76b7b2", "#9c755f"};
+constexpr int first_order = 3;
+
+const char* order_colour(std::size_t order) {
+  const std::size_t k = order < first_order ? 0 : std::min(order - first_order, order_colours.size() - 1);
+  return order_colours[k];
+}
+
+// Stress ratio h in [0, 1] on a light-to-dark blue-to-red ramp.
+std::string h_colour(double h) {
+  if (std::isnan(h)) return "#cccccc";
+  const double t = std::clamp(h, 0.0, 1.0);
+  const std::array<std::array<double, 3>, 3> stops{{{49, 54, 149}, {255, 255, 191}, {165, 0, 38}}};
+  const double u = t * 2;
+  const std::size_t k = std::min<std::size_t>(1, static_cast<std::size_t>(u));
+  const double w = u - static_cast<double>(k);
+  char text[8];
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", static_cast<int>(stops[k][0] + w * (stops[k + 1][0] - stops[k][0])),
+                static_cast<int>(stops[k][1] + w * (stops[k + 1][1] - stops[k][1])),
+                static_cast<int>(stops[k][2] + w * (stops[k + 1][2] - stops[k][2])));
+  return text;
+}
+
+// The image shifts (in box lengths) at which a shape with this bounding box
+// shows inside the box.
+std::vector<Eigen::Vector2d> images_in_box(const io::Packing& p, Eigen::Vector2d lo, Eigen::Vector2d hi) {
+  std::vector<Eigen::Vector2d> shifts;
+  const int x0 = static_cast<int>(std::ceil(-hi.x() / p.lx)), x1 = static_cast<int>(std::floor((p.lx - lo.x()) / p.lx));
+  const int y0 = static_cast<int>(std::ceil(-hi.y() / p.ly)), y1 = static_cast<int>(std::floor((p.ly - lo.y()) / p.ly));
+  for (int ix = x0; ix <= x1; ++ix)
+    for (int iy = y0; iy <= y1; ++iy) shifts.emplace_back(ix * p.lx, iy * p.ly);
+  return shifts;
+}
+
+void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposition& d, SvgFill fill) {
+  double mean_r = 0;
+  for (const io::Disc& disc : p.discs) mean_r += disc.r;
+  mean_r /= static_cast<double>(p.discs.size());
+  const double stroke = 0.06 * mean_r;
+  const double legend_width = 12 * mean_r;
+  const double margin = 2 * mean_r;
+  const double width = p.lx + 2 * margin + legend_width, height = p.ly + 2 * margin;
+  out.precision(6);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << width << ' ' << height << "\" width=\""
+      << std::min(2000.0, 800 * width / height) << "\" height=\"" << std::min(2000.0 * height / width, 800.0)
+      << "\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << p.lx << "\" height=\"" << p.ly
+      << "\"/></clipPath></defs>\n"
+      // y points up in the packing, down in SVG.
+      << "<g transform=\"translate(" << margin << ' ' << margin + p.ly << ") scale(1 -1)\">\n"
+      << "<g clip-path=\"url(#box)\">\n";
+
+  out << "<g stroke=\"none\" fill-opacity=\"0.75\">\n";
+  std::vector<Eigen::Vector2d> polygon;
+  for (std::size_t c = 0; c < d.measures.cells.size(); ++c) {
+    const CellMeasures& cell = d.measures.cells[c];
+    if (!cell.contractible) continue;
+    polygon.clear();
+    const Eigen::Vector2d to_box = cell.centre - cell.walk_centre;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+    for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w) {
+      const std::size_t g = d.embedding.source[d.faces.walk[w]];
+      const Image im = d.faces.walk_image[w];
+      const Eigen::Vector2d v = Eigen::Vector2d(p.discs[g].x + im.x * p.lx, p.discs[g].y + im.y * p.ly) + to_box;
+      polygon.push_back(v);
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const std::string colour = fill == SvgFill::order ? order_colour(cell.order) : h_colour(cell.stress.h);
+    for (const Eigen::Vector2d& shift : images_in_box(p, lo, hi)) {
+      out << "<polygon fill=\"" << colour << "\" points=\"";
+      for (const Eigen::Vector2d& v : polygon) out << v.x() + shift.x() << ',' << v.y() + shift.y() << ' ';
+      out << "\"/>\n";
+    }
+  }
+  out << "</g>\n";
+
+  out << "<g fill=\"none\" stroke=\"#333333\" stroke-width=\"" << stroke / 2 << "\">\n";
+  for (std::size_t g = 0; g < p.discs.size(); ++g) {
+    const io::Disc& disc = p.discs[g];
+    const Eigen::Vector2d centre(disc.x, disc.y), reach = Eigen::Vector2d::Constant(disc.r);
+    const char* colour = d.measures.discs[g].rattler ? " stroke=\"#aaaaaa\"" : "";
+    for (const Eigen::Vector2d& shift : images_in_box(p, centre - reach, centre + reach))
+      out << "<circle cx=\"" << disc.x + shift.x() << "\" cy=\"" << disc.y + shift.y() << "\" r=\"" << disc.r
+          << '"' << colour << "/>\n";
+  }
+  out << "</g>\n";
+
+  out << "<g stroke=\"black\" stroke-width=\"" << stroke << "\">\n";
+  std::vector<char> in_backbone(d.network.edges.size(), 0);
+  for (std::size_t k : d.backbone.edges) in_backbone[k] = 1;
+  for (std::size_t k = 0; k < d.network.edges.size(); ++k) {
+    const ContactEdge& e = d.network.edges[k];
+    const Eigen::Vector2d a(p.discs[e.i].x, p.discs[e.i].y), b = a + e.branch;
+    const char* colour = in_backbone[k] ? "" : " stroke=\"#aaaaaa\"";
+    for (const Eigen::Vector2d& shift : images_in_box(p, a.cwiseMin(b), a.cwiseMax(b)))
+      out << "<line x1=\"" << a.x() + shift.x() << "\" y1=\"" << a.y() + shift.y() << "\" x2=\"" << b.x() + shift.x()
+          << "\" y2=\"" << b.y() + shift.y() << '"' << colour << "/>\n";
+  }
+  out << "</g>\n</g>\n";
+  out << "<rect x=\"0\" y=\"0\" width=\"" << p.lx << "\" height=\"" << p.ly << "\" fill=\"none\" stroke=\"black\" stroke-width=\""
+      << stroke << "\"/>\n</g>\n";
+
+  // Legend, in unflipped coordinates.
+  const double x0 = margin * 1.5 + p.lx, size = 1.5 * mean_r, font = 1.2 * mean_r;
+  double y = margin + font;
+  out << "<g font-family=\"sans-serif\" font-size=\"" << font << "\">\n";
+  out << "<text x=\"" << x0 << "\" y=\"" << y << "\">" << (fill == SvgFill::order ? "cell order n" : "stress ratio h")
+      << "</text>\n";
+  y += font;
+  const auto entry = [&](const std::string& colour, const std::string& label) {
+    out << "<rect x=\"" << x0 << "\" y=\"" << y << "\" width=\"" << size << "\" height=\"" << size << "\" fill=\""
+        << colour << "\" fill-opacity=\"0.75\"/>\n"
+        << "<text x=\"" << x0 + 1.5 * size << "\" y=\"" << y + 0.85 * size << "\">" << label << "</text>\n";
+    y += 1.4 * size;
+  };
+  if (fill == SvgFill::order) {
+    for (std::size_t k = 0; k < order_colours.size(); ++k)
+      entry(order_colours[k], std::to_string(first_order + k) + (k + 1 == order_colours.size() ? "+" : ""));
+  } else {
+    for (double h : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      char label[16];
+      std::snprintf(label, sizeof label, "%.2f%s", h, h == 1.0 ? "+" : "");
+      entry(h_colour(h), label);
+    }
+    entry(h_colour(NAN), "p &lt;= 0");
+  }
+  out << "<text x=\"" << x0 << "\" y=\"" << y + font << "\">grey: rattlers</text>\n</g>\n</svg>\n";
+}
+
+}  // namespace
+
+void write_svg(const io::Packing& packing, const CellDecomposition& decomposition, const std::string& path,
+               SvgFill fill) {
+  io::write_file_atomically(path, [&](std::ostream& out) { write_picture(out, packing, decomposition, fill); });
+}
+
+}  // namespace cellstress::geometry
