@@ -4,8 +4,10 @@ add_library(cellstress_io
   src/atomic_file.cpp
   src/progress.cpp
   src/text_input.cpp
-  src/box_wrap.cpp
+  src/packing_checks.cpp
   src/native_format.cpp
+  src/lammps_dump.cpp
+  src/read_packing.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
 target_link_libraries(cellstress_io PUBLIC cellstress_version)

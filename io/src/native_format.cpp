@@ -5,10 +5,9 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <tuple>
 #include <unordered_map>
 
-#include "box_wrap.hpp"
+#include "packing_checks.hpp"
 #include "cellstress/io/atomic_file.hpp"
 #include "text_input.hpp"
 
@@ -90,13 +89,6 @@ std::vector<std::string_view> next_row(LineReader& reader, std::string& line, co
   return fields;
 }
 
-// A contact and its mirror (j, i, -s) are the same contact.
-std::tuple<std::size_t, std::size_t, int, int> canonical_contact(const Contact& c) {
-  if (c.i < c.j || (c.i == c.j && std::make_pair(c.sx, c.sy) > std::make_pair(0, 0)))
-    return {c.i, c.j, c.sx, c.sy};
-  return {c.j, c.i, -c.sx, -c.sy};
-}
-
 void read_discs(LineReader& reader, std::string& line, const std::vector<std::string_view>& header,
                 Packing& packing, std::unordered_map<std::int64_t, std::size_t>& index_of_id) {
   std::array<int, 7> at{};
@@ -141,7 +133,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
   const bool has_points = at[c_px] >= 0;
   packing.has_forces = true;
   packing.contacts.reserve(detail::reserve_for_count(count));
-  std::map<std::tuple<std::size_t, std::size_t, int, int>, long> line_of_contact;
+  std::map<detail::ContactKey, long> line_of_contact;
   auto disc_index = [&](std::string_view token, const char* which) {
     std::int64_t id = detail::parse_int(reader, token, std::string("contact ") + which);
     auto found = index_of_id.find(id);
@@ -170,7 +162,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
                               std::to_string(contact.sx) + "," + std::to_string(contact.sy) + ")";
     if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
       reader.fail(label + " joins a disc to itself without an image shift");
-    auto [where, inserted] = line_of_contact.emplace(canonical_contact(contact), contact.line);
+    auto [where, inserted] = line_of_contact.emplace(detail::contact_key(contact), contact.line);
     if (!inserted) reader.fail(label + " is listed twice (first at line " + std::to_string(where->second) + ")");
     packing.contacts.push_back(contact);
   }

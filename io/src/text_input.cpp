@@ -27,6 +27,12 @@ void LineReader::fail(const std::string& message) const { throw InputError(name_
 
 std::vector<std::string_view> split_fields(std::string_view line) {
   std::vector<std::string_view> fields;
+  split_fields(line, fields);
+  return fields;
+}
+
+void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
+  fields.clear();
   std::size_t pos = 0;
   while (pos < line.size()) {
     while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
@@ -36,7 +42,6 @@ std::vector<std::string_view> split_fields(std::string_view line) {
     fields.push_back(line.substr(pos, end - pos));
     pos = end;
   }
-  return fields;
 }
 
 std::string_view trim(std::string_view text) {
@@ -76,6 +81,36 @@ std::int64_t parse_int(const LineReader& reader, std::string_view token, const s
   if (error != std::errc() || end != digits.data() + digits.size())
     reader.fail(what + ": " + quoted(token) + " is not an integer");
   return value;
+}
+
+std::int64_t parse_id(const LineReader& reader, std::string_view token, const std::string& what) {
+  std::int64_t value = 0;
+  auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (error == std::errc() && end == token.data() + token.size()) return value;
+  constexpr double exact_limit = 9007199254740992.0;  // 2^53
+  double real = parse_real(reader, token, what);
+  if (real != std::floor(real) || std::fabs(real) > exact_limit)
+    reader.fail(what + ": " + quoted(token) + " is not an integer id");
+  return static_cast<std::int64_t>(real);
+}
+
+int significant_digits(std::string_view token) {
+  int digits = 0, pending_zeros = 0;
+  bool leading = true;
+  for (char c : token) {
+    if (c == 'e' || c == 'E') break;
+    if (c < '0' || c > '9') continue;
+    if (c == '0') {
+      if (!leading) ++pending_zeros;
+      continue;
+    }
+    leading = false;
+    digits += pending_zeros + 1;
+    pending_zeros = 0;
+  }
+  // Trailing zeros after a decimal point are significant: "0.50" has 2.
+  if (token.find('.') != std::string_view::npos) digits += pending_zeros;
+  return digits;
 }
 
 std::int64_t parse_count(const LineReader& reader, std::string_view token, const std::string& what,

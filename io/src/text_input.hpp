@@ -37,14 +37,20 @@ class LineReader {
   long line_number_ = 0;
 };
 
-// Splits on spaces and tabs; the views point into `line`.
+// Splits on spaces and tabs; the views point into `line`. The second form
+// reuses `fields` (no allocation once it has grown).
 std::vector<std::string_view> split_fields(std::string_view line);
+void split_fields(std::string_view line, std::vector<std::string_view>& fields);
 std::string_view trim(std::string_view text);
 
 // A finite real number; `what` names the quantity in the message.
 double parse_real(const LineReader& reader, std::string_view token, const std::string& what);
 // A decimal integer that fits in int64.
 std::int64_t parse_int(const LineReader& reader, std::string_view token, const std::string& what);
+// An id: an integer, or a real with an exact integer value (tools that
+// store ids as reals may print "12.0"; a value beyond 2^53 is refused since
+// it may have been rounded).
+std::int64_t parse_id(const LineReader& reader, std::string_view token, const std::string& what);
 // A count in [0, limit].
 std::int64_t parse_count(const LineReader& reader, std::string_view token, const std::string& what,
                          std::int64_t limit);
@@ -56,6 +62,10 @@ constexpr std::int64_t max_count = std::int64_t{1} << 40;
 // How many elements to reserve for a claimed count: the claim is trusted
 // only up to a size that is cheap to allocate.
 std::size_t reserve_for_count(std::int64_t count);
+
+// Number of significant digits written in a decimal real ("0.00120" -> 3,
+// "1.5e-3" -> 2): tells how precisely a tool printed its numbers.
+int significant_digits(std::string_view token);
 
 std::string quoted(std::string_view text);  // 'text', shortened if very long
 

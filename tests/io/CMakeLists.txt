@@ -2,6 +2,9 @@ add_executable(io_tests
   atomic_file_test.cpp
   progress_test.cpp
   native_format_test.cpp
+  lammps_dump_test.cpp
+  read_packing_test.cpp
 )
 target_link_libraries(io_tests PRIVATE cellstress::io GTest::gtest_main)
+target_compile_definitions(io_tests PRIVATE CELLSTRESS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(io_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,4 +1,4 @@
-#include "box_wrap.hpp"
+#include "packing_checks.hpp"
 
 #include <cmath>
 #include <vector>
@@ -52,6 +52,11 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
   }
   packing.notes.push_back(std::to_string(moved) + " disc" + (moved == 1 ? "" : "s") +
                           " lay outside the box and were wrapped into it");
+}
+
+ContactKey contact_key(const Contact& c) {
+  if (c.i < c.j || (c.i == c.j && std::make_pair(c.sx, c.sy) > std::make_pair(0, 0))) return {c.i, c.j, c.sx, c.sy};
+  return {c.j, c.i, -c.sx, -c.sy};
 }
 
 }  // namespace cellstress::io::detail

@@ -1,7 +1,9 @@
 #pragma once
-// Wrapping disc centres into the periodic box (private to io).
+// Checks and fixes shared by the packing readers (private to io).
 
+#include <cstddef>
 #include <string>
+#include <tuple>
 
 #include "cellstress/io/packing.hpp"
 
@@ -17,5 +19,9 @@ constexpr double max_wrap_box_lengths = 1e6;
 // the number of discs moved. Throws InputError(file, disc line) for a centre
 // farther than max_wrap_box_lengths from the box.
 void wrap_discs_into_box(Packing& packing, const std::string& file);
+
+// A contact and its mirror (j, i, -s) are one contact: both get this key.
+using ContactKey = std::tuple<std::size_t, std::size_t, int, int>;
+ContactKey contact_key(const Contact& contact);
 
 }  // namespace cellstress::io::detail

@@ -1,0 +1,496 @@
+#include "cellstress/io/lammps_dump.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "packing_checks.hpp"
+#include "text_input.hpp"
+
+namespace cellstress::io {
+namespace {
+
+using detail::LineReader;
+using detail::quoted;
+using detail::trim;
+
+// ---------------------------------------------------------------------------
+// Column expressions: "NAME", "-NAME", "NAME+NAME-NAME", ...
+
+struct SumTerm {
+  bool negative = false;
+  std::string column;
+};
+
+std::vector<SumTerm> parse_sum(std::string_view expression, const std::string& key) {
+  std::vector<SumTerm> terms;
+  std::string_view rest = trim(expression);
+  if (rest.empty()) throw std::invalid_argument("'" + key + "' has no column");
+  bool negative = false;
+  if (rest.front() == '+' || rest.front() == '-') {
+    negative = rest.front() == '-';
+    rest.remove_prefix(1);
+  }
+  while (true) {
+    std::size_t end = rest.find_first_of("+-");
+    std::string_view name = trim(rest.substr(0, end));
+    if (name.empty() || name.find_first_of(" \t") != std::string_view::npos)
+      throw std::invalid_argument("'" + key + "=" + std::string(trim(expression)) +
+                                  "' is not a signed sum of column names");
+    terms.push_back({negative, std::string(name)});
+    if (end == std::string_view::npos) return terms;
+    negative = rest[end] == '-';
+    rest.remove_prefix(end + 1);
+  }
+}
+
+// A column expression resolved against an ITEM: ENTRIES line.
+struct ResolvedSum {
+  std::vector<std::pair<double, std::size_t>> terms;  // (sign, field index)
+};
+
+// ---------------------------------------------------------------------------
+// Snapshots: ITEM: TIMESTEP, NUMBER OF ATOMS|ENTRIES, BOX BOUNDS, ATOMS|ENTRIES.
+
+enum class DumpKind { atoms, entries };
+
+struct SnapshotHeader {
+  std::int64_t timestep = 0;
+  long timestep_line = 0;
+  std::int64_t count = 0;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+  long box_line = 0;
+  std::vector<std::string> columns;
+  long columns_line = 0;
+};
+
+bool starts_with(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
+
+class DumpSnapshots {
+ public:
+  DumpSnapshots(std::istream& in, const std::string& name, DumpKind kind) : reader_(in, name), kind_(kind) {}
+
+  // Reads the header of the next snapshot, up to and including its
+  // ITEM: ATOMS / ITEM: ENTRIES line. Returns false at the end of the input.
+  bool next_header(SnapshotHeader& header) {
+    if (!reader_.next_content(line_)) return false;
+    bool have_timestep = false, have_count = false, have_box = false;
+    while (true) {
+      std::string_view text = trim(line_);
+      if (reader_.line_number() == 1 && starts_with(text, "\xEF\xBB\xBF")) text.remove_prefix(3);
+      if (!starts_with(text, "ITEM:"))
+        reader_.fail("expected an 'ITEM:' line, found " + quoted(text) +
+                     (have_count ? " (the snapshot has more rows than its count says?)" : ""));
+      std::string_view item = trim(text.substr(5));
+      if (item == "TIMESTEP") {
+        if (have_timestep) reader_.fail("ITEM: TIMESTEP twice in one snapshot header");
+        header.timestep = detail::parse_int(reader_, value_line(item), "timestep");
+        header.timestep_line = reader_.line_number();
+        have_timestep = true;
+      } else if (item == "UNITS" || item == "TIME") {
+        value_line(item);
+      } else if (item == count_item()) {
+        if (have_count) reader_.fail("ITEM: " + std::string(item) + " twice in one snapshot header");
+        header.count = detail::parse_count(reader_, value_line(item), std::string(row_word()) + " count",
+                                           detail::max_count);
+        have_count = true;
+      } else if (item == other_count_item()) {
+        reader_.fail(kind_ == DumpKind::atoms
+                         ? "this is a local dump (ITEM: NUMBER OF ENTRIES); an atom dump (dump custom) is expected here"
+                         : "this is an atom dump (ITEM: NUMBER OF ATOMS); a local dump of contacts is expected here");
+      } else if (starts_with(item, "BOX BOUNDS")) {
+        if (have_box) reader_.fail("ITEM: BOX BOUNDS twice in one snapshot header");
+        read_box(item.substr(10), header);
+        have_box = true;
+      } else if (item == body_item() || starts_with(item, std::string(body_item()) + " ")) {
+        if (!have_timestep || !have_count || !have_box)
+          reader_.fail("ITEM: " + std::string(body_item()) + " comes before the snapshot's " +
+                       (!have_timestep ? "ITEM: TIMESTEP" : !have_count ? "ITEM: " + std::string(count_item()) : "ITEM: BOX BOUNDS"));
+        header.columns.clear();
+        for (auto field : detail::split_fields(item.substr(std::string_view(body_item()).size())))
+          header.columns.emplace_back(field);
+        if (header.columns.empty()) reader_.fail("ITEM: " + std::string(body_item()) + " names no columns");
+        header.columns_line = reader_.line_number();
+        return true;
+      } else {
+        reader_.fail("unknown item 'ITEM: " + std::string(item) + "'");
+      }
+      if (!reader_.next_content(line_))
+        throw InputError(reader_.name(), reader_.line_number(),
+                         "file ends inside a snapshot header, before ITEM: " + std::string(body_item()) + " (truncated?)");
+    }
+  }
+
+  // Reads row `index` (0-based) of the snapshot into `fields`.
+  void next_row(const SnapshotHeader& header, std::int64_t index, std::vector<std::string_view>& fields) {
+    if (!reader_.next_content(line_))
+      throw InputError(reader_.name(), reader_.line_number(),
+                       "file ends after " + std::to_string(index) + " of the " + std::to_string(header.count) + " " +
+                           row_word() + " rows of the snapshot at timestep " + std::to_string(header.timestep) +
+                           " (truncated?)");
+    if (starts_with(trim(line_), "ITEM:"))
+      reader_.fail("the snapshot at timestep " + std::to_string(header.timestep) + " has " + std::to_string(index) +
+                   " " + row_word() + " rows, its count says " + std::to_string(header.count));
+    detail::split_fields(line_, fields);
+    if (fields.size() != header.columns.size())
+      reader_.fail(std::string(row_word()) + " row has " + std::to_string(fields.size()) + " fields, ITEM: " +
+                   body_item() + " names " + std::to_string(header.columns.size()));
+  }
+
+  const LineReader& reader() const { return reader_; }
+  const char* row_word() const { return kind_ == DumpKind::atoms ? "atom" : "entry"; }
+
+ private:
+  const char* count_item() const { return kind_ == DumpKind::atoms ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES"; }
+  const char* other_count_item() const { return kind_ == DumpKind::atoms ? "NUMBER OF ENTRIES" : "NUMBER OF ATOMS"; }
+  const char* body_item() const { return kind_ == DumpKind::atoms ? "ATOMS" : "ENTRIES"; }
+
+  // The single value on the line after "ITEM: item".
+  std::string_view value_line(std::string_view item) {
+    const std::string what(item);
+    if (!reader_.next(line_))
+      throw InputError(reader_.name(), reader_.line_number(), "file ends after ITEM: " + what + " (truncated?)");
+    auto fields = detail::split_fields(line_);
+    if (fields.size() != 1) reader_.fail("the line after ITEM: " + what + " must hold one value");
+    return fields[0];
+  }
+
+  void read_box(std::string_view flag_text, SnapshotHeader& header) {
+    auto flags = detail::split_fields(flag_text);
+    for (auto flag : flags)
+      if (flag == "xy" || flag == "xz" || flag == "yz" || flag == "abc" || flag == "origin")
+        reader_.fail("triclinic boxes are not supported: the box must be orthogonal ('ITEM: BOX BOUNDS pp pp pp')");
+    if (flags.size() != 3)
+      reader_.fail("ITEM: BOX BOUNDS must name the three boundary flags, as in 'ITEM: BOX BOUNDS pp pp pp'");
+    if (flags[0] != "pp" || flags[1] != "pp")
+      reader_.fail("the box must be periodic in x and y (boundary flags " + quoted(flags[0]) + " " + quoted(flags[1]) +
+                   ", expected 'pp pp')");
+    double bounds[3][2];
+    const char* axis = "xyz";
+    for (int a = 0; a < 3; ++a) {
+      const std::string what = std::string(1, axis[a]) + " bounds";
+      if (!reader_.next(line_))
+        throw InputError(reader_.name(), reader_.line_number(), "file ends inside ITEM: BOX BOUNDS (truncated?)");
+      if (a == 0) header.box_line = reader_.line_number();
+      auto fields = detail::split_fields(line_);
+      if (fields.size() != 2) reader_.fail("a box bounds line must hold two values, lo and hi");
+      bounds[a][0] = detail::parse_real(reader_, fields[0], what);
+      bounds[a][1] = detail::parse_real(reader_, fields[1], what);
+      if (a < 2 && !(bounds[a][1] > bounds[a][0] && std::isfinite(bounds[a][1] - bounds[a][0])))
+        reader_.fail(what + ": hi must be above lo");
+    }
+    header.xlo = bounds[0][0], header.xhi = bounds[0][1];
+    header.ylo = bounds[1][0], header.yhi = bounds[1][1];
+  }
+
+  LineReader reader_;
+  DumpKind kind_;
+  std::string line_;
+};
+
+// Index of the first column called `name`, if any.
+std::optional<std::size_t> find_column(const SnapshotHeader& header, const std::string& name) {
+  for (std::size_t k = 0; k < header.columns.size(); ++k)
+    if (header.columns[k] == name) return k;
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------
+// Atom dumps.
+
+struct CoordinateColumn {
+  std::size_t index = 0;
+  bool scaled = false;
+};
+
+CoordinateColumn find_coordinate(const SnapshotHeader& header, const std::string& axis, const std::string& file) {
+  for (const char* suffix : {"", "u", "s", "su"}) {
+    if (auto index = find_column(header, axis + suffix)) return {*index, suffix[0] == 's'};
+  }
+  throw InputError(file, header.columns_line,
+                   "ITEM: ATOMS has no " + axis + " coordinate (one of " + axis + ", " + axis + "u, " + axis + "s, " +
+                       axis + "su)");
+}
+
+Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const std::string& file) {
+  const CoordinateColumn x_column = find_coordinate(header, "x", file);
+  const CoordinateColumn y_column = find_coordinate(header, "y", file);
+  const auto id_column = find_column(header, "id");
+  if (!id_column) throw InputError(file, header.columns_line, "ITEM: ATOMS has no id column");
+  auto size_column = find_column(header, "radius");
+  const bool diameter = !size_column;
+  if (diameter) size_column = find_column(header, "diameter");
+  if (!size_column) throw InputError(file, header.columns_line, "ITEM: ATOMS has neither a radius nor a diameter column");
+  const auto vx_column = find_column(header, "vx"), vy_column = find_column(header, "vy");
+  const auto omega_column = find_column(header, "omegaz");
+
+  Packing packing;
+  packing.source = file;
+  packing.lx = header.xhi - header.xlo;
+  packing.ly = header.yhi - header.ylo;
+  packing.has_velocities = vx_column && vy_column;
+  packing.metadata.emplace_back("lammps_timestep", std::to_string(header.timestep));
+  packing.discs.reserve(detail::reserve_for_count(header.count));
+  std::unordered_map<std::int64_t, long> line_of_id;
+  std::vector<std::string_view> fields;
+  const LineReader& reader = dump.reader();
+  int position_digits = 0;
+  for (std::int64_t k = 0; k < header.count; ++k) {
+    dump.next_row(header, k, fields);
+    Disc disc;
+    disc.line = reader.line_number();
+    disc.id = detail::parse_id(reader, fields[*id_column], "atom id");
+    const double x = detail::parse_real(reader, fields[x_column.index], header.columns[x_column.index]);
+    const double y = detail::parse_real(reader, fields[y_column.index], header.columns[y_column.index]);
+    disc.x = x_column.scaled ? x * packing.lx : x - header.xlo;
+    disc.y = y_column.scaled ? y * packing.ly : y - header.ylo;
+    if (!std::isfinite(disc.x) || !std::isfinite(disc.y)) reader.fail("atom position overflows");
+    position_digits = std::max({position_digits, detail::significant_digits(fields[x_column.index]),
+                                detail::significant_digits(fields[y_column.index])});
+    const double size = detail::parse_real(reader, fields[*size_column], header.columns[*size_column]);
+    disc.r = diameter ? size / 2 : size;
+    if (!(disc.r > 0)) reader.fail("atom " + std::to_string(disc.id) + ": radius must be > 0");
+    if (packing.has_velocities) {
+      disc.vx = detail::parse_real(reader, fields[*vx_column], "vx");
+      disc.vy = detail::parse_real(reader, fields[*vy_column], "vy");
+    }
+    if (omega_column) disc.omega = detail::parse_real(reader, fields[*omega_column], "omegaz");
+    auto [where, inserted] = line_of_id.emplace(disc.id, disc.line);
+    if (!inserted)
+      reader.fail("duplicate atom id " + std::to_string(disc.id) + " (first at line " + std::to_string(where->second) + ")");
+    packing.discs.push_back(disc);
+  }
+  detail::wrap_discs_into_box(packing, file);
+  // Default dump formats print 6 digits: overlaps of ~1e-5 radii are lost.
+  if (!packing.discs.empty() && position_digits < 10)
+    packing.notes.push_back("positions in " + file + " have at most " + std::to_string(position_digits) +
+                            " significant digits; small overlaps may be lost (use dump_modify format float %.17g)");
+  return packing;
+}
+
+// ---------------------------------------------------------------------------
+// Contact dumps.
+
+ResolvedSum resolve(const std::string& expression, const std::string& key, const SnapshotHeader& header,
+                    const std::string& file) {
+  ResolvedSum sum;
+  for (const SumTerm& term : parse_sum(expression, key)) {
+    auto index = find_column(header, term.column);
+    if (!index) {
+      std::string present;
+      for (const auto& column : header.columns) present += " " + column;
+      throw InputError(file, header.columns_line,
+                       "column " + quoted(term.column) + " of the contact columns (" + key + "=" + expression +
+                           ") is not on the ITEM: ENTRIES line, which has:" + present);
+    }
+    sum.terms.emplace_back(term.negative ? -1.0 : 1.0, *index);
+  }
+  return sum;
+}
+
+double evaluate(const ResolvedSum& sum, const std::vector<std::string_view>& fields, const SnapshotHeader& header,
+                const LineReader& reader, const char* key) {
+  double value = 0;
+  for (auto [sign, index] : sum.terms) value += sign * detail::parse_real(reader, fields[index], header.columns[index]);
+  if (!std::isfinite(value)) reader.fail(std::string(key) + ": the sum of its columns overflows");
+  return value;
+}
+
+std::optional<std::int64_t> wanted_timestep(const Packing& packing) {
+  const std::string* text = find_metadata(packing, "lammps_timestep");
+  if (!text) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    long long value = std::stoll(*text, &used);
+    if (used == text->size()) return value;
+  } catch (const std::exception&) {
+  }
+  throw InputError(packing.source, "metadata lammps_timestep " + quoted(*text) + " is not an integer");
+}
+
+struct ContactSnapshot {
+  std::vector<Contact> contacts;
+  std::size_t zero_force_rows = 0;
+  SnapshotHeader header;
+};
+
+// Image shift (in box lengths) that brings `offset` closest to `target`.
+bool nearest_shift(double target, double offset, double length, int& shift) {
+  const double s = std::round((target - offset) / length);
+  if (!(std::fabs(s) <= detail::max_wrap_box_lengths)) return false;
+  shift = static_cast<int>(s);
+  return true;
+}
+
+ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const ContactColumns& columns,
+                                      ForceOn force_on, const Packing& packing,
+                                      const std::unordered_map<std::int64_t, std::size_t>& index_of_id,
+                                      const std::string& file) {
+  const ResolvedSum i_column = resolve(columns.i, "i", header, file);
+  const ResolvedSum j_column = resolve(columns.j, "j", header, file);
+  const ResolvedSum fx_sum = resolve(columns.fx, "fx", header, file);
+  const ResolvedSum fy_sum = resolve(columns.fy, "fy", header, file);
+  const bool has_branch = !columns.dx.empty();
+  ResolvedSum dx_sum, dy_sum;
+  if (has_branch) {
+    dx_sum = resolve(columns.dx, "dx", header, file);
+    dy_sum = resolve(columns.dy, "dy", header, file);
+  }
+  const double force_sign = force_on == ForceOn::i ? 1.0 : -1.0;
+
+  ContactSnapshot snapshot;
+  snapshot.header = header;
+  snapshot.contacts.reserve(detail::reserve_for_count(header.count));
+  std::map<detail::ContactKey, long> line_of_contact;
+  std::vector<std::string_view> fields;
+  const LineReader& reader = dump.reader();
+  auto disc_index = [&](const ResolvedSum& column, const char* which) {
+    const std::size_t field = column.terms[0].second;
+    std::int64_t id = detail::parse_id(reader, fields[field], std::string("atom id ") + which);
+    auto found = index_of_id.find(id);
+    if (found == index_of_id.end())
+      reader.fail(std::string("atom ") + which + " = " + std::to_string(id) + " (column " + header.columns[field] +
+                  ") is not in the atom dump");
+    return found->second;
+  };
+  for (std::int64_t k = 0; k < header.count; ++k) {
+    dump.next_row(header, k, fields);
+    Contact contact;
+    contact.line = reader.line_number();
+    contact.i = disc_index(i_column, "i");
+    contact.j = disc_index(j_column, "j");
+    contact.fx = force_sign * evaluate(fx_sum, fields, header, reader, "fx");
+    contact.fy = force_sign * evaluate(fy_sum, fields, header, reader, "fy");
+    if (contact.fx == 0 && contact.fy == 0) {
+      ++snapshot.zero_force_rows;
+      continue;
+    }
+    const Disc& a = packing.discs[contact.i];
+    const Disc& b = packing.discs[contact.j];
+    const std::string pair = "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id);
+    const double offset_x = b.x - a.x, offset_y = b.y - a.y;
+    if (has_branch) {
+      const double dx = evaluate(dx_sum, fields, header, reader, "dx");
+      const double dy = evaluate(dy_sum, fields, header, reader, "dy");
+      if (!nearest_shift(dx, offset_x, packing.lx, contact.sx) || !nearest_shift(dy, offset_y, packing.ly, contact.sy))
+        reader.fail("branch vector of " + pair + " is far beyond the box");
+      const double miss = std::hypot(offset_x + contact.sx * packing.lx - dx, offset_y + contact.sy * packing.ly - dy);
+      if (miss > 0.1 * (a.r + b.r))
+        reader.fail("branch vector (" + std::to_string(dx) + ", " + std::to_string(dy) + ") matches no periodic image of " +
+                    pair + " (off by " + std::to_string(miss) +
+                    "): dx,dy must map to the vector from atom i to atom j (check the sign)");
+    } else {
+      if (contact.i == contact.j)
+        reader.fail("atom " + std::to_string(a.id) +
+                    " touches its own periodic image: map dx,dy in the contact columns to pick the image");
+      nearest_shift(0, offset_x, packing.lx, contact.sx);
+      nearest_shift(0, offset_y, packing.ly, contact.sy);
+    }
+    const std::string label =
+        "contact of " + pair + " through image (" + std::to_string(contact.sx) + "," + std::to_string(contact.sy) + ")";
+    if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
+      reader.fail("atom " + std::to_string(a.id) + " is paired with itself with a zero branch vector");
+    auto [where, inserted] = line_of_contact.emplace(detail::contact_key(contact), contact.line);
+    if (!inserted) reader.fail(label + " is listed twice (first at line " + std::to_string(where->second) + ")");
+    snapshot.contacts.push_back(contact);
+  }
+  return snapshot;
+}
+
+bool same_length(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b)); }
+
+}  // namespace
+
+ContactColumns parse_contact_columns(const std::string& spec) {
+  ContactColumns columns;
+  std::map<std::string, std::string*> slots{{"i", &columns.i},   {"j", &columns.j},   {"fx", &columns.fx},
+                                            {"fy", &columns.fy}, {"dx", &columns.dx}, {"dy", &columns.dy}};
+  const std::string context = "contact columns " + quoted(spec) + ": ";
+  std::string_view rest = spec;
+  while (true) {
+    std::size_t comma = rest.find(',');
+    std::string_view item = trim(rest.substr(0, comma));
+    std::size_t equals = item.find('=');
+    if (equals == std::string_view::npos)
+      throw std::invalid_argument(context + quoted(item) + " is not KEY=COLUMNS (keys: i, j, fx, fy, dx, dy)");
+    const std::string key(trim(item.substr(0, equals)));
+    auto slot = slots.find(key);
+    if (slot == slots.end())
+      throw std::invalid_argument(context + "unknown key " + quoted(key) + " (keys: i, j, fx, fy, dx, dy)");
+    if (!slot->second->empty()) throw std::invalid_argument(context + "key '" + key + "' given twice");
+    const std::string_view value = trim(item.substr(equals + 1));
+    try {
+      auto terms = parse_sum(value, key);
+      if ((key == "i" || key == "j") && (terms.size() != 1 || terms[0].negative))
+        throw std::invalid_argument("'" + key + "' must name one column (an atom id)");
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(context + error.what());
+    }
+    *slot->second = std::string(value);
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  for (const char* key : {"i", "j", "fx", "fy"})
+    if (slots[key]->empty()) throw std::invalid_argument(context + "key '" + key + "' is missing");
+  if (columns.dx.empty() != columns.dy.empty())
+    throw std::invalid_argument(context + "dx and dy go together");
+  return columns;
+}
+
+Packing read_lammps_atom_dump(std::istream& in, const std::string& name) {
+  DumpSnapshots dump(in, name, DumpKind::atoms);
+  SnapshotHeader header;
+  Packing last;
+  std::size_t snapshots = 0;
+  while (dump.next_header(header)) {
+    last = read_atom_snapshot(dump, header, name);
+    ++snapshots;
+  }
+  if (snapshots == 0) throw InputError(name, "empty file: no snapshot (expected 'ITEM: TIMESTEP')");
+  if (snapshots > 1)
+    last.notes.push_back("read the last of " + std::to_string(snapshots) + " snapshots in " + name + " (timestep " +
+                         std::to_string(header.timestep) + ")");
+  return last;
+}
+
+void read_lammps_contact_dump(std::istream& in, const std::string& name, const ContactColumns& columns,
+                              ForceOn force_on, Packing& packing) {
+  const std::optional<std::int64_t> timestep = wanted_timestep(packing);
+  std::unordered_map<std::int64_t, std::size_t> index_of_id;
+  for (std::size_t k = 0; k < packing.discs.size(); ++k) index_of_id.emplace(packing.discs[k].id, k);
+
+  DumpSnapshots dump(in, name, DumpKind::entries);
+  SnapshotHeader header;
+  std::optional<ContactSnapshot> chosen;
+  std::size_t snapshots = 0;
+  std::vector<std::string_view> skipped;
+  while (dump.next_header(header)) {
+    ++snapshots;
+    if (!timestep || header.timestep == *timestep) {
+      chosen = read_contact_snapshot(dump, header, columns, force_on, packing, index_of_id, name);
+    } else {
+      for (std::int64_t k = 0; k < header.count; ++k) dump.next_row(header, k, skipped);
+    }
+  }
+  if (snapshots == 0) throw InputError(name, "empty file: no snapshot (expected 'ITEM: TIMESTEP')");
+  if (!chosen)
+    throw InputError(name, "no snapshot at timestep " + std::to_string(*timestep) + " (the atom dump's); the last one is at timestep " +
+                               std::to_string(header.timestep));
+  const SnapshotHeader& used = chosen->header;
+  if (!same_length(used.xhi - used.xlo, packing.lx) || !same_length(used.yhi - used.ylo, packing.ly))
+    throw InputError(name, used.box_line,
+                     "the box (" + std::to_string(used.xhi - used.xlo) + " x " + std::to_string(used.yhi - used.ylo) +
+                         ") differs from the atom dump's (" + std::to_string(packing.lx) + " x " +
+                         std::to_string(packing.ly) + ")");
+  packing.contacts = std::move(chosen->contacts);
+  packing.has_forces = true;
+  packing.contacts_source = name;
+  if (chosen->zero_force_rows > 0)
+    packing.notes.push_back(std::to_string(chosen->zero_force_rows) + " rows of " + name +
+                            " with zero force (pairs within the cutoff, not touching) were skipped");
+}
+
+}  // namespace cellstress::io

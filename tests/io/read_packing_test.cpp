@@ -1,0 +1,58 @@
+#include "cellstress/io/read_packing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "input_error_matchers.hpp"
+
+using namespace cellstress::io;
+
+namespace {
+
+const std::string data_dir = CELLSTRESS_DATA_DIR;
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto path = (std::filesystem::temp_directory_path() / ("cellstress_read_packing_" + name)).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST(ReadPackingFile, RecognisesTheNativeFormat) {
+  const Packing p = read_packing_file(data_dir + "/samples/three_discs.packing", {});
+  EXPECT_EQ(p.discs.size(), 3u);
+  EXPECT_EQ(p.source, data_dir + "/samples/three_discs.packing");
+}
+
+TEST(ReadPackingFile, RecognisesALammpsAtomDumpAndReadsPositionsOnly) {
+  const Packing p = read_packing_file(data_dir + "/lammps/discs.atoms", {});
+  EXPECT_EQ(p.discs.size(), 40u);
+  EXPECT_FALSE(p.has_forces);
+  EXPECT_TRUE(p.contacts.empty());
+}
+
+TEST(ReadPackingFile, UnknownFormatEmptyAndMissingFiles) {
+  expect_input_error([] { read_packing_file(write_temp("unknown", "x y r\n1 2 3\n"), {}); },
+                     write_temp("unknown", "x y r\n1 2 3\n"), 1, "unknown format");
+  const std::string empty = write_temp("empty", "");
+  expect_input_error([&] { read_packing_file(empty, {}); }, empty, 0, "empty file");
+  expect_input_error([] { read_packing_file("/nonexistent/packing", {}); }, "/nonexistent/packing", 0, "cannot open");
+}
+
+TEST(ReadPackingFile, ContactsFileGoesWithLammpsOnly) {
+  ReadOptions options;
+  options.contacts_path = data_dir + "/lammps/discs.contacts";
+  expect_input_error([&] { read_packing_file(data_dir + "/samples/three_discs.packing", options); }, options.contacts_path,
+                     0, "goes with a LAMMPS atom dump only");
+}
+
+TEST(ReadPackingFile, BadContactColumnsNameTheContactsFile) {
+  ReadOptions options;
+  options.contacts_path = data_dir + "/lammps/discs.contacts";
+  options.contact_columns = "i=c_pa[1],j=c_pa[2]";
+  expect_input_error([&] { read_packing_file(data_dir + "/lammps/discs.atoms", options); }, options.contacts_path, 0,
+                     "key 'fx' is missing");
+}
