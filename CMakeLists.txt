@@ -43,6 +43,7 @@ endif()
 # geometry: contact network, backbone, cells on the torus, disc and cell
 # stresses and shapes; the cellify program.
 add_subdirectory(geometry)
+add_subdirectory(apps/cellify)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/geometry)
 endif()

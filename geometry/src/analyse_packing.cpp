@@ -38,7 +38,7 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   out.options = options;
   out.notes = packing.notes;
   std::ostringstream sink;
-  io::Progress progress("cells", 5, "stages", options.show_progress ? std::cerr : sink, 0.0);
+  io::Progress progress("cells", 5, "stages", options.show_progress ? std::cerr : sink, 1.0);
 
   out.network = build_contact_network(packing, options);
   const ContactNetwork& net = out.network;

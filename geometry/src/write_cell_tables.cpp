@@ -141,12 +141,12 @@ void write_neighbours(std::ostream& out, const CellDecomposition& d) {
   row.flush(out);
 }
 
-nlohmann::json stress_json(const Eigen::Matrix2d& s) {
+nlohmann::ordered_json stress_json(const Eigen::Matrix2d& s) {
   return {{"xx", s(0, 0)}, {"xy", 0.5 * (s(0, 1) + s(1, 0))}, {"yy", s(1, 1)}};
 }
 
 // A metadata value as a JSON number when it reads as one, else as text.
-nlohmann::json metadata_value(const std::string& text, bool integer) {
+nlohmann::ordered_json metadata_value(const std::string& text, bool integer) {
   try {
     std::size_t used = 0;
     if (integer) {
@@ -163,10 +163,10 @@ nlohmann::json metadata_value(const std::string& text, bool integer) {
 
 }  // namespace
 
-nlohmann::json cell_summary(const io::Packing& p, const CellDecomposition& d) {
+nlohmann::ordered_json cell_summary(const io::Packing& p, const CellDecomposition& d) {
   const Measures& m = d.measures;
   const Invariants& inv = m.invariants;
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["format"] = "cellstress-cells";
   j["format_version"] = 1;
   j["program_version"] = cellstress::version;
@@ -202,7 +202,7 @@ nlohmann::json cell_summary(const io::Packing& p, const CellDecomposition& d) {
   j["n_small_gaps"] = d.network.n_small_gaps;
   j["n_nonrepulsive_dropped"] = d.network.n_nonrepulsive_dropped;
   j["rattler_threshold"] = d.options.rattler_threshold;
-  nlohmann::json histogram = nlohmann::json::object();
+  nlohmann::ordered_json histogram = nlohmann::ordered_json::object();
   for (const auto& [order, count] : m.order_histogram) histogram[std::to_string(order)] = count;
   j["order_histogram"] = histogram;
   j["n_noncontractible_faces"] = inv.n_noncontractible_faces;

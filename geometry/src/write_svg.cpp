@@ -52,9 +52,13 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
   for (const io::Disc& disc : p.discs) mean_r += disc.r;
   mean_r /= static_cast<double>(p.discs.size());
   const double stroke = 0.06 * mean_r;
-  const double legend_width = 12 * mean_r;
-  const double margin = 2 * mean_r;
-  const double width = p.lx + 2 * margin + legend_width, height = p.ly + 2 * margin;
+  // The legend keeps a readable size however many discs the box holds.
+  const double unit = std::max(mean_r, 0.025 * std::max(p.lx, p.ly));
+  const double margin = 2 * unit, size = 1.5 * unit, font = 1.2 * unit;
+  const std::size_t legend_entries = fill == SvgFill::order ? order_colours.size() : 6;
+  const double legend_width = 10 * unit;
+  const double legend_height = 2 * margin + 4 * font + 1.4 * size * static_cast<double>(legend_entries);
+  const double width = p.lx + 2 * margin + legend_width, height = std::max(p.ly + 2 * margin, legend_height);
   out.precision(6);
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << width << ' ' << height << "\" width=\""
@@ -119,7 +123,7 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
       << stroke << "\"/>\n</g>\n";
 
   // Legend, in unflipped coordinates.
-  const double x0 = margin * 1.5 + p.lx, size = 1.5 * mean_r, font = 1.2 * mean_r;
+  const double x0 = margin * 1.5 + p.lx;
   double y = margin + font;
   out << "<g font-family=\"sans-serif\" font-size=\"" << font << "\">\n";
   out << "<text x=\"" << x0 << "\" y=\"" << y << "\">" << (fill == SvgFill::order ? "cell order n" : "stress ratio h")

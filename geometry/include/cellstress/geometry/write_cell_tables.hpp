@@ -22,6 +22,6 @@ void write_cell_tables(const io::Packing& packing, const CellDecomposition& deco
                        const std::string& folder);
 
 // The content of summary.json.
-nlohmann::json cell_summary(const io::Packing& packing, const CellDecomposition& decomposition);
+nlohmann::ordered_json cell_summary(const io::Packing& packing, const CellDecomposition& decomposition);
 
 }  // namespace cellstress::geometry

@@ -1,0 +1,153 @@
+// cellify FILE [options] -o OUTDIR: cuts a packing into cells and writes
+// cells.csv, discs.csv, cell_neighbours.csv and summary.json
+// (docs/cell-tables.md). Exit status: 0 done, 1 bad input, 2 bad usage.
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/geometry/write_cell_tables.hpp"
+#include "cellstress/geometry/write_svg.hpp"
+#include "cellstress/io/input_error.hpp"
+#include "cellstress/io/read_packing.hpp"
+#include "cellstress/version.hpp"
+
+namespace po = boost::program_options;
+using namespace cellstress;
+
+namespace {
+
+constexpr int exit_bad_input = 1;
+constexpr int exit_usage = 2;
+
+struct Usage : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <typename Choice>
+Choice pick(const std::string& option, const std::string& value,
+            std::initializer_list<std::pair<const char*, Choice>> choices) {
+  std::string known;
+  for (const auto& [name, choice] : choices) {
+    if (value == name) return choice;
+    known += (known.empty() ? "" : "|") + std::string(name);
+  }
+  throw Usage("--" + option + " must be " + known + ", not '" + value + "'");
+}
+
+void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, const std::string& folder) {
+  const geometry::Measures& m = d.measures;
+  const geometry::Invariants& inv = m.invariants;
+  std::printf("cellify %s: %s\n", cellstress::version, p.source.c_str());
+  std::printf("  box %.6g x %.6g, %zu discs: %zu in the backbone, %zu rattlers\n", p.lx, p.ly, p.discs.size(),
+              d.backbone.n_discs, p.discs.size() - d.backbone.n_discs);
+  std::printf("  %zu contacts (%s), %zu in the backbone; z = %.4f +- %.4f over backbone discs\n",
+              d.network.edges.size(), d.network.from_overlaps ? "from overlaps" : "listed", d.backbone.edges.size(),
+              m.z_mean, m.z_std);
+  std::printf("  %zu cells, orders:", m.cells.size());
+  for (const auto& [order, count] : m.order_histogram) std::printf(" %zu:%zu", order, count);
+  std::printf("\n  invariants: Euler V-E+F = %ld, sum n = %zu vs 2E = %zu, area sum residual %.2e,\n"
+              "              stress sum residual %.2e, max torque residual %.2e, max net force / mean force %.2e\n",
+              inv.euler, inv.sum_order, inv.twice_edges, inv.area_sum_residual, inv.stress_sum_residual,
+              inv.max_torque_residual, inv.max_net_force_ratio);
+  std::printf("  system stress (backbone): xx %.6g xy %.6g yy %.6g\n", m.system_stress_backbone(0, 0),
+              0.5 * (m.system_stress_backbone(0, 1) + m.system_stress_backbone(1, 0)), m.system_stress_backbone(1, 1));
+  for (const std::string& note : d.notes) std::printf("  note: %s\n", note.c_str());
+  std::printf("  wrote %s/{cells.csv,discs.csv,cell_neighbours.csv,summary.json}\n", folder.c_str());
+}
+
+int run(int argc, char** argv) {
+  std::string input, folder, contacts, contact_columns = io::default_contact_columns, force_on = "i";
+  std::string cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
+  double kn = 0, gap_tolerance = 0;
+  int rattler_threshold = 2;
+  po::options_description visible(
+      "cellify FILE [options] -o OUTDIR\n"
+      "Cuts a packing (native file or LAMMPS atom dump) into cells; writes cells.csv, discs.csv,\n"
+      "cell_neighbours.csv and summary.json into OUTDIR.\nOptions");
+  visible.add_options()
+      ("help,h", "this help")
+      ("output,o", po::value(&folder), "output folder (created if missing)")
+      ("contacts", po::value(&contacts), "LAMMPS local dump of contacts, for a LAMMPS atom dump FILE")
+      ("contact-columns", po::value(&contact_columns),
+       "i=COL,j=COL,fx=COL,fy=COL[,dx=COL,dy=COL]; a value may be a signed sum of columns")
+      ("force-on", po::value(&force_on), "i|j: the atom the listed force acts on (default i)")
+      ("kn", po::value(&kn), "contacts from overlaps, normal force KN * overlap (positions only)")
+      ("rattler-threshold", po::value(&rattler_threshold), "discs with fewer contacts are rattlers (default 2)")
+      ("cell-stress", po::value(&cell_stress), "discs|boundary (default discs)")
+      ("disc-weighting", po::value(&disc_weighting),
+       "distinct|occurrence: a disc met twice around a cell counts once or twice (default distinct)")
+      ("cell-shape", po::value(&cell_shape), "centres|contacts (default centres)")
+      ("gap-tolerance", po::value(&gap_tolerance),
+       "largest gap accepted in a listed contact (default 1e-3 * mean radius)")
+      ("svg", po::value(&svg), "also draw the packing and its cells into this SVG file")
+      ("svg-fill", po::value(&svg_fill), "order|h: what the cell colours show (default order)");
+  po::options_description all;
+  all.add(visible).add_options()("input", po::value(&input));
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw Usage(e.what());
+  }
+  if (vm.count("help")) {
+    std::cout << visible << "\n";
+    return 0;
+  }
+  if (input.empty()) throw Usage("no packing FILE given");
+  if (folder.empty()) throw Usage("no output folder given (-o OUTDIR)");
+
+  geometry::Options options;
+  options.show_progress = true;
+  if (vm.count("kn")) {
+    if (!(kn > 0)) throw Usage("--kn must be positive");
+    options.contacts_from_overlaps = true;
+    options.kn = kn;
+  }
+  if (vm.count("gap-tolerance")) {
+    if (!(gap_tolerance >= 0)) throw Usage("--gap-tolerance must be >= 0");
+    options.gap_tolerance = gap_tolerance;
+  }
+  if (rattler_threshold < 0) throw Usage("--rattler-threshold must be >= 0");
+  options.rattler_threshold = rattler_threshold;
+  options.cell_stress = pick<geometry::CellStress>(
+      "cell-stress", cell_stress, {{"discs", geometry::CellStress::discs}, {"boundary", geometry::CellStress::boundary}});
+  options.cell_shape = pick<geometry::CellShape>(
+      "cell-shape", cell_shape, {{"centres", geometry::CellShape::centres}, {"contacts", geometry::CellShape::contacts}});
+  options.disc_weighting = pick<geometry::DiscWeighting>(
+      "disc-weighting", disc_weighting,
+      {{"distinct", geometry::DiscWeighting::distinct}, {"occurrence", geometry::DiscWeighting::per_occurrence}});
+  const geometry::SvgFill fill =
+      pick<geometry::SvgFill>("svg-fill", svg_fill, {{"order", geometry::SvgFill::order}, {"h", geometry::SvgFill::h}});
+  io::ReadOptions read_options;
+  read_options.contacts_path = contacts;
+  read_options.contact_columns = contact_columns;
+  read_options.force_on = pick<io::ForceOn>("force-on", force_on, {{"i", io::ForceOn::i}, {"j", io::ForceOn::j}});
+
+  const io::Packing packing = io::read_packing_file(input, read_options);
+  const geometry::CellDecomposition decomposition = geometry::analyse_packing(packing, options);
+  geometry::write_cell_tables(packing, decomposition, folder);
+  if (!svg.empty()) geometry::write_svg(packing, decomposition, svg, fill);
+  print_summary(packing, decomposition, folder);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const Usage& e) {
+    std::cerr << "cellify: " << e.what() << "\n(cellify --help lists the options)\n";
+    return exit_usage;
+  } catch (const std::exception& e) {
+    std::cerr << "cellify: " << e.what() << "\n";
+    return exit_bad_input;
+  }
+}

@@ -1,0 +1,111 @@
+// The cellify program end to end: the tables' headers, the summary's keys,
+// exit codes and no output on bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int run_cellify(const std::string& arguments) {
+  const std::string command = std::string(CELLIFY_PROGRAM) + " " + arguments + " >/dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string first_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+std::size_t count_lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("cellify_test_" + name + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  return folder;
+}
+
+const std::string handmade = CELLSTRESS_HANDMADE_DIR;
+
+TEST(CellifyApp, WritesTheTablesOfTheContract) {
+  const fs::path out = fresh_folder("ok");
+  const fs::path svg = out / "picture.svg";
+  ASSERT_EQ(run_cellify(handmade + "/hexagonal.packing -o " + out.string() + " --svg " + svg.string()), 0);
+  EXPECT_EQ(first_line(out / "cells.csv"),
+            "cell,order,cx,cy,area,aspect,theta_c,sxx,sxy,syy,s1,s2,p,q,h,theta_s,dtheta,tau_over_p,simple,"
+            "contractible,theta_c_centres,aspect_centres,theta_c_contacts,aspect_contacts,theta_s_discs,h_discs,"
+            "theta_s_boundary,h_boundary,discs");
+  EXPECT_EQ(first_line(out / "discs.csv"), "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy");
+  EXPECT_EQ(first_line(out / "cell_neighbours.csv"), "cell_a,cell_b");
+  EXPECT_EQ(count_lines(out / "cells.csv"), 1u + 48);
+  EXPECT_EQ(count_lines(out / "discs.csv"), 1u + 24);
+  EXPECT_EQ(count_lines(out / "cell_neighbours.csv"), 1u + 72);
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  for (const char* key :
+       {"format", "format_version", "program_version", "input", "protocol", "mu", "seed", "n_discs", "n_backbone",
+        "n_rattlers", "n_contacts", "n_cells", "z_mean", "z_std", "euler", "area_sum_residual", "stress_sum_residual",
+        "max_torque_residual", "max_net_force_ratio", "system_stress", "system_stress_backbone", "lx", "ly",
+        "cell_shape", "cell_stress", "order_histogram", "n_noncontractible_faces", "n_nonsimple_cells", "notes"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["format"], "cellstress-cells");
+  EXPECT_EQ(summary["protocol"], "iso");
+  EXPECT_EQ(summary["mu"], 0.5);
+  EXPECT_EQ(summary["seed"], 17);
+  EXPECT_EQ(summary["n_cells"], 48);
+  EXPECT_EQ(summary["euler"], 0);
+  EXPECT_EQ(summary["order_histogram"]["3"], 48);
+  for (const char* c : {"xx", "xy", "yy"}) EXPECT_TRUE(summary["system_stress"].contains(c)) << c;
+  EXPECT_EQ(summary["contacts_from"], "overlaps");
+  EXPECT_EQ(first_line(svg).rfind("<?xml", 0), 0u);
+  fs::remove_all(out);
+}
+
+TEST(CellifyApp, OptionsReachTheSummary) {
+  const fs::path out = fresh_folder("options");
+  ASSERT_EQ(run_cellify(handmade + "/hexagonal_loaded.packing -o " + out.string() +
+                        " --cell-stress boundary --cell-shape contacts --rattler-threshold 3"),
+            0);
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["cell_stress"], "boundary");
+  EXPECT_EQ(summary["cell_shape"], "contacts");
+  EXPECT_EQ(summary["rattler_threshold"], 3);
+  EXPECT_EQ(summary["contacts_from"], "listed");
+  fs::remove_all(out);
+}
+
+TEST(CellifyApp, BadInputExitsOneAndWritesNoTable) {
+  for (const char* file : {"apart_contact.packing", "crossing_contacts.packing", "all_rattlers.packing"}) {
+    const fs::path out = fresh_folder("bad");
+    EXPECT_EQ(run_cellify(handmade + "/" + file + " -o " + out.string()), 1) << file;
+    EXPECT_FALSE(fs::exists(out / "cells.csv")) << file;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << file;
+  }
+  EXPECT_EQ(run_cellify(handmade + "/no_such_file.packing -o " + fresh_folder("missing").string()), 1);
+}
+
+TEST(CellifyApp, BadUsageExitsTwo) {
+  const std::string out = " -o " + fresh_folder("usage").string();
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing"), 2);  // no -o
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --cell-stress both" + out), 2);
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --kn -1" + out), 2);
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --no-such-option" + out), 2);
+  EXPECT_EQ(run_cellify("-o /tmp/x"), 2);  // no FILE
+}
+
+}  // namespace

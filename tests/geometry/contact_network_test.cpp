@@ -1,0 +1,182 @@
+// Contact network (listed and from overlaps) and rattler removal.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <tuple>
+
+#include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/io/input_error.hpp"
+#include "lattices.hpp"
+
+namespace cellstress::geometry {
+namespace {
+
+// Every overlapping pair at every image shift in [-2, 2]^2, by brute force.
+std::set<std::tuple<std::size_t, std::size_t, int, int>> brute_force_contacts(const io::Packing& p) {
+  std::set<std::tuple<std::size_t, std::size_t, int, int>> found;
+  for (std::size_t i = 0; i < p.discs.size(); ++i)
+    for (std::size_t j = i; j < p.discs.size(); ++j)
+      for (int sx = -2; sx <= 2; ++sx)
+        for (int sy = -2; sy <= 2; ++sy) {
+          if (i == j && std::make_pair(sx, sy) <= std::make_pair(0, 0)) continue;
+          const double dx = p.discs[j].x + sx * p.lx - p.discs[i].x, dy = p.discs[j].y + sy * p.ly - p.discs[i].y;
+          const double reach = p.discs[i].r + p.discs[j].r;
+          if (dx * dx + dy * dy < reach * reach) found.insert({i, j, sx, sy});
+        }
+  return found;
+}
+
+std::set<std::tuple<std::size_t, std::size_t, int, int>> as_set(const ContactNetwork& net) {
+  std::set<std::tuple<std::size_t, std::size_t, int, int>> found;
+  for (const ContactEdge& e : net.edges) found.insert({e.i, e.j, e.sx, e.sy});
+  EXPECT_EQ(found.size(), net.edges.size()) << "a contact found twice";
+  return found;
+}
+
+TEST(OverlapContacts, CellGridFindsExactlyTheOverlappingPairs) {
+  for (const io::Packing& p : {testing::jittered_packing(12, 10, 0.06, 0.45, 0.6, 3),
+                               testing::jittered_packing(3, 2, 0.1, 0.45, 0.6, 4),  // box of a few diameters
+                               testing::jittered_packing(1, 2, 0.05, 0.5, 0.55, 5)}) {  // discs touch own images
+    const ContactNetwork net = build_contact_network(p, Options{});
+    EXPECT_TRUE(net.from_overlaps);
+    EXPECT_EQ(as_set(net), brute_force_contacts(p));
+    for (const ContactEdge& e : net.edges) {
+      // fn = kn overlap along the line of centres, repulsive (kn = 1).
+      EXPECT_NEAR(e.force.norm(), e.overlap, 1e-15);
+      EXPECT_LT(e.force.dot(e.branch), 0);
+    }
+  }
+}
+
+io::Packing two_discs_listed(double gap, double fx) {
+  io::Packing p;
+  p.source = "pair.packing";
+  p.lx = p.ly = 10;
+  p.discs = {io::Disc{1, 2, 2, 0.5}, io::Disc{2, 3 + gap, 2, 0.5}};
+  io::Contact c;
+  c.i = 0;
+  c.j = 1;
+  c.fx = fx;
+  c.line = 9;
+  p.contacts = {c};
+  p.has_forces = true;
+  return p;
+}
+
+std::string error_of(const io::Packing& p, const Options& options = {}) {
+  try {
+    build_contact_network(p, options);
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ListedContacts, SmallGapsAreAcceptedAndCounted) {
+  // Default tolerance: 1e-3 of the mean radius 0.5.
+  const ContactNetwork net = build_contact_network(two_discs_listed(4e-4, -1), Options{});
+  ASSERT_EQ(net.edges.size(), 1u);
+  EXPECT_EQ(net.n_small_gaps, 1u);
+  EXPECT_DOUBLE_EQ(net.gap_tolerance, 5e-4);
+  EXPECT_NEAR(net.edges[0].overlap, -4e-4, 1e-15);
+  const std::string what = error_of(two_discs_listed(6e-4, -1));
+  EXPECT_NE(what.find("pair.packing:9: listed contact between discs 1 and 2"), std::string::npos) << what;
+  EXPECT_NE(what.find("gap tolerance"), std::string::npos) << what;
+}
+
+TEST(ListedContacts, NonRepulsiveContactsAreLeftOutAndCounted) {
+  const ContactNetwork net = build_contact_network(two_discs_listed(-0.01, +1), Options{});
+  EXPECT_TRUE(net.edges.empty());
+  EXPECT_EQ(net.n_nonrepulsive_dropped, 1u);
+}
+
+TEST(ListedContacts, ContactWithItselfAtTheSameImageOrTwiceListedIsAnError) {
+  io::Packing self = two_discs_listed(-0.01, -1);
+  self.contacts[0].j = 0;
+  EXPECT_NE(error_of(self).find("pair.packing:9: contact of disc 1 with itself"), std::string::npos);
+  io::Packing twice = two_discs_listed(-0.01, -1);
+  io::Contact mirror = twice.contacts[0];
+  std::swap(mirror.i, mirror.j);
+  mirror.fx = 1;
+  mirror.line = 12;
+  twice.contacts.push_back(mirror);
+  EXPECT_NE(error_of(twice).find("pair.packing:12: contact between discs 2 and 1 at this image is listed twice (first at line 9)"),
+            std::string::npos)
+      << error_of(twice);
+  io::Packing missing = two_discs_listed(-0.01, -1);
+  missing.contacts[0].j = 5;
+  EXPECT_NE(error_of(missing).find("pair.packing:9: contact names a disc that does not exist"), std::string::npos);
+}
+
+TEST(ListedContacts, OverlapsOptionIgnoresTheListedContacts) {
+  Options options;
+  options.contacts_from_overlaps = true;
+  options.kn = 100;
+  const ContactNetwork net = build_contact_network(two_discs_listed(-0.01, +1), options);
+  ASSERT_EQ(net.edges.size(), 1u);
+  EXPECT_TRUE(net.from_overlaps);
+  EXPECT_NEAR(net.edges[0].force.x(), -1.0, 1e-12);  // kn * overlap = 100 * 0.01, pushing disc 1 left
+}
+
+TEST(Planarity, CrossingOverlapsNameTheDiscs) {
+  // Square of side 1 with radius 0.75: the diagonals overlap too and cross.
+  io::Packing p;
+  p.source = "square4.packing";
+  p.lx = p.ly = 10;
+  p.discs = {io::Disc{10, 4, 4, 0.75}, io::Disc{11, 5, 4, 0.75}, io::Disc{12, 5, 5, 0.75}, io::Disc{13, 4, 5, 0.75}};
+  try {
+    analyse_packing(p, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("square4.packing: the contact network is not planar"), std::string::npos) << what;
+    EXPECT_NE(what.find("10-12"), std::string::npos) << what;
+    EXPECT_NE(what.find("11-13"), std::string::npos) << what;
+  }
+}
+
+TEST(Planarity, CollinearContactsAreAnError) {
+  // Three discs on a line, the outer pair overlapping through the middle one.
+  io::Packing p;
+  p.source = "line.packing";
+  p.lx = p.ly = 20;
+  p.discs = {io::Disc{1, 5, 5, 1.6}, io::Disc{2, 6.5, 5, 1.6}, io::Disc{3, 8, 5, 1.6}, io::Disc{4, 6.5, 6.5, 1.6}};
+  try {
+    analyse_packing(p, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
+  }
+}
+
+ContactEdge edge(std::size_t i, std::size_t j, int sx = 0, int sy = 0) {
+  ContactEdge e;
+  e.i = i;
+  e.j = j;
+  e.sx = sx;
+  e.sy = sy;
+  return e;
+}
+
+TEST(Backbone, RepeatedRemovalThenLargestComponent) {
+  // Triangle 0-1-2 with a chain 2-3-4 hanging off it; square 5-6-7-8 with
+  // a diagonal 5-7; disc 9 alone but touching its own image.
+  const std::vector<ContactEdge> edges = {edge(0, 1), edge(1, 2), edge(2, 0), edge(2, 3), edge(3, 4),
+                                          edge(5, 6), edge(6, 7), edge(7, 8), edge(8, 5), edge(5, 7),
+                                          edge(9, 9, 1, 0)};
+  const Backbone b = find_backbone(10, edges, 2);
+  // 4 goes (1 contact), then 3; the square is larger than the triangle.
+  EXPECT_EQ(b.n_discs, 4u);
+  for (std::size_t g : {5, 6, 7, 8}) EXPECT_TRUE(b.in_backbone[g]);
+  EXPECT_EQ(b.edges, (std::vector<std::size_t>{5, 6, 7, 8, 9}));
+  EXPECT_EQ(b.z[5], 3);
+  EXPECT_EQ(b.z[6], 2);
+  EXPECT_EQ(b.z[9], 2);  // a self-contact counts 2; it survives threshold 2 but is a component of one
+  EXPECT_EQ(b.z[4], 1);
+  // Threshold 3: the square loses 6 and 8, then 5 and 7 are left with one
+  // contact each; the self-touching disc goes too: nothing is left.
+  EXPECT_EQ(find_backbone(10, edges, 3).n_discs, 0u);
+}
+
+}  // namespace
+}  // namespace cellstress::geometry
