@@ -1,9 +1,16 @@
-# CGAL is included by src/build_embedding.cpp and src/check_planarity.cpp only.
+# The CGAL code (exact predicates) lives in its own two translation units:
+# they are slow to compile, and CGAL's -frounding-math must not slow down
+# the rest of the library.
+add_library(cellstress_geometry_exact OBJECT
+  src/build_embedding.cpp
+  src/check_planarity.cpp
+)
+target_include_directories(cellstress_geometry_exact PUBLIC include)
+target_link_libraries(cellstress_geometry_exact PUBLIC cellstress::io Eigen3::Eigen PRIVATE CGAL::CGAL)
+
 add_library(cellstress_geometry
   src/analyse_packing.cpp
   src/backbone.cpp
-  src/build_embedding.cpp
-  src/check_planarity.cpp
   src/contact_network.cpp
   src/measure_cells.cpp
   src/tensor_measures.cpp
@@ -14,5 +21,5 @@ add_library(cellstress_geometry
 target_include_directories(cellstress_geometry PUBLIC include)
 target_link_libraries(cellstress_geometry
   PUBLIC cellstress::io Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL Boost::graph cellstress_version)
+  PRIVATE cellstress_geometry_exact Boost::graph cellstress_version)
 add_library(cellstress::geometry ALIAS cellstress_geometry)

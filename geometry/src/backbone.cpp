@@ -54,7 +54,8 @@ Backbone find_backbone(std::size_t n_discs, const std::vector<ContactEdge>& edge
   }
 
   // Largest connected component of what is left.
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                                      boost::no_property, boost::no_property, boost::vecS>;
   Graph graph(n_discs);
   for (std::size_t k = 0; k < edges.size(); ++k)
     if (!edge_removed[k]) boost::add_edge(edges[k].i, edges[k].j, graph);

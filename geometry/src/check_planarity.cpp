@@ -1,5 +1,5 @@
-// Planarity of the backbone on the torus: CGAL box intersection and exact
-// segment predicates.
+// Planarity of the backbone on the torus: a grid for the candidate pairs,
+// CGAL's exact predicates to decide them.
 #include "cellstress/geometry/check_planarity.hpp"
 
 #include <algorithm>
@@ -7,7 +7,6 @@
 #include <string>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/box_intersection_d.h>
 
 #include "cellstress/io/input_error.hpp"
 
@@ -15,7 +14,13 @@ namespace cellstress::geometry {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
+
+struct Box {
+  double lo[2], hi[2];
+  bool overlaps(const Box& o) const {
+    return lo[0] <= o.hi[0] && o.lo[0] <= hi[0] && lo[1] <= o.hi[1] && o.lo[1] <= hi[1];
+  }
+};
 
 struct Vertex {
   std::size_t disc;
@@ -45,16 +50,56 @@ class PlanarityCheck {
     for (int ox = ox_lo; ox <= ox_hi; ++ox)
       for (int oy = oy_lo; oy <= oy_hi; ++oy) {
         const double dx = ox * p_.lx, dy = oy * p_.ly;
-        double lo[2] = {xmin + dx, ymin + dy};
-        double hi[2] = {xmax + dx, ymax + dy};
-        boxes_.emplace_back(lo, hi, copies_.size());
+        boxes_.push_back(Box{{xmin + dx, ymin + dy}, {xmax + dx, ymax + dy}});
         copies_.push_back({k, ox, oy});
+        extent_ = std::max({extent_, xmax - xmin, ymax - ymin});
       }
   }
 
+  // Candidate pairs from a grid of cells at least as wide as any bounding
+  // box: two boxes that overlap have their lower corners in the same or in
+  // neighbouring cells. Linear in the number of segments.
   void run() {
-    CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
-        boxes_.begin(), boxes_.end(), [this](const Box& a, const Box& b) { check_pair(copies_[a.info()], copies_[b.info()]); });
+    if (boxes_.empty()) return;
+    double lo[2] = {boxes_[0].lo[0], boxes_[0].lo[1]}, hi[2] = {lo[0], lo[1]};
+    for (const Box& b : boxes_)
+      for (int a = 0; a < 2; ++a) {
+        lo[a] = std::min(lo[a], b.lo[a]);
+        hi[a] = std::max(hi[a], b.lo[a]);
+      }
+    // At most 4096 cells a side: wider cells only add candidate pairs.
+    double width[2];
+    long count[2];
+    for (int a = 0; a < 2; ++a) {
+      width[a] = std::max({extent_, (hi[a] - lo[a]) / 4096, 1e-300});
+      count[a] = static_cast<long>((hi[a] - lo[a]) / width[a]) + 1;
+    }
+    const auto cell_along = [&](double x, int a) {
+      return std::min(count[a] - 1, static_cast<long>((x - lo[a]) / width[a]));
+    };
+    const std::size_t n_cells = static_cast<std::size_t>(count[0] * count[1]);
+    std::vector<std::size_t> start(n_cells + 1, 0), cell_of(boxes_.size());
+    for (std::size_t b = 0; b < boxes_.size(); ++b) {
+      cell_of[b] = static_cast<std::size_t>(cell_along(boxes_[b].lo[1], 1) * count[0] + cell_along(boxes_[b].lo[0], 0));
+      ++start[cell_of[b] + 1];
+    }
+    for (std::size_t c = 1; c <= n_cells; ++c) start[c] += start[c - 1];
+    std::vector<std::size_t> members(boxes_.size());
+    {
+      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t b = 0; b < boxes_.size(); ++b) members[fill[cell_of[b]]++] = b;
+    }
+    for (std::size_t b = 0; b < boxes_.size(); ++b) {
+      const long cx = static_cast<long>(cell_of[b]) % count[0], cy = static_cast<long>(cell_of[b]) / count[0];
+      for (long y = std::max(0L, cy - 1); y <= std::min(count[1] - 1, cy + 1); ++y)
+        for (long x = std::max(0L, cx - 1); x <= std::min(count[0] - 1, cx + 1); ++x) {
+          const std::size_t c = static_cast<std::size_t>(y * count[0] + x);
+          for (std::size_t m = start[c]; m < start[c + 1]; ++m) {
+            const std::size_t other = members[m];
+            if (other > b && boxes_[b].overlaps(boxes_[other])) check_pair(copies_[b], copies_[other]);
+          }
+        }
+    }
   }
 
  private:
@@ -108,6 +153,7 @@ class PlanarityCheck {
   const std::vector<ContactEdge>& edges_;
   std::vector<Box> boxes_;
   std::vector<SegmentCopy> copies_;
+  double extent_ = 0;  // largest side of any bounding box
 };
 
 }  // namespace

@@ -1,8 +1,26 @@
 #include "cellstress/geometry/tensor_measures.hpp"
 
-#include <Eigen/Eigenvalues>
-
 namespace cellstress::geometry {
+namespace {
+
+// Eigen-decomposition of the symmetric tensor [[a, b], [b, c]] in closed
+// form: l1 >= l2, and the axial angle of l1's eigenvector, 0.5 atan2(2b, a - c).
+// (Eigen's SelfAdjointEigenSolver::computeDirect gives the same values but
+// took a quarter of the time of all cell measures.)
+struct SymmetricEigen {
+  double l1, l2, angle;
+};
+
+SymmetricEigen symmetric_eigen(double a, double b, double c) {
+  const double half_difference = (a - c) / 2;
+  const double mean = (a + c) / 2, radius = std::sqrt(half_difference * half_difference + b * b);
+  double angle = 0.5 * std::atan2(2 * b, a - c);
+  if (angle < 0) angle += M_PI;
+  if (angle >= M_PI) angle -= M_PI;
+  return {mean + radius, mean - radius, angle};
+}
+
+}  // namespace
 
 double axial_angle(const Eigen::Vector2d& v) {
   double angle = std::atan2(v.y(), v.x());
@@ -11,7 +29,13 @@ double axial_angle(const Eigen::Vector2d& v) {
   return angle;
 }
 
-double wrap_axial_difference(double angle) { return angle - M_PI * std::floor((angle + M_PI / 2) / M_PI); }
+double wrap_axial_difference(double angle) {
+  double wrapped = angle - M_PI * std::floor((angle + M_PI / 2) / M_PI);
+  // Rounding can leave the result just outside [-pi/2, pi/2).
+  if (wrapped < -M_PI / 2) wrapped = -M_PI / 2;
+  if (wrapped >= M_PI / 2) wrapped -= M_PI;
+  return wrapped;
+}
 
 bool is_isotropic(double l1, double l2) { return (l1 - l2) <= 1e-9 * (std::abs(l1) + std::abs(l2)); }
 
@@ -19,13 +43,13 @@ PrincipalStress principal_stress(const Eigen::Matrix2d& tensor) {
   PrincipalStress out;
   out.tensor = 0.5 * (tensor + tensor.transpose());
   if (!out.tensor.allFinite()) return out;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(out.tensor);
-  out.s1 = eigen.eigenvalues()(1);
-  out.s2 = eigen.eigenvalues()(0);
+  const SymmetricEigen eigen = symmetric_eigen(out.tensor(0, 0), out.tensor(0, 1), out.tensor(1, 1));
+  out.s1 = eigen.l1;
+  out.s2 = eigen.l2;
   out.p = (out.s1 + out.s2) / 2;
   out.q = (out.s1 - out.s2) / 2;
   out.h = out.p > 0 ? out.q / out.p : NAN;
-  if (!is_isotropic(out.s1, out.s2)) out.theta = axial_angle(eigen.eigenvectors().col(1));
+  if (!is_isotropic(out.s1, out.s2)) out.theta = eigen.angle;
   return out;
 }
 
@@ -68,11 +92,10 @@ ShapeFit second_moment_ellipse(const std::vector<Eigen::Vector2d>& polygon) {
   const double area = signed_area(polygon);
   if (!(area != 0)) return fit;
   const Eigen::Matrix2d per_area = polygon_second_moments(polygon) / area;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(per_area);
-  const double l1 = eigen.eigenvalues()(1), l2 = eigen.eigenvalues()(0);
-  if (!(l2 > 0)) return fit;
-  fit.aspect = std::sqrt(l1 / l2);
-  if (!is_isotropic(l1, l2)) fit.theta = axial_angle(eigen.eigenvectors().col(1));
+  const SymmetricEigen eigen = symmetric_eigen(per_area(0, 0), per_area(0, 1), per_area(1, 1));
+  if (!(eigen.l2 > 0)) return fit;
+  fit.aspect = std::sqrt(eigen.l1 / eigen.l2);
+  if (!is_isotropic(eigen.l1, eigen.l2)) fit.theta = eigen.angle;
   return fit;
 }
 

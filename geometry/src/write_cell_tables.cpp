@@ -24,7 +24,7 @@ class Row {
       return *this;
     }
     char buffer[32];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, 17);
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
     text_.append(buffer, result.ptr);
     return *this;
   }

@@ -122,9 +122,9 @@ TEST(HandmadeErrors, ListedContactBetweenApartDiscsNamesTheLine) {
   Options lenient;
   lenient.gap_tolerance = 10.0;
   const std::string crossing = error_of("apart_contact.packing", lenient);
-  EXPECT_NE(crossing.find("apart_contact.packing:101: the contact network is not planar: contacts between discs 0-14"),
-            std::string::npos)
+  EXPECT_NE(crossing.find("apart_contact.packing:101: the contact network is not planar"), std::string::npos)
       << crossing;
+  EXPECT_NE(crossing.find("0-14 (line 101)"), std::string::npos) << crossing;
 }
 
 TEST(HandmadeErrors, AllRattlersIsAnEmptyBackbone) {

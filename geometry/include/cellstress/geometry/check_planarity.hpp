@@ -5,9 +5,10 @@
 //
 // Inputs: packing (positions, box), the contact edges and the indices of the
 // edges to check.
-// Every segment is placed at each periodic image that meets the box; candidate
-// pairs come from CGAL::box_self_intersection_d and are decided with exact
-// predicates (Exact_predicates_inexact_constructions_kernel). Two segments may
+// Every segment is placed at each periodic image that meets the box;
+// candidate pairs (overlapping bounding boxes) come from a uniform grid, in
+// linear time, and are decided with exact predicates
+// (Exact_predicates_inexact_constructions_kernel). Two segments may
 // meet only at a shared end (same disc at the same image), and there only if
 // they leave it in different directions. Anything else, collinear overlap
 // included, throws io::InputError naming the discs of both contacts.

@@ -28,8 +28,7 @@ struct PrincipalStress {
   double h = NAN;             // q/p; NaN when p <= 0
   double theta = NAN;         // direction of s1 in [0, pi); NaN when isotropic
 };
-// Input: any 2x2 tensor; its symmetric part is analysed (Eigen's
-// SelfAdjointEigenSolver).
+// Input: any 2x2 tensor; its symmetric part is analysed (closed form).
 PrincipalStress principal_stress(const Eigen::Matrix2d& tensor);
 
 // Signed (shoelace) area of a closed polygon; counterclockwise is positive.

@@ -1,0 +1,170 @@
+// cellify_bench [N ...] [--runs R] [--kn] [--dir DIR]: times each stage of
+// cellify on generated packings of N discs and prints a Markdown table of
+// the medians over R runs (default N = 1e4 5e4 1e5 1e6, R = 5). Stage times
+// are CPU seconds of the process (the machine is shared: CPU time is far
+// less noisy than wall time); the last columns give the wall-clock total.
+//
+// The packing: a triangular lattice of spacing 1 in a near-square box, each
+// centre jittered uniformly by up to 0.06 and each radius drawn in
+// [0.47, 0.57], so that about 4.5 contacts per disc overlap and cells of
+// orders 3 to ~20 appear. It is written once as a native file with its
+// contacts and forces (fn = overlap), as the solver writes packings; with
+// --kn the file has positions only and contacts come from overlaps.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/geometry/check_planarity.hpp"
+#include "cellstress/geometry/write_cell_tables.hpp"
+#include "cellstress/io/native_format.hpp"
+#include "cellstress/io/read_packing.hpp"
+
+using namespace cellstress;
+
+namespace {
+
+io::Packing generate(std::size_t n_target, std::uint64_t seed) {
+  const double row = std::sqrt(3.0) / 2;
+  // nx columns, ny (even) rows, nx ~ ny * row for a near-square box.
+  const int ny = std::max(2, 2 * static_cast<int>(std::lround(std::sqrt(n_target * row) / 2)));
+  const int nx = std::max(1, static_cast<int>(std::lround(static_cast<double>(n_target) / ny)));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.06, 0.06), radius(0.47, 0.57);
+  io::Packing p;
+  p.lx = nx;
+  p.ly = ny * row;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      io::Disc d;
+      d.id = static_cast<std::int64_t>(p.discs.size());
+      d.x = i + 0.5 * (j % 2) + jitter(rng);
+      d.y = j * row + jitter(rng);
+      d.x -= p.lx * std::floor(d.x / p.lx);
+      d.y -= p.ly * std::floor(d.y / p.ly);
+      if (d.x >= p.lx) d.x = 0;
+      if (d.y >= p.ly) d.y = 0;
+      d.r = radius(rng);
+      p.discs.push_back(d);
+    }
+  return p;
+}
+
+void add_listed_contacts(io::Packing& p) {
+  const geometry::ContactNetwork net = geometry::build_contact_network(p, geometry::Options{});
+  for (const geometry::ContactEdge& e : net.edges) {
+    io::Contact c;
+    c.i = e.i;
+    c.j = e.j;
+    c.sx = e.sx;
+    c.sy = e.sy;
+    c.fx = e.force.x();
+    c.fy = e.force.y();
+    p.contacts.push_back(c);
+  }
+  p.has_forces = true;
+}
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double seconds_of(const std::function<void()>& work) {
+  const double start = cpu_seconds();
+  work();
+  return cpu_seconds() - start;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+const std::vector<std::string> stages = {"read", "contacts", "rattlers", "planarity", "faces", "measures", "write"};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::size_t> sizes;
+  int runs = 5;
+  bool from_overlaps = false;
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "cellify_bench";
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--runs" && a + 1 < argc) runs = std::stoi(argv[++a]);
+    else if (arg == "--kn") from_overlaps = true;
+    else if (arg == "--dir" && a + 1 < argc) dir = argv[++a];
+    else sizes.push_back(static_cast<std::size_t>(std::stod(arg)));
+  }
+  if (sizes.empty()) sizes = {10000, 50000, 100000, 1000000};
+  std::filesystem::create_directories(dir);
+
+  std::printf("| N | contacts | cells | file MB |");
+  for (const std::string& s : stages) std::printf(" %s |", s.c_str());
+  std::printf(" total | total / read | wall total |\n|---|---|---|---|");
+  for (std::size_t k = 0; k <= stages.size() + 2; ++k) std::printf("---|");
+  std::printf("\n");
+  for (std::size_t n : sizes) {
+    io::Packing generated = generate(n, 1);
+    if (!from_overlaps) add_listed_contacts(generated);
+    const std::string file = (dir / ("packing_" + std::to_string(n) + ".packing")).string();
+    io::save_native_packing(generated, file);
+    geometry::Options options;
+    options.contacts_from_overlaps = from_overlaps;
+    std::map<std::string, std::vector<double>> times;
+    std::vector<double> totals, walls;
+    std::size_t n_contacts = 0, n_cells = 0;
+    for (int run = 0; run < runs; ++run) {
+      io::Packing p;
+      geometry::CellDecomposition d;
+      d.options = options;
+      std::map<std::string, double> t;
+      const auto wall_start = std::chrono::steady_clock::now();
+      t["read"] = seconds_of([&] { p = io::read_packing_file(file, io::ReadOptions{}); });
+      t["contacts"] = seconds_of([&] { d.network = geometry::build_contact_network(p, options); });
+      t["rattlers"] = seconds_of([&] {
+        d.backbone = geometry::find_backbone(p.discs.size(), d.network.edges, options.rattler_threshold);
+      });
+      t["planarity"] = seconds_of([&] { geometry::check_planarity(p, d.network.edges, d.backbone.edges); });
+      t["faces"] = seconds_of([&] {
+        d.embedding = geometry::build_embedding(p.discs.size(), d.network.edges, d.backbone.edges);
+        d.faces = geometry::trace_faces(d.embedding);
+      });
+      t["measures"] = seconds_of(
+          [&] { d.measures = geometry::measure_cells(p, d.network, d.backbone, d.embedding, d.faces, options); });
+      t["write"] = seconds_of([&] { geometry::write_cell_tables(p, d, (dir / "out").string()); });
+      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+      double total = 0;
+      for (const std::string& s : stages) {
+        times[s].push_back(t[s]);
+        total += t[s];
+      }
+      totals.push_back(total);
+      n_contacts = d.network.edges.size();
+      n_cells = d.measures.cells.size();
+      if (d.measures.invariants.euler != 0 || d.measures.invariants.area_sum_residual > 1e-10) {
+        std::fprintf(stderr, "invariants fail at N = %zu\n", n);
+        return 1;
+      }
+    }
+    std::printf("| %zu | %zu | %zu | %.1f |", generated.discs.size(), n_contacts, n_cells,
+                static_cast<double>(std::filesystem::file_size(file)) / 1e6);
+    for (const std::string& s : stages) std::printf(" %.4f |", median(times[s]));
+    std::printf(" %.4f | %.2f | %.4f |\n", median(totals), median(totals) / median(times["read"]), median(walls));
+    std::fflush(stdout);
+    std::filesystem::remove(file);
+  }
+  std::filesystem::remove_all(dir / "out");
+  return 0;
+}
