@@ -13,7 +13,8 @@
 namespace cellstress::geometry {
 namespace {
 
-// A CSV row assembled in a buffer: std::to_chars is several times faster
+// A CSV row assembled in a buffer. Numbers take std::to_chars's shortest
+// round-trip form: exact like %.17g, but shorter and several times faster
 // than printf for the millions of numbers of a large packing.
 class Row {
  public:

@@ -110,8 +110,8 @@ TEST(HandmadeErrors, CrossingContactsNameTheDiscsAndLines) {
   const std::string what = error_of("crossing_contacts.packing");
   EXPECT_NE(what.find("crossing_contacts.packing:"), std::string::npos) << what;
   EXPECT_NE(what.find("not planar"), std::string::npos) << what;
-  EXPECT_NE(what.find("1-3"), std::string::npos) << what;
-  EXPECT_NE(what.find("2-4"), std::string::npos) << what;
+  EXPECT_NE(what.find("1-3 (line 10)"), std::string::npos) << what;
+  EXPECT_NE(what.find("2-4 (line 13)"), std::string::npos) << what;
 }
 
 TEST(HandmadeErrors, ListedContactBetweenApartDiscsNamesTheLine) {

@@ -5,8 +5,9 @@
 //
 // Inputs: the packing, its decomposition, the output folder (created when
 // missing). Each file is written atomically; summary.json comes last, so a
-// folder with a summary.json is complete. Numbers have 17 significant
-// digits, NaN is written `nan`, booleans 0/1.
+// folder with a summary.json is complete. Each number is written in the
+// shortest form that reads back to the same double (at most 17 significant
+// digits), NaN as `nan`, booleans as 0/1.
 // Throws std::runtime_error naming the path when a file cannot be written.
 
 #include <string>
