@@ -39,3 +39,11 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+
+# geometry: contact network, backbone, cells on the torus, disc and cell
+# stresses and shapes; the cellify program.
+add_subdirectory(geometry)
+add_subdirectory(apps/cellify)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/geometry)
+endif()
