@@ -3,6 +3,7 @@ add_library(cellstress_io
   src/input_error.cpp
   src/atomic_file.cpp
   src/progress.cpp
+  src/csv.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
 target_link_libraries(cellstress_io PUBLIC cellstress_version)
