@@ -37,3 +37,10 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+
+# stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
+# and stresscorr, the study's tables and figures from cellify output folders.
+add_subdirectory(stats)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/stats)
+endif()

@@ -1,0 +1,9 @@
+add_executable(stats_tests
+  histogram_test.cpp
+  estimators_test.cpp
+  fits_test.cpp
+  angles_test.cpp
+)
+target_link_libraries(stats_tests PRIVATE cellstress::stats nlohmann_json::nlohmann_json Boost::headers GTest::gtest_main)
+target_compile_definitions(stats_tests PRIVATE CELLSTRESS_STATS_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+gtest_discover_tests(stats_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
