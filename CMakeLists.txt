@@ -41,6 +41,7 @@ endif()
 # stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
 # and stresscorr, the study's tables and figures from cellify output folders.
 add_subdirectory(stats)
+add_subdirectory(apps/stresscorr)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
 endif()

@@ -26,17 +26,29 @@ MeanWithError mean_with_error(const std::vector<double>& values) {
   return r;
 }
 
-double bootstrap_error(const std::vector<double>& data, const Statistic& statistic, std::size_t resamples,
-                       std::uint64_t seed) {
-  if (data.empty() || resamples < 2) throw std::invalid_argument("bootstrap_error: need data and >= 2 resamples");
+double bootstrap_error(std::size_t n, const IndexStatistic& statistic, std::size_t resamples, std::uint64_t seed) {
+  if (n == 0 || resamples < 2) throw std::invalid_argument("bootstrap_error: need data and >= 2 resamples");
   std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick(0, data.size() - 1);
-  std::vector<double> resample(data.size()), estimates(resamples);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  std::vector<std::size_t> indices(n);
+  std::vector<double> estimates(resamples);
   for (auto& estimate : estimates) {
-    for (auto& x : resample) x = data[pick(rng)];
-    estimate = statistic(resample);
+    for (auto& i : indices) i = pick(rng);
+    estimate = statistic(indices);
   }
   return mean_with_error(estimates).std_dev;
+}
+
+double bootstrap_error(const std::vector<double>& data, const Statistic& statistic, std::size_t resamples,
+                       std::uint64_t seed) {
+  std::vector<double> resample(data.size());
+  return bootstrap_error(
+      data.size(),
+      [&](const std::vector<std::size_t>& indices) {
+        for (std::size_t k = 0; k < indices.size(); ++k) resample[k] = data[indices[k]];
+        return statistic(resample);
+      },
+      resamples, seed);
 }
 
 double jackknife_error(const std::vector<double>& leave_one_out) {

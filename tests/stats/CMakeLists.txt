@@ -7,3 +7,7 @@ add_executable(stats_tests
 target_link_libraries(stats_tests PRIVATE cellstress::stats nlohmann_json::nlohmann_json Boost::headers GTest::gtest_main)
 target_compile_definitions(stats_tests PRIVATE CELLSTRESS_STATS_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 gtest_discover_tests(stats_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Synthetic cellify folders with known statistics, for the end-to-end tests
+# and the benchmark.
+add_executable(synthetic_cell_folders synthetic_cell_folders.cpp)

@@ -25,6 +25,10 @@ using Statistic = std::function<double(const std::vector<double>&)>;
 // (drawn with replacement, same size) of `data`; reproducible from `seed`.
 double bootstrap_error(const std::vector<double>& data, const Statistic& statistic, std::size_t resamples,
                        std::uint64_t seed);
+// The same for data of any kind: `statistic` receives the indices (into
+// data of size n) of one resample.
+using IndexStatistic = std::function<double(const std::vector<std::size_t>&)>;
+double bootstrap_error(std::size_t n, const IndexStatistic& statistic, std::size_t resamples, std::uint64_t seed);
 
 // Jackknife standard error from the n leave-one-out estimates
 // theta_(i): sqrt((n-1)/n * sum (theta_(i) - mean)^2).

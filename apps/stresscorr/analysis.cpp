@@ -1,0 +1,295 @@
+#include "analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+namespace stresscorr {
+namespace {
+
+// The cells of several folders, concatenated.
+struct PooledCells {
+  std::vector<std::int64_t> order;
+  std::vector<double> h, theta_c, theta_s, dtheta, tau_over_p;
+  std::map<std::string, std::vector<double>> theta_c_by_shape, theta_s_by_stress;
+  std::vector<std::pair<std::int64_t, std::int64_t>> neighbour_orders;
+  std::vector<double> backbone_z, stress_ratios;
+  std::size_t self_neighbour_edges = 0;
+  std::string chosen_shape, chosen_stress;
+};
+
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+PooledCells pool(const std::vector<const CellFolder*>& folders) {
+  PooledCells cells;
+  for (const CellFolder* f : folders) {
+    append(cells.order, f->order);
+    append(cells.h, f->h);
+    append(cells.theta_c, f->theta_c);
+    append(cells.theta_s, f->theta_s);
+    append(cells.dtheta, f->dtheta);
+    append(cells.tau_over_p, f->tau_over_p);
+    for (const auto& [shape, angles] : f->theta_c_by_shape) append(cells.theta_c_by_shape[shape], angles);
+    for (const auto& [stress, angles] : f->theta_s_by_stress) append(cells.theta_s_by_stress[stress], angles);
+    append(cells.neighbour_orders, f->neighbour_orders);
+    append(cells.backbone_z, f->backbone_z);
+    cells.stress_ratios.push_back(f->stress_ratio);
+    cells.self_neighbour_edges += f->self_neighbour_edges;
+    const std::string shape = cells.chosen_shape.empty() || cells.chosen_shape == f->cell_shape ? f->cell_shape : "mixed";
+    const std::string stress = cells.chosen_stress.empty() || cells.chosen_stress == f->cell_stress ? f->cell_stress : "mixed";
+    cells.chosen_shape = shape;
+    cells.chosen_stress = stress;
+  }
+  return cells;
+}
+
+std::vector<double> select(const std::vector<double>& values, const std::vector<std::size_t>& rows) {
+  std::vector<double> out(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) out[k] = values[rows[k]];
+  return out;
+}
+
+AngleStatistics angle_statistics(const std::vector<double>& theta_c, const std::vector<double>& theta_s) {
+  return {st::pearson_phi(theta_c, theta_s), st::axial_correlation(theta_c, theta_s), st::alignment(theta_c, theta_s)};
+}
+
+std::string count_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " cell" : " cells"); }
+
+// Q(n | n') and the scaled orders x = (n-2)/mean(n-2 | n') of the classes n'
+// with enough neighbours.
+void neighbour_statistics(const PooledCells& cells, const Options& options, SystemResult& result) {
+  std::map<std::int64_t, std::vector<std::int64_t>> neighbours_of;
+  for (const auto& [a, b] : cells.neighbour_orders) {
+    neighbours_of[a].push_back(b);
+    neighbours_of[b].push_back(a);
+  }
+  std::size_t non_positive = 0;
+  for (const auto& [n_prime, orders] : neighbours_of) {
+    if (orders.size() < options.min_cells) {
+      result.notes.push_back("Q(n | n'=" + std::to_string(n_prime) + "): skipped, " + std::to_string(orders.size()) +
+                             " neighbour pairs < --min-cells " + std::to_string(options.min_cells));
+      continue;
+    }
+    const auto distribution = st::discrete_distribution(orders);
+    const double mean_excess = distribution.mean() - 2;
+    result.neighbour_order.emplace(n_prime, distribution);
+    if (!(mean_excess > 0)) continue;
+    for (auto n : orders) {
+      if (n <= 2) {
+        ++non_positive;
+        continue;
+      }
+      result.scaled_neighbour_order.push_back(static_cast<double>(n - 2) / mean_excess);
+    }
+  }
+  if (non_positive > 0)
+    result.notes.push_back("k-Gamma: " + std::to_string(non_positive) + " neighbours of order <= 2 (x = 0) left out");
+  if (cells.self_neighbour_edges > 0)
+    result.notes.push_back("Q(n | n'): " + std::to_string(cells.self_neighbour_edges) +
+                           " contact edges with the same cell on both sides are not neighbour pairs");
+}
+
+void fit_kgamma(SystemResult& result) {
+  try {
+    result.kgamma = st::fit_kgamma(result.scaled_neighbour_order);
+  } catch (const std::exception& e) {
+    result.kgamma.reset();
+    result.notes.push_back(std::string("k-Gamma fit skipped: ") + e.what());
+  }
+}
+
+// The collapse: truncated-Weibull fits of h_hat per order and of all h_hat,
+// the Rayleigh test and the empirical hazard.
+void fit_collapse(const Options& options, SystemResult& result) {
+  std::map<std::int64_t, std::vector<double>> by_order;
+  std::vector<double> positive;
+  std::size_t zeros = 0;
+  for (std::size_t i = 0; i < result.h_hat.size(); ++i) {
+    if (!(result.h_hat[i] > 0)) {
+      ++zeros;
+      continue;
+    }
+    by_order[result.h_hat_order[i]].push_back(result.h_hat[i]);
+    positive.push_back(result.h_hat[i]);
+  }
+  if (zeros > 0) result.notes.push_back("Weibull fits: " + count_text(zeros) + " with h = 0 left out");
+  for (auto& c : result.classes) {
+    c.weibull.reset();
+    const auto& sample = by_order[c.n];
+    if (sample.size() < std::max(options.min_cells, st::minimum_weibull_sample)) continue;
+    try {
+      c.weibull = st::fit_truncated_weibull(sample, *std::max_element(sample.begin(), sample.end()));
+    } catch (const std::exception& e) {
+      result.notes.push_back("Weibull fit of n=" + std::to_string(c.n) + " skipped: " + e.what());
+    }
+  }
+  result.weibull.reset();
+  result.rayleigh.reset();
+  result.hazard.clear();
+  if (positive.size() < std::max(options.min_cells, st::minimum_weibull_sample)) {
+    result.notes.push_back("Weibull fit of h_hat skipped: " + count_text(positive.size()));
+    return;
+  }
+  const double hmax = *std::max_element(positive.begin(), positive.end());
+  try {
+    result.weibull = st::fit_truncated_weibull(positive, hmax);
+    result.rayleigh = st::weibull_shape_test(positive, hmax, 2.0);
+  } catch (const std::exception& e) {
+    result.notes.push_back(std::string("Weibull fit of h_hat skipped: ") + e.what());
+  }
+  const st::Histogram binning = options.bins > 0 ? st::histogram(positive, 0, hmax, options.bins)
+                                                 : st::histogram_auto(positive, 60);
+  std::vector<double> edges = binning.edges;
+  edges.front() = 0;
+  result.hazard = st::empirical_hazard(positive, edges);
+}
+
+}  // namespace
+
+std::string angle_key(const std::string& shape, const std::string& stress) { return shape + "/" + stress; }
+
+namespace {
+
+SystemResult analyse_cells(const PooledCells& cells, const Options& options) {
+  SystemResult result;
+  result.n_cells = cells.order.size();
+  result.chosen_shape = cells.chosen_shape;
+  result.chosen_stress = cells.chosen_stress;
+  result.z = st::mean_with_error(cells.backbone_z);
+  result.stress_ratio = st::mean_with_error(cells.stress_ratios);
+  result.order = st::discrete_distribution(cells.order);
+  neighbour_statistics(cells, options, result);
+  fit_kgamma(result);
+
+  std::map<std::int64_t, std::vector<std::size_t>> rows_of_order;
+  for (std::size_t i = 0; i < cells.order.size(); ++i) rows_of_order[cells.order[i]].push_back(i);
+  std::size_t no_h = 0;
+  for (double h : cells.h) {
+    if (std::isfinite(h))
+      result.h.push_back(h);
+    else
+      ++no_h;
+  }
+  if (no_h > 0) result.notes.push_back("h undefined (p <= 0) for " + count_text(no_h) + "; left out");
+
+  std::vector<double> hbar_x, hbar_y, hbar_sigma;
+  std::vector<std::vector<double>> h_of_class;
+  for (const auto& [n, rows] : rows_of_order) {
+    OrderClass c;
+    c.n = n;
+    c.cells = rows.size();
+    std::vector<double> h_values;
+    for (auto r : rows)
+      if (std::isfinite(cells.h[r])) h_values.push_back(cells.h[r]);
+    if (h_values.size() < std::max<std::size_t>(options.min_cells, 2)) {
+      result.notes.push_back("order n=" + std::to_string(n) + ": skipped, " + count_text(h_values.size()) +
+                             " with h < --min-cells " + std::to_string(options.min_cells));
+      continue;
+    }
+    c.h = st::mean_with_error(h_values);
+    c.angles[""] = angle_statistics(select(cells.theta_c, rows), select(cells.theta_s, rows));
+    for (const auto& [shape, theta_c] : cells.theta_c_by_shape)
+      for (const auto& [stress, theta_s] : cells.theta_s_by_stress)
+        c.angles[angle_key(shape, stress)] = angle_statistics(select(theta_c, rows), select(theta_s, rows));
+    if (n >= 3 && n <= 6)
+      c.joint = st::normalised_joint_density(select(cells.theta_c, rows), select(cells.theta_s, rows), options.angle_bins);
+    if (c.h.mean > 0) {
+      for (double h : h_values) {
+        result.h_hat.push_back(h / c.h.mean);
+        result.h_hat_order.push_back(n);
+      }
+    }
+    if (c.h.error > 0) {
+      hbar_x.push_back(static_cast<double>(n));
+      hbar_y.push_back(c.h.mean);
+      hbar_sigma.push_back(c.h.error);
+      h_of_class.push_back(std::move(h_values));
+    }
+    result.classes.push_back(std::move(c));
+  }
+
+  if (hbar_x.size() >= 2) {
+    result.hbar_slope = st::weighted_linear_fit(hbar_x, hbar_y, hbar_sigma);
+    // Stratified bootstrap of the slope: cells resampled within each order class.
+    std::mt19937_64 rng(options.seed);
+    std::vector<double> slopes;
+    std::vector<double> means(hbar_x.size()), errors(hbar_x.size());
+    for (std::size_t b = 0; b < options.bootstrap_resamples; ++b) {
+      for (std::size_t k = 0; k < h_of_class.size(); ++k) {
+        const auto& values = h_of_class[k];
+        std::uniform_int_distribution<std::size_t> pick(0, values.size() - 1);
+        std::vector<double> resample(values.size());
+        for (auto& v : resample) v = values[pick(rng)];
+        const auto m = st::mean_with_error(resample);
+        means[k] = m.mean;
+        errors[k] = m.error > 0 ? m.error : hbar_sigma[k];
+      }
+      slopes.push_back(st::weighted_linear_fit(hbar_x, means, errors).slope);
+    }
+    if (slopes.size() >= 2) result.hbar_slope_bootstrap_error = st::mean_with_error(slopes).std_dev;
+  } else {
+    result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
+                           std::to_string(options.min_cells));
+  }
+  fit_collapse(options, result);
+
+  std::vector<std::size_t> scatter_rows;
+  for (std::size_t i = 0; i < cells.dtheta.size(); ++i)
+    if (std::isfinite(cells.dtheta[i]) && std::isfinite(cells.tau_over_p[i])) scatter_rows.push_back(i);
+  std::mt19937_64 rng(options.seed);
+  std::shuffle(scatter_rows.begin(), scatter_rows.end(), rng);
+  scatter_rows.resize(std::min(scatter_rows.size(), options.scatter_points));
+  for (auto r : scatter_rows) result.scatter.emplace_back(cells.dtheta[r], cells.tau_over_p[r]);
+  return result;
+}
+
+}  // namespace
+
+SystemResult analyse_system(const System& system, const Options& options) {
+  SystemResult result = analyse_cells(pool(system.folders), options);
+  result.label = system.label;
+  result.protocol = system.protocol;
+  result.mu = system.mu;
+  result.folders = system.folders.size();
+  return result;
+}
+
+SystemResult analyse_pooled(const std::vector<System>& systems, const std::vector<SystemResult>& results,
+                            const Options& options) {
+  std::vector<const CellFolder*> folders;
+  for (const auto& s : systems) append(folders, s.folders);
+  SystemResult pooled = analyse_cells(pool(folders), options);
+  pooled.label = "pooled";
+  pooled.folders = folders.size();
+  pooled.protocol = systems.empty() ? "" : systems.front().protocol;
+  pooled.mu = systems.empty() ? std::nullopt : systems.front().mu;
+  for (const auto& s : systems) {
+    if (s.protocol != pooled.protocol) pooled.protocol = "mixed";
+    if (s.mu != pooled.mu) pooled.mu.reset();
+  }
+  // The collapse and the neighbour-order scaling use each system's own
+  // hbar(n) and mean(n-2 | n'); drop the notes of the all-cells versions.
+  pooled.h_hat.clear();
+  pooled.h_hat_order.clear();
+  pooled.scaled_neighbour_order.clear();
+  for (const auto& r : results) {
+    append(pooled.h_hat, r.h_hat);
+    append(pooled.h_hat_order, r.h_hat_order);
+    append(pooled.scaled_neighbour_order, r.scaled_neighbour_order);
+  }
+  pooled.notes.erase(std::remove_if(pooled.notes.begin(), pooled.notes.end(),
+                                    [](const std::string& note) {
+                                      return note.rfind("Weibull", 0) == 0 || note.rfind("k-Gamma", 0) == 0;
+                                    }),
+                     pooled.notes.end());
+  fit_kgamma(pooled);
+  fit_collapse(options, pooled);
+  return pooled;
+}
+
+}  // namespace stresscorr

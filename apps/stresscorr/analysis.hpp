@@ -1,0 +1,77 @@
+#pragma once
+// Every statistic of the study for one system (several seeds pooled), from
+// the cell tables; see docs/stresscorr.md for the definitions and choices.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cell_tables.hpp"
+#include "cellstress/stats/angles.hpp"
+#include "cellstress/stats/estimators.hpp"
+#include "cellstress/stats/fits.hpp"
+#include "cellstress/stats/histogram.hpp"
+
+namespace stresscorr {
+
+namespace st = cellstress::stats;
+
+struct Options {
+  std::size_t min_cells = 50;   // per order class, for every per-order statistic
+  std::size_t bins = 0;         // PDF bins; 0: Freedman-Diaconis
+  std::size_t angle_bins = 12;  // joint PDF of the angles
+  std::size_t bootstrap_resamples = 200;
+  std::uint64_t seed = 1;
+  std::size_t scatter_points = 4000;  // cells drawn for the (dtheta, tau/p) scatter
+};
+
+struct AngleStatistics {
+  st::Correlation phi, axial, alignment;
+};
+
+struct OrderClass {
+  std::int64_t n = 0;
+  std::size_t cells = 0;       // cells of this order
+  st::MeanWithError h;         // over cells with finite h
+  std::optional<st::WeibullFit> weibull;  // of h / hbar(n)
+  std::map<std::string, AngleStatistics> angles;  // key "shape/stress"; "" = cellify's chosen pair
+  std::optional<st::JointDensity> joint;          // for n = 3..6
+};
+
+struct SystemResult {
+  std::string label, protocol;
+  std::optional<double> mu;
+  std::size_t folders = 0, n_cells = 0;
+  st::MeanWithError z;             // over backbone discs
+  st::MeanWithError stress_ratio;  // over folders (seeds)
+  st::DiscreteDistribution order;
+  std::map<std::int64_t, st::DiscreteDistribution> neighbour_order;  // n' -> Q(n | n')
+  std::vector<double> scaled_neighbour_order;  // x = (n-2)/mean(n-2 | n'), every neighbour pair
+  std::optional<st::KGammaFit> kgamma;
+  std::vector<double> h;                       // finite h, all cells
+  std::vector<OrderClass> classes;             // orders with at least min_cells cells
+  std::vector<std::string> notes;              // skipped classes and fits
+  std::optional<st::LinearFit> hbar_slope;
+  double hbar_slope_bootstrap_error = 0;
+  std::vector<double> h_hat;                   // h / hbar(n), over the kept classes
+  std::vector<std::int64_t> h_hat_order;
+  std::optional<st::WeibullFit> weibull;       // of all h_hat together
+  std::optional<st::LikelihoodRatioTest> rayleigh;
+  std::vector<st::HazardPoint> hazard;
+  std::vector<std::pair<double, double>> scatter;  // (dtheta, tau/p), a seeded subsample
+  std::string chosen_shape, chosen_stress;
+};
+
+SystemResult analyse_system(const System& system, const Options& options);
+
+// All systems pooled: the per-order statistics from all cells together; the
+// collapse (h_hat) and the scaled neighbour orders of each system (each
+// normalised by its own hbar(n) and means) fitted together.
+SystemResult analyse_pooled(const std::vector<System>& systems, const std::vector<SystemResult>& results,
+                            const Options& options);
+
+std::string angle_key(const std::string& shape, const std::string& stress);
+
+}  // namespace stresscorr

@@ -1,0 +1,62 @@
+#pragma once
+// Reading cellify output folders (format: notes in docs/stresscorr.md) and
+// grouping them into systems.
+//
+// A folder holds cells.csv, discs.csv, cell_neighbours.csv, summary.json.
+// Every problem is an io::InputError naming the file (and line).
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace stresscorr {
+
+// The cell-angle and cell-stress definitions cellify writes side by side.
+inline const std::vector<std::string> shape_definitions{"centres", "contacts"};
+inline const std::vector<std::string> stress_definitions{"discs", "boundary"};
+
+struct CellFolder {
+  std::string dir;
+  std::optional<std::string> protocol;
+  std::optional<double> mu;
+  std::optional<std::int64_t> seed;
+  std::string cell_shape, cell_stress;  // definitions behind theta_c and theta_s
+  // One entry per cell.
+  std::vector<std::int64_t> order;
+  std::vector<double> h, theta_c, theta_s, dtheta, tau_over_p;
+  // theta_c_<shape> and theta_s_<stress> for every definition above.
+  std::map<std::string, std::vector<double>> theta_c_by_shape, theta_s_by_stress;
+  // One entry per contact edge between two different cells: their orders.
+  std::vector<std::pair<std::int64_t, std::int64_t>> neighbour_orders;
+  std::size_t self_neighbour_edges = 0;  // edges with the same cell on both sides
+  // Contact numbers of the backbone discs (rattler == 0).
+  std::vector<double> backbone_z;
+  double stress_ratio = 0;  // system_stress xx / yy
+};
+
+CellFolder read_cell_folder(const std::string& dir);
+
+// Folders of one system (same protocol and mu, or the same label): seeds pooled.
+struct System {
+  std::string label;
+  std::string protocol;     // "" when unknown
+  std::optional<double> mu;
+  std::vector<const CellFolder*> folders;
+};
+
+struct Grouping {
+  std::optional<std::string> protocol;  // used where summary.json has none
+  std::optional<double> mu;
+  std::map<std::string, std::string> labels;  // folder -> label
+};
+
+// Systems sorted by protocol, then mu, then label. Throws io::InputError
+// when a folder cannot be placed (no protocol or mu, no label, and not the
+// only folder) or one label joins folders of different protocols or mu.
+std::vector<System> group_systems(const std::vector<CellFolder>& folders, const Grouping& grouping);
+
+std::string format_mu(double mu);  // 0.1 -> "0.1", 10 -> "10"
+
+}  // namespace stresscorr

@@ -1,0 +1,179 @@
+// stresscorr DIR... -o OUTDIR: every table and figure of the study from
+// cellify output folders. See docs/stresscorr.md.
+
+#include <algorithm>
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "analysis.hpp"
+#include "cell_tables.hpp"
+#include "cellstress/io/input_error.hpp"
+#include "cellstress/io/progress.hpp"
+#include "cellstress/version.hpp"
+#include "figures.hpp"
+#include "report.hpp"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using namespace stresscorr;
+
+namespace {
+
+std::string normalised(const std::string& dir) {
+  std::string s = fs::path(dir).lexically_normal().string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return s;
+}
+
+// Runs work(i) for i in [0, n) on two threads; rethrows the first failure.
+template <class Work>
+void parallel_for(std::size_t n, Work work) {
+  std::vector<std::exception_ptr> failures(n);
+  auto run = [&](std::size_t first) {
+    for (std::size_t i = first; i < n; i += 2) try {
+        work(i);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+  };
+  std::thread other(run, 1);
+  run(0);
+  other.join();
+  for (auto& f : failures)
+    if (f) std::rethrow_exception(f);
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string> dirs, label_options;
+  std::string outdir, protocol, gnuplot;
+  double mu = NAN;
+  Options options;
+  bool require_figures = false;
+  po::options_description visible("stresscorr DIR... -o OUTDIR [options]\n\n"
+                                  "Tables (Markdown, CSV), fits.json and figures (SVG, PNG) of the cell-shape / "
+                                  "cell-stress study from cellify output folders. Folders with the same protocol and "
+                                  "mu (from summary.json) are seeds of one system and are pooled.\n\nOptions");
+  visible.add_options()
+      ("help,h", "this help")
+      ("version", "print the version")
+      ("output,o", po::value(&outdir), "output folder (created)")
+      ("label", po::value(&label_options)->composing(), "DIR=LABEL: name the system of DIR (folders with one label are pooled)")
+      ("protocol", po::value(&protocol), "protocol of the folders whose summary.json has none")
+      ("mu", po::value(&mu), "friction coefficient of the folders whose summary.json has none")
+      ("min-cells", po::value(&options.min_cells)->default_value(options.min_cells), "fewest cells of an order class to report it")
+      ("bins", po::value(&options.bins)->default_value(0), "bins of the PDFs (0: Freedman-Diaconis)")
+      ("angle-bins", po::value(&options.angle_bins)->default_value(options.angle_bins), "bins per angle of the joint PDFs")
+      ("bootstrap", po::value(&options.bootstrap_resamples)->default_value(options.bootstrap_resamples), "bootstrap resamples for the slope error")
+      ("seed", po::value(&options.seed)->default_value(options.seed), "seed of the bootstrap and of the scatter subsample")
+      ("gnuplot", po::value(&gnuplot), "gnuplot executable (default: gnuplot from PATH)")
+      ("require-figures", po::bool_switch(&require_figures), "fail when the figures cannot be made");
+  po::options_description hidden;
+  hidden.add_options()("dir", po::value(&dirs)->composing());
+  po::options_description all;
+  all.add(visible).add(hidden);
+  po::positional_options_description positional;
+  positional.add("dir", -1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "stresscorr: " << e.what() << "\n(stresscorr --help for the options)\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << visible << "\n";
+    return 0;
+  }
+  if (vm.count("version")) {
+    std::cout << "stresscorr " << cellstress::version << "\n";
+    return 0;
+  }
+  if (dirs.empty() || outdir.empty()) {
+    std::cerr << "stresscorr: give at least one cellify output folder and -o OUTDIR (stresscorr --help)\n";
+    return 2;
+  }
+  if (options.min_cells < 3 || options.angle_bins == 0 || options.bootstrap_resamples < 2) {
+    std::cerr << "stresscorr: --min-cells must be >= 3, --angle-bins >= 1, --bootstrap >= 2\n";
+    return 2;
+  }
+
+  Grouping grouping;
+  if (!protocol.empty()) grouping.protocol = protocol;
+  if (std::isfinite(mu)) grouping.mu = mu;
+  for (auto& d : dirs) d = normalised(d);
+  for (const auto& option : label_options) {
+    const auto eq = option.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == option.size()) {
+      std::cerr << "stresscorr: --label needs DIR=LABEL, got '" << option << "'\n";
+      return 2;
+    }
+    const std::string dir = normalised(option.substr(0, eq));
+    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) {
+      std::cerr << "stresscorr: --label " << option << ": " << dir << " is not one of the input folders\n";
+      return 2;
+    }
+    grouping.labels[dir] = option.substr(eq + 1);
+  }
+
+  std::vector<CellFolder> folders(dirs.size());
+  cellstress::io::Progress reading("read", static_cast<double>(dirs.size()), "folders");
+  std::atomic<std::size_t> done{0};
+  parallel_for(dirs.size(), [&](std::size_t i) {
+    folders[i] = read_cell_folder(dirs[i]);
+    reading.update(static_cast<double>(++done));
+  });
+  reading.finish();
+  const std::vector<System> systems = group_systems(folders, grouping);
+
+  cellstress::io::Progress analysing("analyse", static_cast<double>(systems.size() + 1), "systems");
+  std::vector<SystemResult> results(systems.size());
+  done = 0;
+  parallel_for(systems.size(), [&](std::size_t i) {
+    results[i] = analyse_system(systems[i], options);
+    analysing.update(static_cast<double>(++done));
+  });
+  const SystemResult pooled = analyse_pooled(systems, results, options);
+  analysing.finish();
+
+  fs::create_directories(outdir);
+  write_tables(outdir, results, pooled, options);
+  write_fits_json((fs::path(outdir) / "fits.json").string(), results, pooled);
+
+  const std::string figdir = (fs::path(outdir) / "figures").string();
+  const auto scripts = write_figure_scripts(figdir, results, pooled, options);
+  const std::string executable = find_gnuplot(gnuplot);
+  std::string problem;
+  if (executable.empty()) {
+    problem = "gnuplot not found (" + (gnuplot.empty() ? std::string("not in PATH") : gnuplot) +
+              "): figures skipped; their scripts and data are in " + figdir;
+  } else {
+    cellstress::io::Progress drawing("figures", static_cast<double>(scripts.size()), "figures");
+    if (run_gnuplot(executable, figdir, scripts, problem)) drawing.finish();
+  }
+  std::cout << "stresscorr: " << systems.size() << " systems, " << pooled.n_cells << " cells from " << folders.size()
+            << " folders -> " << outdir << "/tables.md, fits.json, " << scripts.size() << " figures\n";
+  if (!problem.empty()) {
+    std::cerr << "stresscorr: warning: " << problem << "\n";
+    if (require_figures) return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const cellstress::io::InputError& e) {
+    std::cerr << "stresscorr: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "stresscorr: error: " << e.what() << "\n";
+  }
+  return 1;
+}
