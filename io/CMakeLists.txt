@@ -8,6 +8,7 @@ add_library(cellstress_io
   src/native_format.cpp
   src/lammps_dump.cpp
   src/read_packing.cpp
+  src/csv.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
 target_link_libraries(cellstress_io PUBLIC cellstress_version)
