@@ -39,3 +39,9 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+
+# study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
+add_subdirectory(apps/study)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/study)
+endif()
