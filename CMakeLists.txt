@@ -55,3 +55,9 @@ add_subdirectory(apps/stresscorr)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
 endif()
+
+# study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
+add_subdirectory(apps/study)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/study)
+endif()
