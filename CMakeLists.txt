@@ -37,3 +37,10 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+
+# fuzz: libFuzzer targets for the readers (preset `fuzz`, clang). In this
+# mode only io and the fuzz targets are built.
+if(CELLSTRESS_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()

@@ -344,7 +344,6 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
   ContactSnapshot snapshot;
   snapshot.header = header;
   snapshot.contacts.reserve(detail::reserve_for_count(header.count));
-  std::map<detail::ContactKey, long> line_of_contact;
   std::vector<std::string_view> fields;
   const LineReader& reader = dump.reader();
   auto disc_index = [&](const ResolvedSum& column, const char* which) {
@@ -370,17 +369,17 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
     }
     const Disc& a = packing.discs[contact.i];
     const Disc& b = packing.discs[contact.j];
-    const std::string pair = "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id);
+    auto pair = [&] { return "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id); };
     const double offset_x = b.x - a.x, offset_y = b.y - a.y;
     if (has_branch) {
       const double dx = evaluate(dx_sum, fields, header, reader, "dx");
       const double dy = evaluate(dy_sum, fields, header, reader, "dy");
       if (!nearest_shift(dx, offset_x, packing.lx, contact.sx) || !nearest_shift(dy, offset_y, packing.ly, contact.sy))
-        reader.fail("branch vector of " + pair + " is far beyond the box");
+        reader.fail("branch vector of " + pair() + " is far beyond the box");
       const double miss = std::hypot(offset_x + contact.sx * packing.lx - dx, offset_y + contact.sy * packing.ly - dy);
       if (miss > 0.1 * (a.r + b.r))
         reader.fail("branch vector (" + std::to_string(dx) + ", " + std::to_string(dy) + ") matches no periodic image of " +
-                    pair + " (off by " + std::to_string(miss) +
+                    pair() + " (off by " + std::to_string(miss) +
                     "): dx,dy must map to the vector from atom i to atom j (check the sign)");
     } else {
       if (contact.i == contact.j)
@@ -389,13 +388,15 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
       nearest_shift(0, offset_x, packing.lx, contact.sx);
       nearest_shift(0, offset_y, packing.ly, contact.sy);
     }
-    const std::string label =
-        "contact of " + pair + " through image (" + std::to_string(contact.sx) + "," + std::to_string(contact.sy) + ")";
     if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
       reader.fail("atom " + std::to_string(a.id) + " is paired with itself with a zero branch vector");
-    auto [where, inserted] = line_of_contact.emplace(detail::contact_key(contact), contact.line);
-    if (!inserted) reader.fail(label + " is listed twice (first at line " + std::to_string(where->second) + ")");
     snapshot.contacts.push_back(contact);
+  }
+  if (auto repeated = detail::find_repeated_contact(snapshot.contacts)) {
+    const Contact& again = snapshot.contacts[repeated->second];
+    throw InputError(file, again.line,
+                     detail::describe_contact(packing, again) + " is listed twice (first at line " +
+                         std::to_string(snapshot.contacts[repeated->first].line) + ")");
   }
   return snapshot;
 }

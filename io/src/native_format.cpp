@@ -72,21 +72,20 @@ std::int64_t parse_section_header(const LineReader& reader, const std::vector<st
   return count;
 }
 
-std::vector<std::string_view> next_row(LineReader& reader, std::string& line, const std::string& section,
-                                       std::int64_t index, std::int64_t count, std::size_t columns) {
+void next_row(LineReader& reader, std::string& line, const char* section, std::int64_t index, std::int64_t count,
+              std::size_t columns, std::vector<std::string_view>& fields) {
   if (!reader.next_content(line))
     throw InputError(reader.name(), reader.line_number(),
                      "file ends after " + std::to_string(index) + " of the " + std::to_string(count) + " " +
                          section + " rows (truncated?)");
-  auto fields = detail::split_fields(line);
+  detail::split_fields(line, fields);
   for (const char* keyword : {"meta", "box", "discs", "contacts", "end"})
     if (fields[0] == keyword)
-      reader.fail("the " + section + "s section has " + std::to_string(index) + " rows, its header says " +
+      reader.fail(std::string("the ") + section + "s section has " + std::to_string(index) + " rows, its header says " +
                   std::to_string(count));
   if (fields.size() != columns)
-    reader.fail(section + " row has " + std::to_string(fields.size()) + " fields, the header names " +
+    reader.fail(std::string(section) + " row has " + std::to_string(fields.size()) + " fields, the header names " +
                 std::to_string(columns) + " columns (the file has fewer rows than its count says, or a broken row)");
-  return fields;
 }
 
 void read_discs(LineReader& reader, std::string& line, const std::vector<std::string_view>& header,
@@ -96,8 +95,9 @@ void read_discs(LineReader& reader, std::string& line, const std::vector<std::st
   const std::size_t columns = header.size() - 2;
   packing.has_velocities = at[d_vx] >= 0;
   packing.discs.reserve(detail::reserve_for_count(count));
+  std::vector<std::string_view> fields;
   for (std::int64_t k = 0; k < count; ++k) {
-    auto fields = next_row(reader, line, "disc", k, count, columns);
+    next_row(reader, line, "disc", k, count, columns, fields);
     Disc disc;
     disc.line = reader.line_number();
     disc.id = detail::parse_int(reader, fields[at[d_id]], "disc id");
@@ -133,7 +133,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
   const bool has_points = at[c_px] >= 0;
   packing.has_forces = true;
   packing.contacts.reserve(detail::reserve_for_count(count));
-  std::map<detail::ContactKey, long> line_of_contact;
+  std::vector<std::string_view> fields;
   auto disc_index = [&](std::string_view token, const char* which) {
     std::int64_t id = detail::parse_int(reader, token, std::string("contact ") + which);
     auto found = index_of_id.find(id);
@@ -143,7 +143,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
     return found->second;
   };
   for (std::int64_t k = 0; k < count; ++k) {
-    auto fields = next_row(reader, line, "contact", k, count, columns);
+    next_row(reader, line, "contact", k, count, columns, fields);
     Contact contact;
     contact.line = reader.line_number();
     contact.i = disc_index(fields[at[c_i]], "i");
@@ -157,14 +157,15 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
       contact.px = detail::parse_real(reader, fields[at[c_px]], "contact px");
       contact.py = detail::parse_real(reader, fields[at[c_py]], "contact py");
     }
-    const std::string label = "contact " + std::to_string(packing.discs[contact.i].id) + "-" +
-                              std::to_string(packing.discs[contact.j].id) + " image (" +
-                              std::to_string(contact.sx) + "," + std::to_string(contact.sy) + ")";
     if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
-      reader.fail(label + " joins a disc to itself without an image shift");
-    auto [where, inserted] = line_of_contact.emplace(detail::contact_key(contact), contact.line);
-    if (!inserted) reader.fail(label + " is listed twice (first at line " + std::to_string(where->second) + ")");
+      reader.fail(detail::describe_contact(packing, contact) + " joins a disc to itself without an image shift");
     packing.contacts.push_back(contact);
+  }
+  if (auto repeated = detail::find_repeated_contact(packing.contacts)) {
+    const Contact& again = packing.contacts[repeated->second];
+    throw InputError(reader.name(), again.line,
+                     detail::describe_contact(packing, again) + " is listed twice (first at line " +
+                         std::to_string(packing.contacts[repeated->first].line) + ")");
   }
 }
 
@@ -189,6 +190,14 @@ std::vector<std::string_view> next_section(LineReader& reader, std::string& line
   return detail::split_fields(line);
 }
 
+// Metadata is plain text: no control characters but tabs (a stray '\r'
+// or NUL would not survive writing and reading back).
+bool has_control_character(std::string_view text) {
+  for (unsigned char c : text)
+    if ((c < 0x20 && c != '\t') || c == 0x7f) return true;
+  return false;
+}
+
 [[noreturn]] void unexpected_section(const LineReader& reader, std::string_view found, const std::string& expected) {
   reader.fail("unexpected line starting " + quoted(found) + ": expected " + expected);
 }
@@ -207,6 +216,7 @@ Packing read_native_packing(std::istream& in, const std::string& name) {
   while (fields[0] == "meta") {
     std::string_view rest = detail::trim(std::string_view(line).substr(line.find("meta") + 4));
     if (rest.empty()) reader.fail("'meta' line without a key");
+    if (has_control_character(rest)) reader.fail("'meta' line with a control character");
     std::size_t key_end = rest.find_first_of(" \t");
     std::string key(rest.substr(0, key_end));
     std::string value(key_end == std::string_view::npos ? std::string_view() : detail::trim(rest.substr(key_end)));
@@ -249,30 +259,33 @@ Packing read_native_packing(std::istream& in, const std::string& name) {
 
 namespace {
 
-// Appends reals with 17 significant digits and integers, space separated.
+// Builds one row of reals (17 significant digits) and integers, space
+// separated, and writes it in one piece.
 class RowWriter {
  public:
   explicit RowWriter(std::ostream& out) : out_(out) {}
   RowWriter& real(double value) {
-    auto result = std::to_chars(buffer_, buffer_ + sizeof buffer_, value, std::chars_format::general, 17);
-    return put(result.ptr);
+    char buffer[32];
+    return put(buffer, std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17).ptr);
   }
-  RowWriter& integer(std::int64_t value) { return put(std::to_chars(buffer_, buffer_ + sizeof buffer_, value).ptr); }
+  RowWriter& integer(std::int64_t value) {
+    char buffer[24];
+    return put(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+  }
   void end_row() {
-    out_ << '\n';
-    first_ = true;
+    row_ += '\n';
+    out_.write(row_.data(), static_cast<std::streamsize>(row_.size()));
+    row_.clear();
   }
 
  private:
-  RowWriter& put(const char* end) {
-    if (!first_) out_ << ' ';
-    first_ = false;
-    out_.write(buffer_, end - buffer_);
+  RowWriter& put(const char* begin, const char* end) {
+    if (!row_.empty()) row_ += ' ';
+    row_.append(begin, end);
     return *this;
   }
   std::ostream& out_;
-  char buffer_[64];
-  bool first_ = true;
+  std::string row_;
 };
 
 void require_finite(double value, const std::string& what) {
@@ -281,10 +294,11 @@ void require_finite(double value, const std::string& what) {
 
 void check_writable(const Packing& packing) {
   for (const auto& [key, value] : packing.metadata) {
-    if (key.empty() || key.find_first_of(" \t\r\n") != std::string::npos)
-      throw std::invalid_argument("cannot write a packing: metadata key " + quoted(key) + " is empty or has blanks");
-    if (value.find_first_of("\r\n") != std::string::npos)
-      throw std::invalid_argument("cannot write a packing: metadata value of " + quoted(key) + " has a line break");
+    if (key.empty() || key.find_first_of(" \t") != std::string::npos || has_control_character(key))
+      throw std::invalid_argument("cannot write a packing: metadata key " + quoted(key) +
+                                  " is empty or has blanks or control characters");
+    if (has_control_character(value))
+      throw std::invalid_argument("cannot write a packing: metadata value of " + quoted(key) + " has a control character");
   }
   if (!(packing.lx > 0 && packing.ly > 0)) throw std::invalid_argument("cannot write a packing: box lengths must be > 0");
   require_finite(packing.lx, "box lx");

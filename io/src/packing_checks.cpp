@@ -1,6 +1,8 @@
 #include "packing_checks.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "cellstress/io/input_error.hpp"
@@ -54,9 +56,36 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
                           " lay outside the box and were wrapped into it");
 }
 
-ContactKey contact_key(const Contact& c) {
-  if (c.i < c.j || (c.i == c.j && std::make_pair(c.sx, c.sy) > std::make_pair(0, 0))) return {c.i, c.j, c.sx, c.sy};
-  return {c.j, c.i, -c.sx, -c.sy};
+std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts) {
+  struct Entry {
+    std::size_t i, j;
+    int sx, sy;
+    std::size_t index;
+    bool operator<(const Entry& other) const {
+      return std::tie(i, j, sx, sy, index) < std::tie(other.i, other.j, other.sx, other.sy, other.index);
+    }
+    bool same_contact(const Entry& other) const {
+      return std::tie(i, j, sx, sy) == std::tie(other.i, other.j, other.sx, other.sy);
+    }
+  };
+  std::vector<Entry> entries;
+  entries.reserve(contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const Contact& c = contacts[k];
+    const bool forward = c.i < c.j || (c.i == c.j && std::make_pair(c.sx, c.sy) > std::make_pair(0, 0));
+    entries.push_back(forward ? Entry{c.i, c.j, c.sx, c.sy, k} : Entry{c.j, c.i, -c.sx, -c.sy, k});
+  }
+  std::sort(entries.begin(), entries.end());
+  std::optional<std::pair<std::size_t, std::size_t>> first;
+  for (std::size_t k = 1; k < entries.size(); ++k)
+    if (entries[k].same_contact(entries[k - 1]) && (!first || entries[k].index < first->second))
+      first = std::make_pair(entries[k - 1].index, entries[k].index);
+  return first;
+}
+
+std::string describe_contact(const Packing& packing, const Contact& contact) {
+  return "contact " + std::to_string(packing.discs[contact.i].id) + "-" + std::to_string(packing.discs[contact.j].id) +
+         " image (" + std::to_string(contact.sx) + "," + std::to_string(contact.sy) + ")";
 }
 
 }  // namespace cellstress::io::detail

@@ -3,7 +3,9 @@
 
 #include <cstddef>
 #include <string>
-#include <tuple>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "cellstress/io/packing.hpp"
 
@@ -20,8 +22,12 @@ constexpr double max_wrap_box_lengths = 1e6;
 // farther than max_wrap_box_lengths from the box.
 void wrap_discs_into_box(Packing& packing, const std::string& file);
 
-// A contact and its mirror (j, i, -s) are one contact: both get this key.
-using ContactKey = std::tuple<std::size_t, std::size_t, int, int>;
-ContactKey contact_key(const Contact& contact);
+// The first contact of `contacts` (in list order) that repeats an earlier
+// one, as (earlier index, later index); a contact and its mirror
+// (j, i, -s) are the same contact. Sorts a copy of the keys: O(n log n).
+std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts);
+
+// "contact 3-7 image (1,0)", for messages.
+std::string describe_contact(const Packing& packing, const Contact& contact);
 
 }  // namespace cellstress::io::detail

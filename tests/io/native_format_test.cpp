@@ -284,6 +284,12 @@ TEST(NativeFormatErrors, DuplicateMetaKey) {
   expect_error("cellstress-packing 1\nmeta mu 0.5\nmeta mu 1\n", 3, "meta key 'mu' given twice (first at line 2)");
 }
 
+TEST(NativeFormatErrors, MetaWithAControlCharacter) {
+  // A stray '\r' or NUL would not survive writing the packing and reading it back.
+  expect_error(std::string("cellstress-packing 1\nmeta note a\rb\n"), 2, "control character");
+  expect_error(std::string("cellstress-packing 1\nmeta no\0te ab\n", 35), 2, "control character");
+}
+
 TEST(NativeFormatErrors, HugeCountsDoNotAllocate) {
   expect_error("cellstress-packing 1\nbox 2 2\ndiscs 1000000000000 id x y r\n1 0 0 0.5\n", 4,
                "file ends after 1 of the 1000000000000 disc rows");

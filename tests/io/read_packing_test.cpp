@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "input_error_matchers.hpp"
 
@@ -55,4 +56,28 @@ TEST(ReadPackingFile, BadContactColumnsNameTheContactsFile) {
   options.contact_columns = "i=c_pa[1],j=c_pa[2]";
   expect_input_error([&] { read_packing_file(data_dir + "/lammps/discs.atoms", options); }, options.contacts_path, 0,
                      "key 'fx' is missing");
+}
+
+// data/samples/lammps_discs40.packing was written from data/lammps/discs.*
+// by save_native_packing: both must give the same numbers, bit for bit.
+TEST(ReadPackingFile, NativeCopyOfTheLammpsSampleIsIdentical) {
+  ReadOptions options;
+  options.contacts_path = data_dir + "/lammps/discs.contacts";
+  const Packing lammps = read_packing_file(data_dir + "/lammps/discs.atoms", options);
+  const Packing native = read_packing_file(data_dir + "/samples/lammps_discs40.packing", {});
+  EXPECT_EQ(native.lx, lammps.lx);
+  EXPECT_EQ(native.ly, lammps.ly);
+  ASSERT_EQ(native.discs.size(), lammps.discs.size());
+  for (std::size_t k = 0; k < native.discs.size(); ++k) {
+    const Disc &a = native.discs[k], &b = lammps.discs[k];
+    EXPECT_EQ(std::tie(a.id, a.x, a.y, a.r, a.vx, a.vy, a.omega), std::tie(b.id, b.x, b.y, b.r, b.vx, b.vy, b.omega));
+  }
+  ASSERT_EQ(native.contacts.size(), lammps.contacts.size());
+  for (std::size_t k = 0; k < native.contacts.size(); ++k) {
+    const Contact &a = native.contacts[k], &b = lammps.contacts[k];
+    EXPECT_EQ(std::tie(a.i, a.j, a.sx, a.sy, a.fx, a.fy), std::tie(b.i, b.j, b.sx, b.sy, b.fx, b.fy));
+  }
+  EXPECT_TRUE(native.has_forces);
+  EXPECT_EQ(*find_metadata(native, "lammps_timestep"), "40000");
+  EXPECT_EQ(*find_metadata(native, "protocol"), "iso");
 }
