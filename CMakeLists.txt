@@ -40,6 +40,13 @@ if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
 
+# fuzz: libFuzzer targets for the readers (preset `fuzz`, clang). In this
+# mode only io and the fuzz targets are built.
+if(CELLSTRESS_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 # geometry: contact network, backbone, cells on the torus, disc and cell
 # stresses and shapes; the cellify program.
 add_subdirectory(geometry)
