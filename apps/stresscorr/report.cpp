@@ -19,7 +19,7 @@ using Json = nlohmann::ordered_json;
 std::string number(double x) {
   if (!std::isfinite(x)) return "nan";
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
   return buffer;
 }
 

@@ -11,3 +11,12 @@ gtest_discover_tests(stats_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # Synthetic cellify folders with known statistics, for the end-to-end tests
 # and the benchmark.
 add_executable(synthetic_cell_folders synthetic_cell_folders.cpp)
+
+add_executable(stresscorr_tests stresscorr_test.cpp)
+target_link_libraries(stresscorr_tests PRIVATE cellstress::stats cellstress::io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(stresscorr_tests PRIVATE
+  CELLSTRESS_STATS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  STRESSCORR_EXE="$<TARGET_FILE:stresscorr>"
+  SYNTHETIC_EXE="$<TARGET_FILE:synthetic_cell_folders>")
+add_dependencies(stresscorr_tests stresscorr synthetic_cell_folders)
+gtest_discover_tests(stresscorr_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
