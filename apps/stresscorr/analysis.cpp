@@ -155,7 +155,8 @@ std::string angle_key(const std::string& shape, const std::string& stress) { ret
 
 namespace {
 
-SystemResult analyse_cells(const PooledCells& cells, const Options& options) {
+// With fit_distributions false, the k-Gamma and collapse fits are left to the caller.
+SystemResult analyse_cells(const PooledCells& cells, const Options& options, bool fit_distributions) {
   SystemResult result;
   result.n_cells = cells.order.size();
   result.chosen_shape = cells.chosen_shape;
@@ -164,7 +165,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options) {
   result.stress_ratio = st::mean_with_error(cells.stress_ratios);
   result.order = st::discrete_distribution(cells.order);
   neighbour_statistics(cells, options, result);
-  fit_kgamma(result);
+  if (fit_distributions) fit_kgamma(result);
 
   std::map<std::int64_t, std::vector<std::size_t>> rows_of_order;
   for (std::size_t i = 0; i < cells.order.size(); ++i) rows_of_order[cells.order[i]].push_back(i);
@@ -236,7 +237,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options) {
     result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
                            std::to_string(options.min_cells));
   }
-  fit_collapse(options, result);
+  if (fit_distributions) fit_collapse(options, result);
 
   std::vector<std::size_t> scatter_rows;
   for (std::size_t i = 0; i < cells.dtheta.size(); ++i)
@@ -251,7 +252,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options) {
 }  // namespace
 
 SystemResult analyse_system(const System& system, const Options& options) {
-  SystemResult result = analyse_cells(pool(system.folders), options);
+  SystemResult result = analyse_cells(pool(system.folders), options, true);
   result.label = system.label;
   result.protocol = system.protocol;
   result.mu = system.mu;
@@ -259,11 +260,10 @@ SystemResult analyse_system(const System& system, const Options& options) {
   return result;
 }
 
-SystemResult analyse_pooled(const std::vector<System>& systems, const std::vector<SystemResult>& results,
-                            const Options& options) {
+SystemResult analyse_pooled_cells(const std::vector<System>& systems, const Options& options) {
   std::vector<const CellFolder*> folders;
   for (const auto& s : systems) append(folders, s.folders);
-  SystemResult pooled = analyse_cells(pool(folders), options);
+  SystemResult pooled = analyse_cells(pool(folders), options, false);
   pooled.label = "pooled";
   pooled.folders = folders.size();
   pooled.protocol = systems.empty() ? "" : systems.front().protocol;
@@ -272,8 +272,10 @@ SystemResult analyse_pooled(const std::vector<System>& systems, const std::vecto
     if (s.protocol != pooled.protocol) pooled.protocol = "mixed";
     if (s.mu != pooled.mu) pooled.mu.reset();
   }
-  // The collapse and the neighbour-order scaling use each system's own
-  // hbar(n) and mean(n-2 | n'); drop the notes of the all-cells versions.
+  return pooled;
+}
+
+void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& results, const Options& options) {
   pooled.h_hat.clear();
   pooled.h_hat_order.clear();
   pooled.scaled_neighbour_order.clear();
@@ -282,14 +284,12 @@ SystemResult analyse_pooled(const std::vector<System>& systems, const std::vecto
     append(pooled.h_hat_order, r.h_hat_order);
     append(pooled.scaled_neighbour_order, r.scaled_neighbour_order);
   }
+  // The per-system notes on x = 0 neighbours apply; the all-cells ones do not.
   pooled.notes.erase(std::remove_if(pooled.notes.begin(), pooled.notes.end(),
-                                    [](const std::string& note) {
-                                      return note.rfind("Weibull", 0) == 0 || note.rfind("k-Gamma", 0) == 0;
-                                    }),
+                                    [](const std::string& note) { return note.rfind("k-Gamma", 0) == 0; }),
                      pooled.notes.end());
   fit_kgamma(pooled);
   fit_collapse(options, pooled);
-  return pooled;
 }
 
 }  // namespace stresscorr

@@ -24,7 +24,7 @@ struct Options {
   std::size_t angle_bins = 12;  // joint PDF of the angles
   std::size_t bootstrap_resamples = 200;
   std::uint64_t seed = 1;
-  std::size_t scatter_points = 4000;  // cells drawn for the (dtheta, tau/p) scatter
+  std::size_t scatter_points = 2000;  // cells drawn for the (dtheta, tau/p) scatter
 };
 
 struct AngleStatistics {
@@ -66,11 +66,13 @@ struct SystemResult {
 
 SystemResult analyse_system(const System& system, const Options& options);
 
-// All systems pooled: the per-order statistics from all cells together; the
-// collapse (h_hat) and the scaled neighbour orders of each system (each
-// normalised by its own hbar(n) and means) fitted together.
-SystemResult analyse_pooled(const std::vector<System>& systems, const std::vector<SystemResult>& results,
-                            const Options& options);
+// All systems pooled, in two steps so that the first can run beside
+// analyse_system: analyse_pooled_cells gives the per-order statistics of all
+// cells together; add_pooled_collapse then fits the collapse (h_hat) and the
+// scaled neighbour orders of every system (each normalised by its own
+// hbar(n) and means) together.
+SystemResult analyse_pooled_cells(const std::vector<System>& systems, const Options& options);
+void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& results, const Options& options);
 
 std::string angle_key(const std::string& shape, const std::string& stress);
 

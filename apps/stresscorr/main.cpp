@@ -30,19 +30,21 @@ std::string normalised(const std::string& dir) {
   return s;
 }
 
-// Runs work(i) for i in [0, n) on two threads; rethrows the first failure.
+// Runs work(i) for i in [0, n) on two threads, each taking the next
+// index when it is free; rethrows the first failure.
 template <class Work>
 void parallel_for(std::size_t n, Work work) {
   std::vector<std::exception_ptr> failures(n);
-  auto run = [&](std::size_t first) {
-    for (std::size_t i = first; i < n; i += 2) try {
+  std::atomic<std::size_t> next{0};
+  auto run = [&] {
+    for (std::size_t i = next++; i < n; i = next++) try {
         work(i);
       } catch (...) {
         failures[i] = std::current_exception();
       }
   };
-  std::thread other(run, 1);
-  run(0);
+  std::thread other(run);
+  run();
   other.join();
   for (auto& f : failures)
     if (f) std::rethrow_exception(f);
@@ -133,12 +135,17 @@ int run(int argc, char** argv) {
 
   cellstress::io::Progress analysing("analyse", static_cast<double>(systems.size() + 1), "systems");
   std::vector<SystemResult> results(systems.size());
+  SystemResult pooled;
   done = 0;
-  parallel_for(systems.size(), [&](std::size_t i) {
-    results[i] = analyse_system(systems[i], options);
+  // Task 0 is the pooled analysis, the largest: it starts first.
+  parallel_for(systems.size() + 1, [&](std::size_t task) {
+    if (task == 0)
+      pooled = analyse_pooled_cells(systems, options);
+    else
+      results[task - 1] = analyse_system(systems[task - 1], options);
     analysing.update(static_cast<double>(++done));
   });
-  const SystemResult pooled = analyse_pooled(systems, results, options);
+  add_pooled_collapse(pooled, results, options);
   analysing.finish();
 
   fs::create_directories(outdir);

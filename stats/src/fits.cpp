@@ -23,20 +23,20 @@ bool truncated(double hmax) { return hmax > 0 && std::isfinite(hmax); }
 // and T(u) = -ln(1 - exp(-u)) = ln C:
 //   lnL = n ln m - n m ln lambda + (m-1) sum ln h - sum w + n T(u).
 struct WeibullLikelihood {
-  const std::vector<double>& sample;
+  std::vector<double> log_h;
   double hmax;
   double sum_log_h = 0;
 
-  WeibullLikelihood(const std::vector<double>& s, double h) : sample(s), hmax(h) {
-    for (double x : sample) sum_log_h += std::log(x);
+  WeibullLikelihood(const std::vector<double>& sample, double h) : log_h(sample.size()), hmax(h) {
+    for (std::size_t i = 0; i < sample.size(); ++i) sum_log_h += log_h[i] = std::log(sample[i]);
   }
 
   double value(double lambda, double m, Eigen::Vector2d* gradient, Eigen::Matrix2d* hessian) const {
-    const double n = static_cast<double>(sample.size());
+    const double n = static_cast<double>(log_h.size());
     const double log_lambda = std::log(lambda);
     double sw = 0, swl = 0, swll = 0;
-    for (double x : sample) {
-      const double l = std::log(x) - log_lambda;
+    for (double log_x : log_h) {
+      const double l = log_x - log_lambda;
       const double w = std::exp(m * l);
       sw += w;
       swl += w * l;
