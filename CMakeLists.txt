@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every program lands in build/<preset>/bin, so that `study` finds its siblings.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -38,10 +40,24 @@ if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
 
+# geometry: contact network, backbone, cells on the torus, disc and cell
+# stresses and shapes; the cellify program.
+add_subdirectory(geometry)
+add_subdirectory(apps/cellify)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/geometry)
+endif()
+
 # stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
 # and stresscorr, the study's tables and figures from cellify output folders.
 add_subdirectory(stats)
 add_subdirectory(apps/stresscorr)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
+endif()
+
+# study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
+add_subdirectory(apps/study)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/study)
 endif()
