@@ -73,6 +73,7 @@ InvariantCheck check_invariants(const std::string& label, const json& summary) {
   std::vector<std::string> failed;
   const long noncontractible = summary.value("n_noncontractible_faces", 0L);
   if (summary.value("euler", 1L) != 0 && noncontractible == 0) failed.push_back("Euler V-E+F=0");
+  if (summary.value("sum_order", -1L) != summary.value("twice_edges", -2L)) failed.push_back("sum n = 2E");
   if (!(std::abs(summary.value("area_sum_residual", 1.0)) <= area_tolerance)) failed.push_back("disc areas tile the box");
   if (!(std::abs(summary.value("stress_sum_residual", 1.0)) <= stress_tolerance))
     failed.push_back("disc stresses add up to the system stress");
@@ -119,7 +120,8 @@ std::vector<InvariantCheck> write_study_report(const StudyConfig& config, const 
   }
 
   md << "## Packings: run times and invariant checks\n\n"
-     << "Invariants (METHOD.md section 3): Euler V - E + F = 0 on the torus, disc areas tiling the box "
+     << "Invariants (METHOD.md section 3): Euler V - E + F = 0 on the torus, sum of cell orders = 2E, "
+     << "disc areas tiling the box "
      << "(relative residual <= " << area_tolerance << "), area-weighted disc stresses adding up to the system "
      << "stress (relative residual <= " << stress_tolerance << "), every face contractible.\n\n"
      << "| packing | compress | cellify | discs | backbone | cells | z mean | z std | Sxx/Syy | euler | area resid. "
