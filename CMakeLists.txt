@@ -40,6 +40,13 @@ if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
 
+# fuzz: libFuzzer targets for the readers (preset `fuzz`, clang). In this
+# mode only io and the fuzz targets are built.
+if(CELLSTRESS_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 # geometry: contact network, backbone, cells on the torus, disc and cell
 # stresses and shapes; the cellify program.
 add_subdirectory(geometry)
@@ -50,4 +57,18 @@ endif()
 if(CELLSTRESS_BENCH)
   add_executable(cellify_bench bench/cellify_bench.cpp)
   target_link_libraries(cellify_bench PRIVATE cellstress::geometry cellstress::io)
+endif()
+
+# stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
+# and stresscorr, the study's tables and figures from cellify output folders.
+add_subdirectory(stats)
+add_subdirectory(apps/stresscorr)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/stats)
+endif()
+
+# study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
+add_subdirectory(apps/study)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/study)
 endif()
