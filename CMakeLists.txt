@@ -37,6 +37,9 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench/io)
+endif()
 
 # fuzz: libFuzzer targets for the readers (preset `fuzz`, clang). In this
 # mode only io and the fuzz targets are built.

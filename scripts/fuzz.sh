@@ -20,7 +20,7 @@ mkdir -p "$artifacts"
 # Seeds: data files whose content says which reader they are for.
 seed() {  # seed TARGET GREP_PATTERN
   mkdir -p "$corpus_root/$1"
-  grep -rlE --binary-files=without-match "$2" data | while read -r file; do
+  grep -rlE --binary-files=without-match --exclude='*.md' "$2" data | while read -r file; do
     cp "$file" "$corpus_root/$1/$(echo "$file" | tr '/' '_')"
   done
 }

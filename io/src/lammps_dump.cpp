@@ -490,8 +490,8 @@ void read_lammps_contact_dump(std::istream& in, const std::string& name, const C
   packing.has_forces = true;
   packing.contacts_source = name;
   if (chosen->zero_force_rows > 0)
-    packing.notes.push_back(std::to_string(chosen->zero_force_rows) + " rows of " + name +
-                            " with zero force (pairs within the cutoff, not touching) were skipped");
+    packing.notes.push_back(std::to_string(chosen->zero_force_rows) + (chosen->zero_force_rows == 1 ? " row" : " rows") +
+                            " of " + name + " with zero force (pairs within the cutoff, not touching) skipped");
 }
 
 }  // namespace cellstress::io

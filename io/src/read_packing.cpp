@@ -23,7 +23,7 @@ Format recognise(std::istream& in, const std::string& path) {
   std::string first;
   if (!std::getline(in, first)) throw InputError(path, "empty file");
   in.clear();
-  in.seekg(0);
+  if (!in.seekg(0)) throw InputError(path, "cannot read it twice (not a regular file?)");
   if (first.rfind("\xEF\xBB\xBF", 0) == 0) first.erase(0, 3);
   const std::size_t start = first.find_first_not_of(" \t");
   if (start != std::string::npos) first.erase(0, start);

@@ -101,7 +101,7 @@ TEST(LammpsDump, TinyPairReadsToTheExpectedPacking) {
   EXPECT_TRUE(has_note_containing(p, "read the last of 2 snapshots"));
   EXPECT_TRUE(has_note_containing(p, "1 disc lay outside the box"));
   EXPECT_TRUE(has_note_containing(p, "significant digits"));
-  EXPECT_TRUE(has_note_containing(p, "1 rows of"));  // the zero-force pair 7-9
+  EXPECT_TRUE(has_note_containing(p, "1 row of"));  // the zero-force pair 7-9
 
   ASSERT_TRUE(p.has_forces);
   ASSERT_EQ(p.contacts.size(), 3u);
