@@ -4,6 +4,7 @@ add_executable(io_tests
   native_format_test.cpp
   lammps_dump_test.cpp
   read_packing_test.cpp
+  csv_test.cpp
 )
 target_link_libraries(io_tests PRIVATE cellstress::io GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE CELLSTRESS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
