@@ -11,7 +11,7 @@ packages=(
   nlohmann-json3-dev
   libsuitesparse-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 

@@ -214,7 +214,10 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     result.classes.push_back(std::move(c));
   }
 
-  if (hbar_x.size() >= 2) {
+  if (hbar_x.size() < 2) {
+    result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
+                           std::to_string(options.min_cells) + " and a spread of h");
+  } else try {
     result.hbar_slope = st::weighted_linear_fit(hbar_x, hbar_y, hbar_sigma);
     // Stratified bootstrap of the slope: cells resampled within each order class.
     std::mt19937_64 rng(options.seed);
@@ -233,9 +236,9 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
       slopes.push_back(st::weighted_linear_fit(hbar_x, means, errors).slope);
     }
     if (slopes.size() >= 2) result.hbar_slope_bootstrap_error = st::mean_with_error(slopes).std_dev;
-  } else {
-    result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
-                           std::to_string(options.min_cells));
+  } catch (const std::exception& e) {
+    result.hbar_slope.reset();
+    result.notes.push_back(std::string("slope d hbar/dn skipped: ") + e.what());
   }
   if (fit_distributions) fit_collapse(options, result);
 

@@ -149,20 +149,24 @@ int run(int argc, char** argv) {
   analysing.finish();
 
   fs::create_directories(outdir);
-  write_tables(outdir, results, pooled, options);
   write_fits_json((fs::path(outdir) / "fits.json").string(), results, pooled);
 
   const std::string figdir = (fs::path(outdir) / "figures").string();
   const auto scripts = write_figure_scripts(figdir, results, pooled, options);
   const std::string executable = find_gnuplot(gnuplot);
   std::string problem;
+  std::vector<std::string> drawn;
   if (executable.empty()) {
     problem = "gnuplot not found (" + (gnuplot.empty() ? std::string("not in PATH") : gnuplot) +
               "): figures skipped; their scripts and data are in " + figdir;
   } else {
     cellstress::io::Progress drawing("figures", static_cast<double>(scripts.size()), "figures");
-    if (run_gnuplot(executable, figdir, scripts, problem)) drawing.finish();
+    if (run_gnuplot(executable, figdir, scripts, problem)) {
+      drawing.finish();
+      for (const auto& script : scripts) drawn.push_back(script.substr(0, script.size() - 3));
+    }
   }
+  write_tables(outdir, results, pooled, options, drawn);
   std::cout << "stresscorr: " << systems.size() << " systems, " << pooled.n_cells << " cells from " << folders.size()
             << " folders -> " << outdir << "/tables.md, fits.json, " << scripts.size() << " figures\n";
   if (!problem.empty()) {

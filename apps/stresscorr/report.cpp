@@ -118,11 +118,18 @@ void write_fits_json(const std::string& path, const std::vector<SystemResult>& s
 }
 
 void write_tables(const std::string& outdir, const std::vector<SystemResult>& systems, const SystemResult& pooled,
-                  const Options& options) {
+                  const Options& options, const std::vector<std::string>& figures) {
   const auto rows = all_rows(systems, pooled);
   const auto orders = kept_orders(rows);
   std::ostringstream md;
-  md << "# stresscorr tables\n\nEvery value comes with the count it rests on (in parentheses or its own column). "
+  // Links to the figures whose name starts with `prefix`.
+  auto figure_links = [&](const std::string& prefix, const std::string& caption) {
+    std::string links;
+    for (const auto& name : figures)
+      if (name.rfind(prefix, 0) == 0) links += "![" + caption + "](figures/" + name + ".svg)\n";
+    if (!links.empty()) md << "\n" << links;
+  };
+  md << "Every value comes with the count it rests on (in parentheses or its own column). "
         "Order classes with fewer than " << options.min_cells << " cells (--min-cells) are left out; see the notes.\n";
 
   // Coordination and stress ratio.
@@ -133,7 +140,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
           << number(r->z.mean) << "," << number(r->z.std_dev) << "," << number(r->z.error) << ","
           << number(r->stress_ratio.mean) << "," << number(r->stress_ratio.error) << "," << r->n_cells << "\n";
   });
-  md << "\n## Coordination and stress ratio\n\nz over backbone discs (mean ± standard error; std = standard "
+  md << "\n### Coordination and stress ratio\n\nz over backbone discs (mean ± standard error; std = standard "
         "deviation); Σxx/Σyy of the system stress, mean ± standard error over the folders (seeds).\n\n"
         "| system | protocol | μ | folders | backbone discs | z̄ | std z | Σxx/Σyy | cells |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
@@ -141,6 +148,8 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
     md << "| " << r->label << " | " << r->protocol << " | " << mu_text(*r) << " | " << r->folders << " | " << r->z.n
        << " | " << format_with_error(r->z.mean, r->z.error) << " | " << fixed(r->z.std_dev, 4) << " | "
        << format_with_error(r->stress_ratio.mean, r->stress_ratio.error) << " | " << r->n_cells << " |\n";
+
+  figure_links("coordination", "z̄ and Σxx/Σyy against μ");
 
   // Q(n).
   std::set<std::int64_t> all_orders;
@@ -153,7 +162,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
         out << r->label << "," << n << "," << count << "," << r->order.total << "," << number(r->order.probability(n))
             << "," << number(r->order.probability_error(n)) << "\n";
   });
-  md << "\n## Cell order distribution Q(n)\n\nQ(n) ± binomial error (cells of order n).\n\n| n |";
+  md << "\n### Cell order distribution Q(n)\n\nQ(n) ± binomial error (cells of order n).\n\n| n |";
   for (const auto* r : rows) md << " " << r->label << " |";
   md << "\n|---|";
   for (std::size_t i = 0; i < rows.size(); ++i) md << "---|";
@@ -167,6 +176,8 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
     }
     md << "\n";
   }
+
+  figure_links("order_distribution", "Q(n)");
 
   // Q(n | n') and k-Gamma.
   write(outdir, "neighbour_order.csv", [&](std::ostream& out) {
@@ -184,7 +195,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
         out << r->label << "," << r->protocol << "," << mu_text(*r) << "," << number(r->kgamma->k) << ","
             << number(r->kgamma->k_error) << "," << r->kgamma->n << "\n";
   });
-  md << "\n## Neighbour orders: k-Gamma fit of Q(n | n') in x = (n-2)/mean(n-2)\n\nMaximum likelihood over "
+  md << "\n### Neighbour orders: k-Gamma fit of Q(n | n') in x = (n-2)/mean(n-2)\n\nMaximum likelihood over "
         "every (cell, neighbour) pair of the classes n' kept, collapsed over n'; k ± error from the observed "
         "information.\n\n| system | k | pairs |\n|---|---|---|\n";
   for (const auto* r : rows) {
@@ -195,6 +206,9 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
       md << "| " << r->label << " | skipped (see notes) | " << r->scaled_neighbour_order.size() << " |\n";
   }
 
+  figure_links("neighbour_order_collapse", "Q(n | n') in the scaled order x, with the k-Gamma fit");
+  figure_links("kgamma_k", "k against μ");
+
   // h_bar(n) and slope.
   write(outdir, "stress_ratio_by_order.csv", [&](std::ostream& out) {
     out << "system,n,cells,cells_with_h,hbar,hbar_err,h_std\n";
@@ -203,7 +217,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
         out << r->label << "," << c.n << "," << c.cells << "," << c.h.n << "," << number(c.h.mean) << ","
             << number(c.h.error) << "," << number(c.h.std_dev) << "\n";
   });
-  md << "\n## Mean stress ratio h̄(n)\n\nh̄ ± standard error (cells with h).\n\n| n |";
+  md << "\n### Mean stress ratio h̄(n)\n\nh̄ ± standard error (cells with h).\n\n| n |";
   for (const auto* r : rows) md << " " << r->label << " |";
   md << "\n|---|";
   for (std::size_t i = 0; i < rows.size(); ++i) md << "---|";
@@ -216,6 +230,9 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
     }
     md << "\n";
   }
+  figure_links("stress_ratio_pdf", "P(h)");
+  figure_links("stress_ratio_given_order", "P(h | n)");
+  figure_links("stress_ratio_by_order", "h̄(n) with the weighted linear fits");
   write(outdir, "hbar_slope.csv", [&](std::ostream& out) {
     out << "system,slope,slope_err,slope_err_bootstrap,intercept,intercept_err,chi2,dof,classes,cells\n";
     for (const auto* r : rows)
@@ -228,7 +245,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
             << "," << number(f.chi2) << "," << f.n - 2 << "," << f.n << "," << cells << "\n";
       }
   });
-  md << "\n## Slope ∂h̄/∂n\n\nWeighted linear fit of h̄(n) (weights 1/err²); error from the fit, and from a "
+  md << "\n### Slope ∂h̄/∂n\n\nWeighted linear fit of h̄(n) (weights 1/err²); error from the fit, and from a "
         "stratified bootstrap of the cells (" << options.bootstrap_resamples << " resamples, --seed "
      << options.seed << ").\n\n| system | ∂h̄/∂n | bootstrap err | χ²/dof | classes | cells |\n|---|---|---|---|---|---|\n";
   for (const auto* r : rows) {
@@ -260,7 +277,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
         if (c.weibull) line(r->label, std::to_string(c.n), *c.weibull);
     }
   });
-  md << "\n## Collapse: truncated Weibull fit of ĥ = h/h̄(n)\n\nMaximum likelihood, truncated at ĥmax = the "
+  md << "\n### Collapse: truncated Weibull fit of ĥ = h/h̄(n)\n\nMaximum likelihood, truncated at ĥmax = the "
         "largest ĥ; errors from the observed information; KS p-value against the fitted law (conservative: "
         "the parameters are fitted). Rayleigh test: likelihood ratio of the free fit against m = 2, χ²(1).\n\n"
         "| system | order | λ | m | ĥmax | KS p | Rayleigh ln L diff | Rayleigh p | cells |\n"
@@ -281,6 +298,9 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
            << " | " << format_with_error(c.weibull->model.m, c.weibull->m_error) << " | "
            << fixed(c.weibull->model.hmax, 3) << " | " << short_number(c.weibull->ks_p) << " | | | " << c.weibull->n << " |\n";
   }
+
+  figure_links("collapse", "P(ĥ | n) for all n and systems, with the truncated Weibull fit");
+  figure_links("hazard", "transition rate g(ĥ) against the Weibull form");
 
   // Hazard.
   write(outdir, "hazard.csv", [&](std::ostream& out) {
@@ -307,7 +327,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
             << number(a.alignment.error) << "\n";
       }
   });
-  md << "\n## Orientation: Φ(n), axial correlation and alignment\n\nΦ(n): Pearson coefficient of θc and θσ in "
+  md << "\n### Orientation: Φ(n), axial correlation and alignment\n\nΦ(n): Pearson coefficient of θc and θσ in "
         "[0, π) (depends on where the range is cut); axial: Fisher–Lee circular correlation of 2θc and 2θσ "
         "(independent of the cut); alignment ⟨cos 2(θσ − θc)⟩. Errors: jackknife (Φ, axial), standard error "
         "(alignment). Cells with both angles defined.\n\n"
@@ -320,6 +340,10 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
          << format_with_error(a.axial.value, a.axial.error) << " | "
          << format_with_error(a.alignment.value, a.alignment.error) << " | " << a.phi.n << " |\n";
     }
+
+  figure_links("orientation", "Φ(n), axial correlation and alignment");
+  figure_links("joint_pdf_", "normalised joint PDF of θc and θσ, n = 3..6");
+  figure_links("scatter", "cells in (Δθ, τ/p) over curves of constant h");
 
   // Robustness: every shape x stress definition.
   write(outdir, "robustness.csv", [&](std::ostream& out) {
@@ -336,7 +360,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
                 << "\n";
           }
   });
-  md << "\n## Robustness: Φ(n) and alignment for every cell-shape × cell-stress definition\n\nEach cell: Φ ; "
+  md << "\n### Robustness: Φ(n) and alignment for every cell-shape × cell-stress definition\n\nEach cell: Φ ; "
         "⟨cos 2Δθ⟩ (pairs). Shape: centres = second moments of the disc-centre polygon, contacts = of the "
         "contact-point polygon; stress: discs = area-weighted disc stresses, boundary = the cell's own boundary "
         "contacts.\n\n| system | n |";
@@ -361,7 +385,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
       md << "\n";
     }
 
-  md << "\n## Notes\n\n";
+  md << "\n### Notes\n\n";
   bool any = false;
   for (const auto* r : rows) {
     md << "- " << r->label << ": cells.csv angles theta_c/theta_s are the " << r->chosen_shape << " shape and the "

@@ -10,8 +10,10 @@
 
 namespace stresscorr {
 
+// `figures`: the names of the figures drawn into outdir/figures (NAME.svg,
+// NAME.png), linked from tables.md beside their tables.
 void write_tables(const std::string& outdir, const std::vector<SystemResult>& systems, const SystemResult& pooled,
-                  const Options& options);
+                  const Options& options, const std::vector<std::string>& figures);
 void write_fits_json(const std::string& path, const std::vector<SystemResult>& systems, const SystemResult& pooled);
 
 // "0.123 ± 0.004": the error to two significant digits, the value to the same place.

@@ -1,6 +1,7 @@
 #include "cellstress/stats/estimators.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -88,12 +89,19 @@ LinearFit weighted_linear_fit(const std::vector<double>& x, const std::vector<do
     weight(i) = 1 / (sigma[i] * sigma[i]);
     target(i) = y[i];
   }
-  const Eigen::Matrix2d normal = design.transpose() * weight.asDiagonal() * design;
-  Eigen::LDLT<Eigen::Matrix2d> solver(normal);
-  if (solver.info() != Eigen::Success || !(std::abs(normal.determinant()) > 1e-14 * normal.squaredNorm()))
+  if (std::all_of(x.begin(), x.end(), [&](double xi) { return xi == x.front(); }))
     throw std::invalid_argument("weighted_linear_fit: x values must not all be equal");
-  const Eigen::Vector2d beta = solver.solve(design.transpose() * weight.asDiagonal() * target);
-  const Eigen::Matrix2d covariance = solver.solve(Eigen::Matrix2d::Identity());
+  // Least squares on the rows scaled by 1/sigma with Householder QR, not the
+  // normal equations: weights may span many orders of magnitude.
+  const Eigen::VectorXd root_weight = weight.cwiseSqrt();
+  const Eigen::MatrixX2d scaled = root_weight.asDiagonal() * design;
+  const Eigen::HouseholderQR<Eigen::MatrixX2d> qr(scaled);
+  const Eigen::Vector2d beta = qr.solve(Eigen::VectorXd(root_weight.cwiseProduct(target)));
+  const Eigen::Matrix2d r = qr.matrixQR().topRows<2>().triangularView<Eigen::Upper>();
+  if (!(std::abs(r(0, 0)) > 0) || !(std::abs(r(1, 1)) > 0))
+    throw std::invalid_argument("weighted_linear_fit: singular design");
+  const Eigen::Matrix2d r_inverse = r.inverse();
+  const Eigen::Matrix2d covariance = r_inverse * r_inverse.transpose();
   LinearFit fit;
   fit.intercept = beta(0);
   fit.slope = beta(1);

@@ -17,6 +17,8 @@ target_link_libraries(stresscorr_tests PRIVATE cellstress::stats cellstress::io 
 target_compile_definitions(stresscorr_tests PRIVATE
   CELLSTRESS_STATS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   STRESSCORR_EXE="$<TARGET_FILE:stresscorr>"
-  SYNTHETIC_EXE="$<TARGET_FILE:synthetic_cell_folders>")
-add_dependencies(stresscorr_tests stresscorr synthetic_cell_folders)
+  SYNTHETIC_EXE="$<TARGET_FILE:synthetic_cell_folders>"
+  CELLIFY_EXE="$<TARGET_FILE:cellify>"
+  HANDMADE_DIR="${PROJECT_SOURCE_DIR}/data/handmade")
+add_dependencies(stresscorr_tests stresscorr synthetic_cell_folders cellify)
 gtest_discover_tests(stresscorr_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -48,6 +48,14 @@ TEST(WeightedLinearFit, ExactLineIsRecoveredWithTextbookErrors) {
   EXPECT_THROW(weighted_linear_fit({1, 2}, {1, 2}, {1, 0}), std::invalid_argument);
 }
 
+TEST(WeightedLinearFit, VeryDifferentWeightsStillFitTheLine) {
+  // One point known to 1e-17, the others to 1: the line passes through the
+  // precise point and follows the others.
+  const auto fit = weighted_linear_fit({3, 4, 5}, {0.5, 0.7, 0.9}, {1e-17, 1, 1});
+  EXPECT_NEAR(fit.slope, 0.2, 1e-9);
+  EXPECT_NEAR(fit.intercept + 3 * fit.slope, 0.5, 1e-12);
+}
+
 TEST(WeightedLinearFit, AgreesWithNumpyPolyfit) {
   const auto& ref = reference_values()["linear"];
   const auto fit = weighted_linear_fit(ref["x"].get<std::vector<double>>(), ref["y"].get<std::vector<double>>(),

@@ -308,3 +308,51 @@ TEST_F(StresscorrSynthetic, FiguresAreDrawnAsSvgAndPngWhenGnuplotIsThere) {
   EXPECT_EQ(slurp(run.out / "figures" / "gnuplot0.log"), "");
   EXPECT_EQ(slurp(run.out / "figures" / "gnuplot1.log"), "");
 }
+
+// The real cellify outputs of the hand-made packings (data/handmade): what
+// stresscorr computes from the tables must agree with cellify's own summary.
+TEST(StresscorrOnCellify, HandMadePackingsAgreeWithCellifysSummary) {
+  const fs::path cells = fs::temp_directory_path() / ("cellstress_cellify_outputs_" + std::to_string(::getpid()));
+  fs::remove_all(cells);
+  const std::vector<std::string> packings{"hexagonal_loaded", "hexagonal_vacancy", "hexagonal_two_vacancies",
+                                          "square_triangle", "centred_rectangular", "self_contact"};
+  std::string inputs, labels;
+  for (const auto& name : packings) {
+    const std::string command = std::string(CELLIFY_EXE) + " " + HANDMADE_DIR + "/" + name + ".packing -o " +
+                                (cells / name).string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    inputs += " " + (cells / name).string();
+    labels += " --label " + (cells / name).string() + "=" + name;
+  }
+  const Outcome run = stresscorr("cellify", inputs + labels + " --min-cells 3 --protocol iso --mu 0.5");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = fits(run);
+  ASSERT_EQ(j["systems"].size(), packings.size());
+  std::size_t all_cells = 0;
+  for (const auto& name : packings) {
+    const auto summary = nlohmann::json::parse(slurp(cells / name / "summary.json"));
+    const auto& s = j["systems"][name];
+    expect_fits_schema(s);
+    EXPECT_EQ(s["n_cells"], summary["n_cells"]) << name;
+    all_cells += summary["n_cells"].get<std::size_t>();
+    EXPECT_NEAR(s["z_mean"].get<double>(), summary["z_mean"].get<double>(), 1e-12) << name;
+    const double ratio = summary["system_stress"]["xx"].get<double>() / summary["system_stress"]["yy"].get<double>();
+    EXPECT_NEAR(s["stress_ratio"].get<double>(), ratio, 1e-12 * std::abs(ratio)) << name;
+    // Q(n) counts are cellify's order histogram.
+    const auto q = CsvTable::read((run.out / "order_distribution.csv").string());
+    const auto system = q.strings("system");
+    const auto n = q.strings("n");
+    const auto count = q.integers("count");
+    std::size_t rows = 0;
+    for (std::size_t r = 0; r < q.rows(); ++r) {
+      if (system[r] != name) continue;
+      ++rows;
+      EXPECT_EQ(count[r], summary["order_histogram"][n[r]].get<std::int64_t>()) << name << " n=" << n[r];
+    }
+    EXPECT_EQ(rows, summary["order_histogram"].size()) << name;
+  }
+  EXPECT_EQ(j["pooled"]["n_cells"], all_cells);
+  const std::string tables = slurp(run.out / "tables.md");
+  EXPECT_EQ(tables.find("nan"), std::string::npos);
+  fs::remove_all(cells);
+}
