@@ -225,13 +225,19 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     std::vector<double> means(hbar_x.size()), errors(hbar_x.size());
     for (std::size_t b = 0; b < options.bootstrap_resamples; ++b) {
       for (std::size_t k = 0; k < h_of_class.size(); ++k) {
+        // Mean and standard error of a resample, in one pass about the class mean.
         const auto& values = h_of_class[k];
+        const double centre = hbar_y[k], n = static_cast<double>(values.size());
         std::uniform_int_distribution<std::size_t> pick(0, values.size() - 1);
-        std::vector<double> resample(values.size());
-        for (auto& v : resample) v = values[pick(rng)];
-        const auto m = st::mean_with_error(resample);
-        means[k] = m.mean;
-        errors[k] = m.error > 0 ? m.error : hbar_sigma[k];
+        double sum = 0, squares = 0;
+        for (std::size_t draw = 0; draw < values.size(); ++draw) {
+          const double d = values[pick(rng)] - centre;
+          sum += d;
+          squares += d * d;
+        }
+        means[k] = centre + sum / n;
+        const double variance = (squares - sum * sum / n) / (n - 1);
+        errors[k] = variance > 0 ? std::sqrt(variance / n) : hbar_sigma[k];
       }
       slopes.push_back(st::weighted_linear_fit(hbar_x, means, errors).slope);
     }
