@@ -37,3 +37,13 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+
+# solver: the DEM engine, the compression protocol and the compress program.
+add_subdirectory(solver)
+add_subdirectory(apps/compress)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/solver)
+endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench)
+endif()

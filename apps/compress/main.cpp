@@ -1,0 +1,225 @@
+// compress: makes a jammed packing of frictional discs by the study's
+// protocol (random start at phi0, quasi-static affine compression, stop at
+// mechanical stability and the target stress) and writes it in the native
+// packing format. See docs/solver.md.
+
+#include <omp.h>
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "cellstress/io/input_error.hpp"
+#include "cellstress/io/native_format.hpp"
+#include "cellstress/io/progress.hpp"
+#include "cellstress/solver/checkpoint.hpp"
+#include "cellstress/solver/compression.hpp"
+#include "cellstress/solver/packing_adapter.hpp"
+#include "cellstress/version.hpp"
+
+namespace po = boost::program_options;
+using namespace cellstress;
+using solver::Params;
+
+namespace {
+
+struct CheckpointInterval {
+  double seconds = 0;
+  long steps = 0;
+};
+
+// "120s" -> every 120 s of wall time; "50000" -> every 50000 steps.
+CheckpointInterval parse_interval(const std::string& text) {
+  CheckpointInterval interval;
+  try {
+    std::size_t used = 0;
+    if (!text.empty() && text.back() == 's') {
+      interval.seconds = std::stod(text.substr(0, text.size() - 1), &used);
+      if (used == text.size() - 1 && interval.seconds > 0) return interval;
+    } else {
+      interval.steps = std::stol(text, &used);
+      if (used == text.size() && interval.steps > 0) return interval;
+    }
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument("--checkpoint-interval '" + text + "': give seconds as '120s' or steps as '50000'");
+}
+
+std::string fmt(const char* format, double v) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Params p;
+  std::string protocol = "iso", output, params_file, from, checkpoint_path, interval_text = "300s";
+  int threads = 1;
+  po::options_description run("Run");
+  run.add_options()
+      ("help,h", "show this help")
+      ("protocol", po::value(&protocol)->default_value(protocol), "iso (Lx and Ly shrink) or aniso (Ly only)")
+      ("mu", po::value(&p.mu)->default_value(p.mu), "friction coefficient")
+      ("N,N", po::value(&p.n_discs)->default_value(p.n_discs), "number of discs")
+      ("seed", po::value(&p.seed)->default_value(p.seed), "seed of the random start")
+      ("output,o", po::value(&output), "packing file to write (native format)")
+      ("params", po::value(&params_file), "file of 'option = value' lines (command line wins)")
+      ("from", po::value(&from), "start from this packing (native format) instead of a random one")
+      ("strain-rate", po::value(&p.strain_rate)->default_value(p.strain_rate),
+       "fixed compression rate (1/time) while loading; 0: adaptive")
+      ("max-steps", po::value(&p.max_steps)->default_value(p.max_steps), "stop after this many steps (0: no limit)")
+      ("threads", po::value(&threads)->default_value(threads), "OpenMP threads")
+      ("checkpoint", po::value(&checkpoint_path), "checkpoint file (written atomically at the interval)")
+      ("checkpoint-interval", po::value(&interval_text)->default_value(interval_text),
+       "'120s' (wall seconds) or '50000' (steps)")
+      ("resume", "continue the run saved in --checkpoint");
+  po::options_description physics("Physical parameters (defaults and reasons in docs/solver.md)");
+  physics.add_options()
+      ("kn", po::value(&p.kn)->default_value(p.kn), "normal stiffness")
+      ("kt-over-kn", po::value(&p.kt_over_kn)->default_value(p.kt_over_kn), "tangential / normal stiffness")
+      ("restitution", po::value(&p.restitution)->default_value(p.restitution), "normal restitution (dashpot)")
+      ("local-damping", po::value(&p.local_damping)->default_value(p.local_damping),
+       "Cundall local damping coefficient in [0, 1)")
+      ("drag", po::value(&p.drag)->default_value(p.drag), "background drag rate in sqrt(kn / m_mean)")
+      ("density", po::value(&p.density)->default_value(p.density), "mass per unit area")
+      ("phi0", po::value(&p.phi0)->default_value(p.phi0), "area fraction of the random start")
+      ("r-min", po::value(&p.r_min)->default_value(p.r_min), "smallest radius")
+      ("r-max", po::value(&p.r_max)->default_value(p.r_max), "largest radius")
+      ("dt-fraction", po::value(&p.dt_fraction)->default_value(p.dt_fraction),
+       "timestep as a fraction of the stiffest contact time")
+      ("skin", po::value(&p.skin)->default_value(p.skin), "Verlet skin")
+      ("max-strain-per-step", po::value(&p.max_strain_per_step)->default_value(p.max_strain_per_step),
+       "adaptive loading: largest strain per step (gas)")
+      ("inertial-number", po::value(&p.inertial_number)->default_value(p.inertial_number),
+       "adaptive loading: inertial number at Sigma_c")
+      ("hold-target", po::value(&p.hold_target)->default_value(p.hold_target), "held stress / Sigma_c")
+      ("hold-band", po::value(&p.hold_band)->default_value(p.hold_band), "half width of the held band / Sigma_c")
+      ("sigma-c-over-kn", po::value(&p.sigma_c_over_kn)->default_value(p.sigma_c_over_kn), "target stress / kn")
+      ("ek-over-kn", po::value(&p.ek_over_kn)->default_value(p.ek_over_kn),
+       "stability: kinetic energy per disc / (kn rbar^2)");
+  po::options_description all("compress " + std::string(cellstress::version) +
+                              ": makes a jammed packing of frictional discs\n\n"
+                              "compress --protocol iso|aniso --mu MU -N N --seed S -o PACKING [options]");
+  all.add(run).add(physics);
+
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, all), vm);
+    if (vm.count("params")) {
+      const std::string path = vm["params"].as<std::string>();
+      std::ifstream in(path);
+      if (!in) throw io::InputError(path, "cannot open parameter file");
+      try {
+        po::store(po::parse_config_file(in, physics), vm);
+      } catch (const po::error& error) {
+        throw io::InputError(path, error.what());
+      }
+    }
+    if (vm.count("help")) {
+      std::cout << all << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    if (output.empty()) throw std::invalid_argument("no output file: give -o PACKING");
+    if (threads < 1) throw std::invalid_argument("--threads must be >= 1");
+    p.protocol = solver::protocol_from_string(protocol);
+    const CheckpointInterval interval = parse_interval(interval_text);
+    const bool resume = vm.count("resume") > 0;
+    if (resume && checkpoint_path.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
+    omp_set_num_threads(threads);
+
+    std::optional<solver::Compression> run;
+    std::string start = "random";
+    if (resume) {
+      run.emplace(solver::load_checkpoint(checkpoint_path));
+      // Options given now must agree with the run being resumed.
+      const auto saved = solver::parameter_records(run->params());
+      const auto given = solver::parameter_records(p);
+      for (std::size_t k = 0; k < saved.size(); ++k) {
+        const std::string& name = saved[k].first;
+        if (vm.count(name) && !vm[name].defaulted() && saved[k].second != given[k].second)
+          throw io::InputError(checkpoint_path, "checkpoint was made with --" + name + " " + saved[k].second +
+                                                    ", the command line asks for " + given[k].second);
+      }
+      if (!vm["max-steps"].defaulted()) {
+        Params q = run->params();
+        q.max_steps = p.max_steps;
+        run.emplace(q, run->engine(), run->state());
+      }
+      start = "checkpoint";
+      std::cerr << "resuming " << checkpoint_path << " at step " << run->state().step << "\n";
+    } else if (!from.empty()) {
+      std::ifstream in(from);
+      if (!in) throw io::InputError(from, "cannot open packing");
+      const io::Packing packing = io::read_native_packing(in, from);
+      run.emplace(p, solver::start_from_packing(packing));
+      start = from;
+    } else {
+      run.emplace(p);
+    }
+    const Params& params = run->params();
+    std::cerr << "compress: " << solver::to_string(params.protocol) << " mu " << params.mu << ", N "
+              << params.n_discs << ", dt " << fmt("%.4g", run->dt()) << " (" << params.dt_fraction
+              << " of the stiffest contact time " << fmt("%.4g", run->dt() / params.dt_fraction)
+              << "), box " << fmt("%.6g", run->engine().lx) << " x " << fmt("%.6g", run->engine().ly) << ", "
+              << threads << " thread(s)\n";
+
+    io::Progress progress("compress", static_cast<double>(params.max_steps), "steps");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    auto last_checkpoint = t0;
+    const long first_step = run->state().step;
+    long last_checkpoint_step = first_step, last_report_step = first_step;
+    double last_report_ek = 0;
+    while (run->advance()) {
+      const long step = run->state().step;
+      if (!checkpoint_path.empty() &&
+          ((interval.steps > 0 && step - last_checkpoint_step >= interval.steps) ||
+           (interval.seconds > 0 && seconds_since(last_checkpoint) >= interval.seconds))) {
+        solver::save_checkpoint(*run, checkpoint_path);
+        last_checkpoint = std::chrono::steady_clock::now();
+        last_checkpoint_step = step;
+      }
+      if (step % 2000 == 0) {
+        const double ek = run->ek_per_disc(), rate = (step - first_step) / std::max(1e-9, seconds_since(t0));
+        std::string eta;
+        if (run->state().phase == solver::Phase::hold && last_report_ek > ek && ek > run->ek_threshold()) {
+          const double decay = std::log(last_report_ek / ek) / static_cast<double>(step - last_report_step);
+          eta = ", eta " + io::format_duration(std::log(ek / run->ek_threshold()) / decay / rate);
+        }
+        last_report_step = step;
+        last_report_ek = ek;
+        progress.update(static_cast<double>(step),
+                        solver::to_string(run->state().phase) + " phi " + fmt("%.5f", run->phi()) + " S/kn " +
+                            fmt("%.3e", run->driven_stress() / params.kn) + " P/kn " +
+                            fmt("%.3e", run->pressure() / params.kn) + " Ek/kn " +
+                            fmt("%.2e", ek / params.kn) + " z " + fmt("%.3f", run->mean_contacts()) + eta);
+      }
+    }
+    const double wall = seconds_since(t0);
+    solver::RunRecord record;
+    record.wall_seconds = wall;
+    record.threads = threads;
+    record.start = start;
+    io::save_native_packing(solver::to_packing(*run, record), output);
+    const long steps = run->state().step - first_step;
+    progress.finish(run->state().stop_reason + ", phi " + fmt("%.5f", run->phi()));
+    std::cerr << "steps " << steps << ", wall " << fmt("%.2f", wall) << " s, disc-steps/s "
+              << fmt("%.3e", steps * static_cast<double>(params.n_discs) / std::max(wall, 1e-9)) << ", stop "
+              << run->state().stop_reason << ", I at load end " << fmt("%.2e", run->state().inertial_at_load_end)
+              << ", Ek/elastic " << fmt("%.2e", run->ek_to_elastic()) << "\n";
+    return 0;
+  } catch (const std::exception& error) {
+    std::cerr << "compress: " << error.what() << "\n";
+    return 1;
+  }
+}

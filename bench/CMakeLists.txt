@@ -1,0 +1,1 @@
+# Benchmarks of the solver (Google Benchmark); results in bench/solver.md.

@@ -1,0 +1,91 @@
+#pragma once
+// Compression: the study's protocol driving an Engine.
+//
+// Phases:
+//   disperse - box fixed until the driven stress falls below Sigma_c (a
+//              random start at phi0 overlaps; the damping relaxes it);
+//   load     - affine compression (ISO: both lengths, ANISO: Ly only) at
+//              the loading rate, first max_strain_per_step per step (gas),
+//              until the driven stress S reaches Sigma_c;
+//   hold     - a servo keeps S in a band around hold_target Sigma_c: the
+//              box is still inside the band, above it the packing is
+//              unloaded at rate_c = I sqrt(Sigma_c / density) / (2 rbar)
+//              (the target inertial number I at Sigma_c); when S falls
+//              below the band (the packing was not jammed, its stress was
+//              dynamic) loading resumes at a quarter of the previous rate,
+//              never below rate_c; after 5000 steps of loading
+//              without reaching the band it doubles again. So compression is fast in the gas and
+//              slows down each time it meets jamming. Meanwhile the
+//              damping drains the kinetic energy;
+//   done     - Ek per disc < ek_over_kn kn rbar^2 and S >= Sigma_c, or the
+//              step limit.
+// Everything the next step depends on is in Engine and CompressionState, so
+// a run restored from a checkpoint continues bit for bit.
+
+#include <string>
+#include <vector>
+
+#include "cellstress/solver/engine.hpp"
+#include "cellstress/solver/params.hpp"
+
+namespace cellstress::solver {
+
+enum class Phase : int { disperse = 0, load = 1, hold = 2, done = 3 };
+std::string to_string(Phase phase);
+
+struct CompressionState {
+  Phase phase = Phase::disperse;
+  long step = 0;
+  double strain_rate = 0;            // rate of the last step (> 0 compresses)
+  double rate_level = 0;             // current loading rate (0: not yet set)
+  long steps_at_level = 0;           // steps loaded at rate_level since it last changed
+  double inertial_at_load_end = -1;  // inertial number when S first reached Sigma_c (-1: not yet)
+  std::string stop_reason;           // "stable", "max-steps" (empty while running)
+};
+
+// Discs for a start given from outside (--from): box, centres, radii, velocities.
+struct StartDiscs {
+  double lx = 0, ly = 0;
+  std::vector<double> x, y, r, vx, vy, omega;
+  std::vector<std::int64_t> id;
+};
+
+class Compression {
+ public:
+  // Random start: radii uniform in [r_min, r_max], centres uniform, square box
+  // of side sqrt(sum pi r^2 / phi0). Validates params.
+  explicit Compression(const Params& params);
+  Compression(const Params& params, const StartDiscs& start);
+  // Restores a saved run (checkpoint).
+  Compression(const Params& params, Engine engine, CompressionState state);
+
+  // Advances one step (no-op when done). Returns true while not done.
+  bool advance();
+  bool done() const { return state_.phase == Phase::done; }
+
+  const Params& params() const { return params_; }
+  const Engine& engine() const { return engine_; }
+  const CompressionState& state() const { return state_; }
+
+  double dt() const { return engine_.settings.dt; }
+  double phi() const;
+  double driven_stress() const;    // ISO: (Sxx + Syy) / 2, ANISO: Syy
+  double pressure() const;         // (Sxx + Syy) / 2
+  double ek_per_disc() const;
+  double ek_threshold() const;     // per disc
+  double ek_to_elastic() const;    // kinetic / elastic energy
+  double inertial_number() const;  // current rate * 2 rbar * sqrt(density / S)
+  double mean_contacts() const;    // 2 * contacts / N (all discs)
+
+ private:
+  void control();
+
+  Params params_;
+  Engine engine_;
+  CompressionState state_;
+};
+
+// Engine settings derived from the parameters (dt, dashpot, drag).
+EngineSettings engine_settings(const Params& params);
+
+}  // namespace cellstress::solver

@@ -1,0 +1,114 @@
+#pragma once
+// Engine: discrete-element dynamics of frictional discs in a doubly periodic
+// rectangular box whose lengths change with time.
+//
+// - State is structure-of-arrays; at every neighbour-list rebuild the discs
+//   are wrapped into the box and sorted into cell order (locality), so the
+//   index of a disc changes: `id` keeps its identity.
+// - Between rebuilds positions are not wrapped: each pair of the list carries
+//   the image shift (sx, sy) of j fixed at the rebuild.
+// - Half Verlet list (cell lists, skin), rebuilt when the non-affine
+//   displacements plus the affine change of pair distances could have
+//   consumed the skin.
+// - Velocity Verlet. step(fx, fy) multiplies the box lengths by (fx, fy) after
+//   the drift and rescales every centre affinely.
+// - Forces: the pair loop stores each pair's force; every disc then sums its
+//   pairs in a fixed order. Sums over discs go through fixed-size blocks.
+//   Together: the same state gives the same result bit for bit, whatever
+//   the number of threads.
+
+#include <cstdint>
+#include <vector>
+
+#include "cellstress/solver/contact_law.hpp"
+
+namespace cellstress::solver {
+
+struct EngineSettings {
+  LinearCoulombLaw law;
+  double dt = 0;
+  double skin = 0.3;
+  double density = 1;
+  double drag_rate = 0;      // background drag: F = -drag_rate m v, T = -drag_rate I omega
+  double local_damping = 0;  // Cundall: F_a -= alpha |F_a| sign(v_a), per component
+};
+
+// Sums over all discs/pairs after a force evaluation.
+struct Totals {
+  double sxx = 0, syy = 0, sxy = 0, syx = 0;  // system stress (compression positive), contacts only
+  double kinetic = 0;                          // translational + rotational
+  double elastic = 0;                          // 1/2 kn delta^2 + 1/2 kt xi^2 over contacts
+  long contacts = 0;                           // pairs with overlap > 0
+  double max_overlap = 0;
+};
+
+class Engine {
+ public:
+  // Discs (all arrays indexed by current position in the sort order).
+  std::vector<double> x, y, vx, vy, omega, r;
+  std::vector<double> fx, fy, torque;  // forces of the last evaluation (damping included)
+  std::vector<double> mass, inertia;
+  std::vector<std::int64_t> id;
+  double lx = 0, ly = 0;
+
+  // Half neighbour list in CSR form: pairs of disc i are [row[i], row[i+1]).
+  // For a pair p: partner j, image shift, tangential spring, last force on i.
+  std::vector<std::int64_t> row;
+  std::vector<std::int32_t> pj;
+  std::vector<std::int8_t> psx, psy;
+  std::vector<double> pxi;
+  std::vector<double> pfx, pfy, pti, ptj, pfn;
+  // Pairs in which disc j is the second member, ascending: [col[j], col[j+1]) of col_pair.
+  std::vector<std::int64_t> col, col_pair;
+
+  // Reference state of the last rebuild (non-affine displacement check).
+  std::vector<double> x_ref, y_ref;
+  double lx_ref = 0, ly_ref = 0;
+  long rebuilds = 0;
+
+  EngineSettings settings;
+  Totals totals;
+
+  Engine() = default;
+  // Takes the discs (centres anywhere, wrapped here), sets masses from
+  // density, builds the neighbour list and evaluates the initial forces.
+  void init(const EngineSettings& s, double box_x, double box_y, std::vector<double> x0, std::vector<double> y0,
+            std::vector<double> r0, std::vector<std::int64_t> ids);
+
+  // One velocity-Verlet step; box lengths are multiplied by (scale_x, scale_y).
+  void step(double scale_x, double scale_y);
+
+  // Forces and totals for the current positions and velocities; the box
+  // lengths were just multiplied by (scale_x, scale_y) (1 when not). Then
+  // velocities are kicked by F kick / m (the second half of a step; 0 in init).
+  void compute_forces(double scale_x, double scale_y, double kick);
+
+  std::size_t size() const { return x.size(); }
+  std::size_t pair_count() const { return pj.size(); }
+  // Branch vector of pair p (from i to the image of j), current positions.
+  void branch(std::size_t i, std::size_t p, double& dx, double& dy) const {
+    const std::size_t j = pj[p];
+    dx = x[j] + psx[p] * lx - x[i];
+    dy = y[j] + psy[p] * ly - y[i];
+  }
+  // Disc i of pair p (the row owning it).
+  std::vector<std::int32_t> pair_first() const;
+
+  // Rebuilds the neighbour list now (wrap, sort, list, carry the springs over).
+  void rebuild();
+  bool needs_rebuild() const;
+
+  // Rebuilds the column index (col, col_pair) from the pair list.
+  void rebuild_columns();
+
+  int threads() const;
+
+ private:
+  void build_pairs();
+};
+
+// Smallest binary-collision time pi sqrt(m_eff / kn) for discs of radius
+// r_min (the stiffest contact) at the given density.
+double contact_time(double kn, double r_min, double density);
+
+}  // namespace cellstress::solver

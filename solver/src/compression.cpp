@@ -1,0 +1,196 @@
+#include "cellstress/solver/compression.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+namespace cellstress::solver {
+
+std::string to_string(Phase phase) {
+  switch (phase) {
+    case Phase::disperse: return "disperse";
+    case Phase::load: return "load";
+    case Phase::hold: return "hold";
+    case Phase::done: return "done";
+  }
+  return "?";
+}
+
+namespace {
+
+// Steps of loading at one rate, below the held band, after which the rate doubles.
+constexpr long level_steps = 5000;
+
+// Uniform double in [0, 1) from the top 53 bits: the same on every platform
+// (std::uniform_real_distribution is implementation-defined).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+double mean_mass(const Params& p) {
+  // <r^2> of radii uniform in [r_min, r_max]
+  const double a = p.r_min, b = p.r_max;
+  const double r2 = b > a ? (b * b * b - a * a * a) / (3 * (b - a)) : a * a;
+  return p.density * M_PI * r2;
+}
+
+}  // namespace
+
+EngineSettings engine_settings(const Params& p) {
+  EngineSettings s;
+  s.law.kn = p.kn;
+  s.law.kt = p.kt();
+  s.law.mu = p.mu;
+  s.law.zeta = LinearCoulombLaw::zeta_from_restitution(p.restitution);
+  s.dt = p.dt_fraction * contact_time(p.kn, p.r_min, p.density);
+  s.skin = p.skin;
+  s.density = p.density;
+  s.drag_rate = p.drag * std::sqrt(p.kn / mean_mass(p));
+  s.local_damping = p.local_damping;
+  return s;
+}
+
+Compression::Compression(const Params& params) : params_(params) {
+  validate(params_);
+  std::mt19937_64 rng(params_.seed);
+  const std::size_t n = static_cast<std::size_t>(params_.n_discs);
+  std::vector<double> r(n), x(n), y(n);
+  std::vector<std::int64_t> ids(n);
+  double area = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    r[i] = params_.r_min + (params_.r_max - params_.r_min) * uniform01(rng);
+    area += M_PI * r[i] * r[i];
+  }
+  const double side = std::sqrt(area / params_.phi0);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = side * uniform01(rng);
+    y[i] = side * uniform01(rng);
+  }
+  std::iota(ids.begin(), ids.end(), std::int64_t{1});
+  engine_.init(engine_settings(params_), side, side, std::move(x), std::move(y), std::move(r), std::move(ids));
+}
+
+Compression::Compression(const Params& params, const StartDiscs& start) : params_(params) {
+  validate(params_);
+  const std::size_t n = start.x.size();
+  if (n == 0) throw std::invalid_argument("the start packing has no discs");
+  if (!(start.lx > 0 && start.ly > 0)) throw std::invalid_argument("the start packing has no box");
+  params_.n_discs = static_cast<long>(n);
+  const double r_min = *std::min_element(start.r.begin(), start.r.end());
+  if (r_min < params_.r_min) params_.r_min = r_min;  // the timestep follows the smallest disc
+  params_.r_max = std::max(params_.r_max, *std::max_element(start.r.begin(), start.r.end()));
+  engine_.init(engine_settings(params_), start.lx, start.ly, start.x, start.y, start.r, start.id);
+  if (!start.vx.empty()) {
+    // init sorted the discs: put the velocities where their discs went
+    std::vector<std::size_t> index_of(n);
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return start.id[a] < start.id[b]; });
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto it = std::lower_bound(order.begin(), order.end(), engine_.id[k],
+                                       [&](std::size_t a, std::int64_t v) { return start.id[a] < v; });
+      const std::size_t src = *it;
+      engine_.vx[k] = start.vx[src];
+      engine_.vy[k] = start.vy[src];
+      engine_.omega[k] = start.omega.empty() ? 0.0 : start.omega[src];
+    }
+    engine_.compute_forces(1, 1, 0);
+  }
+}
+
+Compression::Compression(const Params& params, Engine engine, CompressionState state)
+    : params_(params), engine_(std::move(engine)), state_(std::move(state)) {
+  validate(params_);
+}
+
+double Compression::phi() const {
+  double a = 0;
+  for (double ri : engine_.r) a += M_PI * ri * ri;
+  return a / (engine_.lx * engine_.ly);
+}
+double Compression::pressure() const { return 0.5 * (engine_.totals.sxx + engine_.totals.syy); }
+double Compression::driven_stress() const {
+  return params_.protocol == Protocol::iso ? pressure() : engine_.totals.syy;
+}
+double Compression::ek_per_disc() const { return engine_.totals.kinetic / static_cast<double>(engine_.size()); }
+double Compression::ek_threshold() const { return params_.ek_over_kn * params_.kn; }
+double Compression::ek_to_elastic() const {
+  return engine_.totals.elastic > 0 ? engine_.totals.kinetic / engine_.totals.elastic : INFINITY;
+}
+double Compression::inertial_number() const {
+  const double s = driven_stress();
+  return s > 0 ? std::fabs(state_.strain_rate) * 2 * std::sqrt(params_.density / s) : INFINITY;
+}
+double Compression::mean_contacts() const {
+  return 2.0 * static_cast<double>(engine_.totals.contacts) / static_cast<double>(engine_.size());
+}
+
+void Compression::control() {
+  const double sigma_c = params_.sigma_c();
+  const double s = driven_stress();
+  const double rate_c = params_.inertial_number * std::sqrt(sigma_c / params_.density) / 2;
+  const double rate_gas = std::max(rate_c, params_.max_strain_per_step / dt());
+  if (state_.rate_level == 0) state_.rate_level = rate_gas;
+  const double loading = params_.strain_rate > 0 ? params_.strain_rate : state_.rate_level;
+  switch (state_.phase) {
+    case Phase::disperse:
+      state_.strain_rate = 0;
+      if (s < sigma_c) state_.phase = Phase::load;
+      break;
+    case Phase::load:
+      state_.strain_rate = loading;
+      if (s >= sigma_c) {
+        state_.inertial_at_load_end = inertial_number();
+        state_.phase = Phase::hold;
+        state_.strain_rate = 0;
+      }
+      break;
+    case Phase::hold: {
+      // Servo: box still inside the band; above it unload at the
+      // quasi-static rate; below it the packing was not jammed at the rate
+      // that brought it there: load again, four times slower.
+      const double error = params_.hold_target - s / sigma_c;
+      const bool was_loading = state_.strain_rate > 0;
+      if (std::fabs(error) < params_.hold_band) {
+        if (was_loading) state_.inertial_at_load_end = inertial_number();
+        state_.strain_rate = 0;
+      } else if (error > 0) {
+        if (!was_loading) {
+          state_.rate_level = std::max(rate_c, 0.25 * state_.rate_level);
+          state_.steps_at_level = 0;
+        } else if (++state_.steps_at_level >= level_steps) {
+          // Loading for long without meeting the band: the packing is not
+          // near jamming any more, speed up again.
+          state_.rate_level = std::min(rate_gas, 2 * state_.rate_level);
+          state_.steps_at_level = 0;
+        }
+        state_.strain_rate = params_.strain_rate > 0 ? params_.strain_rate : state_.rate_level;
+      } else {
+        state_.strain_rate = rate_c * std::max(error / params_.hold_band, -1.0);
+      }
+      break;
+    }
+    case Phase::done: break;
+  }
+  if (state_.phase == Phase::hold && s >= sigma_c && ek_per_disc() < ek_threshold()) {
+    state_.phase = Phase::done;
+    state_.stop_reason = "stable";
+    state_.strain_rate = 0;
+  } else if (params_.max_steps > 0 && state_.step >= params_.max_steps && state_.phase != Phase::done) {
+    state_.phase = Phase::done;
+    state_.stop_reason = "max-steps";
+    state_.strain_rate = 0;
+  }
+}
+
+bool Compression::advance() {
+  if (state_.step == 0 && state_.phase == Phase::disperse) control();
+  if (done()) return false;
+  const double scale = 1 - state_.strain_rate * dt();
+  engine_.step(params_.protocol == Protocol::iso ? scale : 1.0, scale);
+  ++state_.step;
+  control();
+  return !done();
+}
+
+}  // namespace cellstress::solver

@@ -1,0 +1,407 @@
+#include "cellstress/solver/engine.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+
+namespace cellstress::solver {
+namespace {
+
+// Discs per block of the fixed-order sums (independent of the thread count).
+constexpr std::size_t block_size = 256;
+// Below this many discs a parallel region costs more than it saves.
+constexpr std::size_t parallel_threshold = 2048;
+
+// Wraps v into [0, l) and returns the number of box lengths removed.
+int wrap(double& v, double l) {
+  const double k = std::floor(v / l);
+  v -= k * l;
+  if (v >= l) v -= l;  // round-off just below l
+  if (v < 0) v = 0;
+  return static_cast<int>(k);
+}
+
+template <class T>
+void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
+  a.swap(out);
+}
+
+struct HistoryItem {
+  std::int64_t i, j;
+  int sx, sy;
+  double xi;
+};
+
+// A pair is stored once: from the lower index, and for a disc touching its
+// own image with the shift pointing to +x (or +y when sx == 0).
+void canonicalize(HistoryItem& h) {
+  if (h.i > h.j || (h.i == h.j && (h.sx < 0 || (h.sx == 0 && h.sy < 0)))) {
+    std::swap(h.i, h.j);  // the spring elongation is symmetric under the swap
+    h.sx = -h.sx;
+    h.sy = -h.sy;
+  }
+}
+
+}  // namespace
+
+double contact_time(double kn, double r_min, double density) {
+  const double m_min = density * M_PI * r_min * r_min;
+  return M_PI * std::sqrt(0.5 * m_min / kn);
+}
+
+int Engine::threads() const { return omp_get_max_threads(); }
+
+void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vector<double> x0, std::vector<double> y0,
+                  std::vector<double> r0, std::vector<std::int64_t> ids) {
+  settings = s;
+  lx = box_x;
+  ly = box_y;
+  x = std::move(x0);
+  y = std::move(y0);
+  r = std::move(r0);
+  id = std::move(ids);
+  const std::size_t n = x.size();
+  if (y.size() != n || r.size() != n || id.size() != n) throw std::invalid_argument("Engine::init: array sizes differ");
+  vx.assign(n, 0);
+  vy.assign(n, 0);
+  omega.assign(n, 0);
+  fx.assign(n, 0);
+  fy.assign(n, 0);
+  torque.assign(n, 0);
+  mass.resize(n);
+  inertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    mass[i] = s.density * M_PI * r[i] * r[i];
+    inertia[i] = 0.5 * mass[i] * r[i] * r[i];
+  }
+  row.assign(n + 1, 0);
+  rebuild();
+  compute_forces(1, 1, 0);
+}
+
+bool Engine::needs_rebuild() const {
+  const double s_min = std::min({lx / lx_ref, ly / ly_ref, 1.0});
+  const double s_max = std::max({lx / lx_ref, ly / ly_ref, 1.0});
+  const double ax = lx / lx_ref, ay = ly / ly_ref;
+  const std::size_t n = size();
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[i] - x_ref[i] * ax, dy = y[i] - y_ref[i] * ay;
+    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  }
+  const double r_max = n ? *std::max_element(r.begin(), r.end()) : 0;
+  const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max + settings.skin);
+  return 2 * std::sqrt(max_d2) + affine >= settings.skin;
+}
+
+std::vector<std::int32_t> Engine::pair_first() const {
+  std::vector<std::int32_t> first(pair_count());
+  for (std::size_t i = 0; i < size(); ++i)
+    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) first[p] = static_cast<std::int32_t>(i);
+  return first;
+}
+
+void Engine::rebuild() {
+  const std::size_t n = size();
+  // Springs to carry over, in terms of the discs' identities.
+  std::vector<HistoryItem> history;
+  for (std::size_t i = 0; i + 1 < row.size(); ++i)
+    for (std::int64_t p = row[i]; p < row[i + 1]; ++p)
+      if (pxi[p] != 0) history.push_back({static_cast<std::int64_t>(i), pj[p], psx[p], psy[p], pxi[p]});
+
+  std::vector<int> wx(n), wy(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    wx[i] = wrap(x[i], lx);
+    wy[i] = wrap(y[i], ly);
+  }
+  for (auto& h : history) {
+    h.sx += wx[h.j] - wx[h.i];
+    h.sy += wy[h.j] - wy[h.i];
+  }
+
+  // Cell order: counting sort by cell (stable, so a sorted state stays as it is).
+  const double r_max = n ? *std::max_element(r.begin(), r.end()) : 0;
+  const double cut = 2 * r_max + settings.skin;
+  const int ncx = std::max(1, static_cast<int>(lx / cut)), ncy = std::max(1, static_cast<int>(ly / cut));
+  std::vector<int> cell(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = std::min(ncx - 1, static_cast<int>(x[i] / lx * ncx));
+    const int cy = std::min(ncy - 1, static_cast<int>(y[i] / ly * ncy));
+    cell[i] = cy * ncx + cx;
+  }
+  std::vector<std::size_t> cell_start(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+  for (int c : cell) ++cell_start[c + 1];
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  std::vector<std::size_t> order(n);
+  {
+    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[cell[i]]++] = i;
+  }
+  std::vector<std::int64_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::int64_t>(k);
+  for (auto* a : {&x, &y, &vx, &vy, &omega, &r, &fx, &fy, &torque, &mass, &inertia}) permute(*a, order);
+  permute(id, order);
+  for (auto& h : history) {
+    h.i = new_index[h.i];
+    h.j = new_index[h.j];
+    canonicalize(h);
+  }
+
+  build_pairs();
+
+  pxi.assign(pair_count(), 0);
+  for (const auto& h : history) {
+    for (std::int64_t p = row[h.i]; p < row[h.i + 1]; ++p) {
+      if (pj[p] == h.j && psx[p] == h.sx && psy[p] == h.sy) {
+        pxi[p] = h.xi;
+        break;
+      }
+    }
+  }
+  const std::size_t np = pair_count();
+  for (auto* a : {&pfx, &pfy, &pti, &ptj, &pfn}) a->assign(np, 0);
+  rebuild_columns();
+  x_ref = x;
+  y_ref = y;
+  lx_ref = lx;
+  ly_ref = ly;
+  ++rebuilds;
+}
+
+void Engine::build_pairs() {
+  const std::size_t n = size();
+  const double skin = settings.skin;
+  const double r_max = n ? *std::max_element(r.begin(), r.end()) : 0;
+  const double cut = 2 * r_max + skin;
+  const int ncx = std::max(1, static_cast<int>(lx / cut)), ncy = std::max(1, static_cast<int>(ly / cut));
+  // With three cells or more per side every pair has at most one image in
+  // range and cells give it; a smaller box is searched over all images.
+  const bool use_cells = ncx >= 3 && ncy >= 3;
+  std::vector<std::size_t> cell_start;
+  if (use_cells) {
+    cell_start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int cx = std::min(ncx - 1, static_cast<int>(x[i] / lx * ncx));
+      const int cy = std::min(ncy - 1, static_cast<int>(y[i] / ly * ncy));
+      ++cell_start[cy * ncx + cx + 1];
+    }
+    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  }
+  const int kx = static_cast<int>(std::ceil(cut / lx)) + 1, ky = static_cast<int>(std::ceil(cut / ly)) + 1;
+
+  const int nthreads = n >= parallel_threshold ? omp_get_max_threads() : 1;
+  std::vector<std::vector<std::int32_t>> part_j(nthreads);
+  std::vector<std::vector<std::int8_t>> part_sx(nthreads), part_sy(nthreads);
+  std::vector<std::int64_t> count(n + 1, 0);
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    auto& lj = part_j[t];
+    auto& lsx = part_sx[t];
+    auto& lsy = part_sy[t];
+    auto consider = [&](std::size_t i, std::size_t j, int sx, int sy) {
+      const double dx = x[j] + sx * lx - x[i], dy = y[j] + sy * ly - y[i];
+      const double c = r[i] + r[j] + skin;
+      if (dx * dx + dy * dy < c * c) {
+        lj.push_back(static_cast<std::int32_t>(j));
+        lsx.push_back(static_cast<std::int8_t>(sx));
+        lsy.push_back(static_cast<std::int8_t>(sy));
+        return 1;
+      }
+      return 0;
+    };
+    for (std::size_t i = begin; i < end; ++i) {
+      std::int64_t c = 0;
+      if (use_cells) {
+        const int cx = std::min(ncx - 1, static_cast<int>(x[i] / lx * ncx));
+        const int cy = std::min(ncy - 1, static_cast<int>(y[i] / ly * ncy));
+        for (int oy = -1; oy <= 1; ++oy) {
+          int ny = cy + oy, sy = 0;
+          if (ny < 0) ny += ncy, sy = -1;
+          if (ny >= ncy) ny -= ncy, sy = 1;
+          for (int ox = -1; ox <= 1; ++ox) {
+            int nx = cx + ox, sx = 0;
+            if (nx < 0) nx += ncx, sx = -1;
+            if (nx >= ncx) nx -= ncx, sx = 1;
+            const std::size_t cc = static_cast<std::size_t>(ny) * ncx + nx;
+            for (std::size_t j = std::max(cell_start[cc], i + 1); j < cell_start[cc + 1]; ++j) c += consider(i, j, sx, sy);
+          }
+        }
+      } else {
+        for (std::size_t j = i; j < n; ++j)
+          for (int sy = -ky; sy <= ky; ++sy)
+            for (int sx = -kx; sx <= kx; ++sx) {
+              if (j == i && (sx < 0 || (sx == 0 && sy <= 0))) continue;  // each self-image once
+              c += consider(i, j, sx, sy);
+            }
+      }
+      count[i + 1] = c;
+    }
+  }
+  row.assign(n + 1, 0);
+  std::partial_sum(count.begin(), count.end(), row.begin());
+  pj.clear();
+  psx.clear();
+  psy.clear();
+  for (int t = 0; t < nthreads; ++t) {
+    pj.insert(pj.end(), part_j[t].begin(), part_j[t].end());
+    psx.insert(psx.end(), part_sx[t].begin(), part_sx[t].end());
+    psy.insert(psy.end(), part_sy[t].begin(), part_sy[t].end());
+  }
+}
+
+void Engine::rebuild_columns() {
+  const std::size_t n = size();
+  col.assign(n + 1, 0);
+  for (auto j : pj) ++col[j + 1];
+  std::partial_sum(col.begin(), col.end(), col.begin());
+  col_pair.assign(pj.size(), 0);
+  std::vector<std::int64_t> fill(col.begin(), col.end() - 1);
+  for (std::size_t p = 0; p < pj.size(); ++p) col_pair[fill[pj[p]]++] = static_cast<std::int64_t>(p);
+}
+
+void Engine::step(double scale_x, double scale_y) {
+  const double dt = settings.dt, half = 0.5 * dt;
+  const std::size_t n = size();
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inv_m = 1 / mass[i];
+    vx[i] += fx[i] * half * inv_m;
+    vy[i] += fy[i] * half * inv_m;
+    omega[i] += torque[i] * half / inertia[i];
+    x[i] = (x[i] + vx[i] * dt) * scale_x;
+    y[i] = (y[i] + vy[i] * dt) * scale_y;
+  }
+  lx *= scale_x;
+  ly *= scale_y;
+  if (needs_rebuild()) rebuild();
+  compute_forces(scale_x, scale_y, half);
+}
+
+void Engine::compute_forces(double scale_x, double scale_y, double kick) {
+  const std::size_t n = size();
+  const std::size_t nblocks = (n + block_size - 1) / block_size;
+  std::vector<Totals> block(nblocks);
+  const LinearCoulombLaw law = settings.law;
+  const double dt = settings.dt;
+  // Relative displacement of i from the affine rescaling of this step, per
+  // unit of the current branch component: d_old = d / scale.
+  const double ex = (scale_x - 1) / scale_x, ey = (scale_y - 1) / scale_y;
+  const double box_x = lx, box_y = ly;
+
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    Totals t;
+    const std::size_t i_end = std::min(n, (b + 1) * block_size);
+    for (std::size_t i = b * block_size; i < i_end; ++i) {
+      const double xi_ = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = omega[i], mi = mass[i];
+      for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
+        const std::size_t j = pj[p];
+        const double dx = x[j] + psx[p] * box_x - xi_, dy = y[j] + psy[p] * box_y - yi;
+        const double rsum = ri + r[j];
+        const double d2 = dx * dx + dy * dy;
+        if (d2 >= rsum * rsum) {
+          pxi[p] = 0;
+          pfx[p] = pfy[p] = pti[p] = ptj[p] = pfn[p] = 0;
+          continue;
+        }
+        const double dist = std::sqrt(d2), inv = 1 / dist;
+        const double nx = dx * inv, ny = dy * inv, tx = -ny, ty = nx;
+        const double overlap = rsum - dist;
+        const double ai = ri - 0.5 * overlap, aj = r[j] - 0.5 * overlap;
+        const double dvx = vxi - vx[j], dvy = vyi - vy[j];
+        PairMotion motion;
+        motion.overlap = overlap;
+        motion.vn = dvx * nx + dvy * ny;
+        motion.vt = dvx * tx + dvy * ty + wi * ai + omega[j] * aj;
+        motion.m_eff = mi * mass[j] / (mi + mass[j]);
+        const double affine_t = -(ex * dx * tx + ey * dy * ty);
+        const PairForce f = law.evaluate(motion, pxi[p], dt, affine_t);
+        const double fxi = -f.fn * nx + f.ft * tx, fyi = -f.fn * ny + f.ft * ty;
+        pfx[p] = fxi;
+        pfy[p] = fyi;
+        pti[p] = ai * f.ft;
+        ptj[p] = aj * f.ft;
+        pfn[p] = f.fn;
+        t.sxx -= dx * fxi;
+        t.syy -= dy * fyi;
+        t.sxy -= dx * fyi;
+        t.syx -= dy * fxi;
+        t.elastic += 0.5 * (law.kn * overlap * overlap + law.kt * pxi[p] * pxi[p]);
+        ++t.contacts;
+        t.max_overlap = std::max(t.max_overlap, overlap);
+      }
+    }
+    block[b] = t;
+  }
+
+  const double drag = settings.drag_rate, alpha = settings.local_damping;
+  auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    double kinetic = 0;
+    const std::size_t i_end = std::min(n, (b + 1) * block_size);
+    for (std::size_t i = b * block_size; i < i_end; ++i) {
+      double Fx = 0, Fy = 0, T = 0;
+      for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
+        Fx += pfx[p];
+        Fy += pfy[p];
+        T += pti[p];
+      }
+      for (std::int64_t q = col[i]; q < col[i + 1]; ++q) {
+        const std::int64_t p = col_pair[q];
+        Fx -= pfx[p];
+        Fy -= pfy[p];
+        T += ptj[p];
+      }
+      if (drag > 0) {
+        Fx -= drag * mass[i] * vx[i];
+        Fy -= drag * mass[i] * vy[i];
+        T -= drag * inertia[i] * omega[i];
+      }
+      if (alpha > 0) {
+        Fx -= alpha * std::fabs(Fx) * sign(vx[i]);
+        Fy -= alpha * std::fabs(Fy) * sign(vy[i]);
+        T -= alpha * std::fabs(T) * sign(omega[i]);
+      }
+      fx[i] = Fx;
+      fy[i] = Fy;
+      torque[i] = T;
+      const double inv_m = 1 / mass[i];
+      vx[i] += Fx * kick * inv_m;
+      vy[i] += Fy * kick * inv_m;
+      omega[i] += T * kick / inertia[i];
+      kinetic += 0.5 * (mass[i] * (vx[i] * vx[i] + vy[i] * vy[i]) + inertia[i] * omega[i] * omega[i]);
+    }
+    block[b].kinetic = kinetic;
+  }
+
+  Totals sum;
+  for (const auto& t : block) {
+    sum.sxx += t.sxx;
+    sum.syy += t.syy;
+    sum.sxy += t.sxy;
+    sum.syx += t.syx;
+    sum.kinetic += t.kinetic;
+    sum.elastic += t.elastic;
+    sum.contacts += t.contacts;
+    sum.max_overlap = std::max(sum.max_overlap, t.max_overlap);
+  }
+  const double area = lx * ly;
+  sum.sxx /= area;
+  sum.syy /= area;
+  sum.sxy /= area;
+  sum.syx /= area;
+  totals = sum;
+}
+
+}  // namespace cellstress::solver

@@ -1,0 +1,147 @@
+#include "cellstress/solver/packing_adapter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <stdexcept>
+
+#include "cellstress/version.hpp"
+
+namespace cellstress::solver {
+namespace {
+
+std::string text(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> parameter_records(const Params& p) {
+  return {
+      {"protocol", to_string(p.protocol)},
+      {"mu", text(p.mu)},
+      {"N", std::to_string(p.n_discs)},
+      {"seed", std::to_string(p.seed)},
+      {"kn", text(p.kn)},
+      {"kt-over-kn", text(p.kt_over_kn)},
+      {"restitution", text(p.restitution)},
+      {"local-damping", text(p.local_damping)},
+      {"drag", text(p.drag)},
+      {"density", text(p.density)},
+      {"phi0", text(p.phi0)},
+      {"r-min", text(p.r_min)},
+      {"r-max", text(p.r_max)},
+      {"dt-fraction", text(p.dt_fraction)},
+      {"skin", text(p.skin)},
+      {"strain-rate", text(p.strain_rate)},
+      {"max-strain-per-step", text(p.max_strain_per_step)},
+      {"inertial-number", text(p.inertial_number)},
+      {"hold-target", text(p.hold_target)},
+      {"hold-band", text(p.hold_band)},
+      {"sigma-c-over-kn", text(p.sigma_c_over_kn)},
+      {"ek-over-kn", text(p.ek_over_kn)},
+  };
+}
+
+io::Packing to_packing(const Compression& run, const RunRecord& record) {
+  const Engine& e = run.engine();
+  const std::size_t n = e.size();
+  io::Packing packing;
+  packing.lx = e.lx;
+  packing.ly = e.ly;
+  packing.has_velocities = true;
+  packing.has_forces = true;
+
+  // Output in id order; wrapped positions and the box lengths each disc moved by.
+  std::vector<std::size_t> by_id(n);
+  std::iota(by_id.begin(), by_id.end(), 0);
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return e.id[a] < e.id[b]; });
+  std::vector<std::size_t> out_index(n);
+  std::vector<int> wx(n), wy(n);
+  packing.discs.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = by_id[k];
+    out_index[i] = k;
+    io::Disc& d = packing.discs[k];
+    d.id = e.id[i];
+    d.x = e.x[i];
+    d.y = e.y[i];
+    wx[i] = static_cast<int>(std::floor(d.x / e.lx));
+    wy[i] = static_cast<int>(std::floor(d.y / e.ly));
+    d.x -= wx[i] * e.lx;
+    d.y -= wy[i] * e.ly;
+    if (d.x >= e.lx) d.x = 0;  // round-off just below lx
+    if (d.y >= e.ly) d.y = 0;
+    d.r = e.r[i];
+    d.vx = e.vx[i];
+    d.vy = e.vy[i];
+    d.omega = e.omega[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::int64_t p = e.row[i]; p < e.row[i + 1]; ++p) {
+      if (!(e.pfn[p] > 0)) continue;
+      const std::size_t j = e.pj[p];
+      double dx, dy;
+      e.branch(i, p, dx, dy);
+      const double dist = std::hypot(dx, dy);
+      const double overlap = e.r[i] + e.r[j] - dist;
+      const double a = e.r[i] - 0.5 * overlap;
+      io::Contact c;
+      c.i = out_index[i];
+      c.j = out_index[j];
+      c.sx = e.psx[p] + wx[j] - wx[i];
+      c.sy = e.psy[p] + wy[j] - wy[i];
+      c.fx = e.pfx[p];
+      c.fy = e.pfy[p];
+      c.has_point = true;
+      const io::Disc& di = packing.discs[c.i];
+      c.px = di.x + a * dx / dist;
+      c.py = di.y + a * dy / dist;
+      packing.contacts.push_back(c);
+    }
+  }
+
+  const CompressionState& s = run.state();
+  packing.metadata = parameter_records(run.params());
+  auto meta = [&](const std::string& key, const std::string& value) { packing.metadata.emplace_back(key, value); };
+  meta("program", std::string("cellstress-compress ") + cellstress::version);
+  meta("start", record.start);
+  meta("threads", std::to_string(record.threads));
+  meta("dt", text(run.dt()));
+  meta("final-phi", text(run.phi()));
+  meta("Sigma-xx", text(e.totals.sxx));
+  meta("Sigma-yy", text(e.totals.syy));
+  meta("Sigma-xy", text(0.5 * (e.totals.sxy + e.totals.syx)));
+  meta("Sigma-over-kn-driven", text(run.driven_stress() / run.params().kn));
+  meta("steps", std::to_string(s.step));
+  meta("wall-seconds", text(record.wall_seconds));
+  meta("stop-reason", s.stop_reason.empty() ? "running" : s.stop_reason);
+  meta("phase", to_string(s.phase));
+  meta("ek-per-disc-over-kn", text(run.ek_per_disc() / run.params().kn));
+  meta("ek-over-elastic", text(run.ek_to_elastic()));
+  meta("inertial-number-at-load-end", text(s.inertial_at_load_end));
+  return packing;
+}
+
+StartDiscs start_from_packing(const io::Packing& packing) {
+  StartDiscs start;
+  start.lx = packing.lx;
+  start.ly = packing.ly;
+  for (const io::Disc& d : packing.discs) {
+    start.x.push_back(d.x);
+    start.y.push_back(d.y);
+    start.r.push_back(d.r);
+    start.id.push_back(d.id);
+    if (packing.has_velocities) {
+      start.vx.push_back(d.vx);
+      start.vy.push_back(d.vy);
+      start.omega.push_back(d.omega);
+    }
+  }
+  return start;
+}
+
+}  // namespace cellstress::solver

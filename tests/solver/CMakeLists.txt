@@ -1,0 +1,9 @@
+add_executable(solver_tests
+  engine_test.cpp
+)
+target_link_libraries(solver_tests PRIVATE cellstress::solver_io GTest::gtest_main)
+target_compile_definitions(solver_tests PRIVATE
+  COMPRESS_EXE="$<TARGET_FILE:compress>"
+  SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(solver_tests compress)
+gtest_discover_tests(solver_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 30)

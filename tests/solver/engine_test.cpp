@@ -1,0 +1,281 @@
+// Engine physics on hand-made cases: binary collisions, energy, friction,
+// Newton's third law, affine rescaling, periodic images and wraps.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "cellstress/solver/compression.hpp"
+#include "cellstress/solver/engine.hpp"
+
+#include <omp.h>
+
+using namespace cellstress::solver;
+
+namespace {
+
+EngineSettings settings(double mu, double restitution, double dt_fraction = 0.02) {
+  EngineSettings s;
+  s.law.kn = 1e7;
+  s.law.kt = 1e7 * 2 / 7;
+  s.law.mu = mu;
+  s.law.zeta = LinearCoulombLaw::zeta_from_restitution(restitution);
+  s.dt = dt_fraction * contact_time(1e7, 1.0, 1.0);
+  return s;
+}
+
+std::vector<std::int64_t> ids(std::size_t n) {
+  std::vector<std::int64_t> v(n);
+  std::iota(v.begin(), v.end(), 1);
+  return v;
+}
+
+// Index of the disc with the given id (the engine sorts discs).
+std::size_t find(const Engine& e, std::int64_t id) {
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (e.id[i] == id) return i;
+  ADD_FAILURE() << "no disc " << id;
+  return 0;
+}
+
+double total_energy(const Engine& e) { return e.totals.kinetic + e.totals.elastic; }
+
+// A dense random system with velocities (overlapping discs, forces at work).
+Engine random_dense(double mu, double restitution, unsigned seed, std::size_t n = 60) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> x(n), y(n), r(n);
+  double area = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    r[i] = 0.667 + 0.666 * u(rng);
+    area += M_PI * r[i] * r[i];
+  }
+  const double side = std::sqrt(area / 0.86);
+  for (std::size_t i = 0; i < n; ++i) x[i] = side * u(rng), y[i] = side * u(rng);
+  Engine e;
+  e.init(settings(mu, restitution), side, side, x, y, r, ids(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    e.vx[i] = 2 * u(rng) - 1;
+    e.vy[i] = 2 * u(rng) - 1;
+    e.omega[i] = 2 * u(rng) - 1;
+  }
+  e.compute_forces(1, 1, 0);
+  return e;
+}
+
+}  // namespace
+
+TEST(ContactLaw, RestitutionFormulaInvertsDampingRatio) {
+  for (double e : {0.05, 0.1, 0.5, 0.9}) {
+    EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(LinearCoulombLaw::zeta_from_restitution(e)), e, 1e-12);
+  }
+  EXPECT_EQ(LinearCoulombLaw::zeta_from_restitution(1.0), 0.0);
+}
+
+TEST(ContactLaw, TangentialLoadBelowCoulombLimitSticksAboveItSlides) {
+  LinearCoulombLaw law;
+  law.kn = 1e7;
+  law.kt = 2e6;
+  law.mu = 0.5;
+  const double overlap = 1e-4, fn = law.kn * overlap;  // 1000
+  PairMotion m{overlap, 0.0, 0.0, 1.0};
+  // Tangential displacement giving kt * xi = 0.8 mu fn: sticks, elastic force.
+  double xi = 0;
+  const double stick = 0.8 * law.mu * fn / law.kt;
+  PairForce f = law.evaluate(m, xi, 1.0, stick);
+  EXPECT_DOUBLE_EQ(f.fn, fn);
+  EXPECT_DOUBLE_EQ(f.ft, -law.kt * stick);
+  EXPECT_DOUBLE_EQ(xi, stick);
+  // 1.5 mu fn: slides, force on the cone, spring cut back to it.
+  xi = 0;
+  const double slide = 1.5 * law.mu * fn / law.kt;
+  f = law.evaluate(m, xi, 1.0, slide);
+  EXPECT_DOUBLE_EQ(f.ft, -law.mu * fn);
+  EXPECT_DOUBLE_EQ(xi, law.mu * fn / law.kt);
+  // Further slip in the same direction keeps the force on the cone.
+  f = law.evaluate(m, xi, 1.0, slide);
+  EXPECT_DOUBLE_EQ(f.ft, -law.mu * fn);
+  // Reversing sticks again: unloading is elastic.
+  f = law.evaluate(m, xi, 1.0, -0.5 * law.mu * fn / law.kt);
+  EXPECT_DOUBLE_EQ(f.ft, -0.5 * law.mu * fn);
+}
+
+// Restitution of a head-on collision of two unit discs at timestep dt_fraction t_c.
+double measured_restitution(double e, double dt_fraction) {
+  Engine eng;
+  eng.init(settings(0.5, e, dt_fraction), 40, 40, {10.0, 12.2}, {20.0, 20.0}, {1.0, 1.0}, ids(2));
+  eng.vx[find(eng, 1)] = 1;
+  eng.vx[find(eng, 2)] = -1;
+  bool touched = false;
+  for (int k = 0; k < 1000000; ++k) {
+    eng.step(1, 1);
+    if (eng.totals.contacts > 0) touched = true;
+    if (touched && eng.totals.contacts == 0) break;
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_EQ(eng.totals.contacts, 0);
+  EXPECT_NEAR(eng.vx[0] + eng.vx[1], 0.0, 1e-12);  // momentum
+  return (eng.vx[find(eng, 2)] - eng.vx[find(eng, 1)]) / 2.0;
+}
+
+TEST(Engine, HeadOnCollisionHasTheAnalyticRestitution) {
+  // The dashpot sees the half-step velocity: the error is first order in dt.
+  for (double e : {0.1, 0.5, 0.9}) {
+    const double coarse = measured_restitution(e, 0.04), fine = measured_restitution(e, 0.0025);
+    EXPECT_NEAR(coarse, e, 0.25 * e) << "restitution " << e;
+    EXPECT_NEAR(fine, e, 0.02 * e) << "restitution " << e;
+    EXPECT_LT(std::fabs(fine - e), 0.15 * std::fabs(coarse - e) + 1e-4) << "restitution " << e;
+  }
+}
+
+// Square lattice of spacing 2 with slightly larger, jittered discs: every
+// disc in contact with its neighbours, random velocities and spins.
+Engine lattice(double mu, double restitution, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int side = 8;
+  std::vector<double> x, y, r;
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < side; ++b) {
+      x.push_back(2.0 * a + 0.05 * u(rng));
+      y.push_back(2.0 * b + 0.05 * u(rng));
+      r.push_back(1.0 + 0.02 * u(rng));
+    }
+  Engine e;
+  e.init(settings(mu, restitution), 2.0 * side, 2.0 * side, x, y, r, ids(x.size()));
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    e.vx[i] = 20 * (u(rng) - 0.5);
+    e.vy[i] = 20 * (u(rng) - 0.5);
+    e.omega[i] = 20 * (u(rng) - 0.5);
+  }
+  e.compute_forces(1, 1, 0);
+  return e;
+}
+
+TEST(Engine, EnergyIsConservedWithoutDamping) {
+  Engine e = lattice(0.0, 1.0, 3);
+  const double e0 = total_energy(e);
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    e.step(1, 1);
+    worst = std::max(worst, std::fabs(total_energy(e) - e0));
+  }
+  EXPECT_GT(e.totals.kinetic, 0.1 * e0);  // energy moves between kinetic and elastic
+  EXPECT_LT(worst, 3e-3 * e0) << "E0 " << e0;
+}
+
+TEST(Engine, FrictionWithoutDampingNeverCreatesEnergy) {
+  Engine e = lattice(0.3, 1.0, 4);
+  const double e0 = total_energy(e);
+  for (int k = 0; k < 20000; ++k) e.step(1, 1);
+  EXPECT_LT(total_energy(e), e0 * (1 + 1e-3));
+}
+
+TEST(Engine, DampingOnlyRemovesEnergy) {
+  Engine e = random_dense(0.5, 0.3, 4);
+  const double start = total_energy(e);
+  for (int k = 0; k < 5000; ++k) e.step(1, 1);
+  EXPECT_LT(total_energy(e), 0.5 * start);
+}
+
+TEST(Engine, ForcesAndTorquesBalanceNewtonsThirdLaw) {
+  Engine e = random_dense(0.5, 0.3, 5);
+  for (int k = 0; k < 300; ++k) e.step(1, 1);  // build up tangential springs
+  double sum_fx = 0, sum_fy = 0, sum_t = 0, scale = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    sum_fx += e.fx[i];
+    sum_fy += e.fy[i];
+    sum_t += e.torque[i];
+    scale += std::fabs(e.fx[i]) + std::fabs(e.fy[i]);
+  }
+  // Orbital moment of the pair forces about the origin, through branch vectors.
+  double orbital = 0;
+  long sliding_or_sticking = 0;
+  const auto first = e.pair_first();
+  for (std::size_t p = 0; p < e.pair_count(); ++p) {
+    double dx, dy;
+    e.branch(first[p], p, dx, dy);
+    orbital -= dx * e.pfy[p] - dy * e.pfx[p];  // the force on j is -F_i at offset d from i
+    if (e.pti[p] != 0) ++sliding_or_sticking;
+  }
+  ASSERT_GT(scale, 0);
+  ASSERT_GT(sliding_or_sticking, 10);
+  EXPECT_LT(std::fabs(sum_fx), 1e-12 * scale);
+  EXPECT_LT(std::fabs(sum_fy), 1e-12 * scale);
+  EXPECT_LT(std::fabs(sum_t + orbital), 1e-10 * scale);
+}
+
+TEST(Engine, AffineRescalingKeepsScaledCoordinates) {
+  // Dilute, at rest: only the box deformation moves the discs.
+  Engine e;
+  e.init(settings(0.5, 0.5), 30, 20, {1.0, 12.0, 25.0}, {3.0, 17.0, 9.0}, {1.0, 0.8, 1.2}, ids(3));
+  std::vector<double> sx(3), sy(3);
+  for (std::size_t i = 0; i < 3; ++i) sx[i] = e.x[i] / e.lx, sy[i] = e.y[i] / e.ly;
+  for (int k = 0; k < 100; ++k) e.step(0.999, 0.998);
+  EXPECT_NEAR(e.lx, 30 * std::pow(0.999, 100), 1e-12);
+  EXPECT_NEAR(e.ly, 20 * std::pow(0.998, 100), 1e-12);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(e.x[i] / e.lx, sx[i], 1e-14);
+    EXPECT_NEAR(e.y[i] / e.ly, sy[i], 1e-14);
+  }
+}
+
+TEST(Engine, DiscTouchesItsOwnImagesInASmallBox) {
+  // One disc of radius 1 in a 1.8 x 1.9 box: it overlaps its image in x and in y.
+  Engine e;
+  e.init(settings(0.5, 0.5), 1.8, 1.9, {0.5}, {0.7}, {1.0}, ids(1));
+  int contacts = 0;
+  for (std::size_t p = 0; p < e.pair_count(); ++p)
+    if (e.pfn[p] > 0) {
+      ++contacts;
+      EXPECT_EQ(e.pj[p], 0);
+      EXPECT_TRUE((e.psx[p] == 1 && e.psy[p] == 0) || (e.psx[p] == 0 && e.psy[p] == 1));
+    }
+  EXPECT_EQ(contacts, 2);  // each image pair once
+  EXPECT_EQ(e.fx[0], 0.0);
+  EXPECT_EQ(e.fy[0], 0.0);
+  // Stress: Sxx = kn (2 - 1.8) * 1.8 / A, Syy = kn (2 - 1.9) * 1.9 / A.
+  const double area = 1.8 * 1.9;
+  EXPECT_NEAR(e.totals.sxx, 1e7 * 0.2 * 1.8 / area, 1e-6);
+  EXPECT_NEAR(e.totals.syy, 1e7 * 0.1 * 1.9 / area, 1e-6);
+}
+
+TEST(Engine, TwoDiscsTouchThroughTwoImages) {
+  // Centres 1.8 apart in a box 3.6 wide: in contact directly and across the boundary.
+  Engine e;
+  e.init(settings(0.5, 0.5), 3.6, 10, {0.2, 2.0}, {5.0, 5.0}, {1.0, 1.0}, ids(2));
+  int contacts = 0;
+  for (std::size_t p = 0; p < e.pair_count(); ++p) contacts += e.pfn[p] > 0;
+  EXPECT_EQ(contacts, 2);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(e.fx[i], 0.0, 1e-6);  // pushed equally from both sides
+}
+
+TEST(Engine, TangentialSpringSurvivesWrapAndRebuild) {
+  // Two discs pressed together through both y images (box 3.98 high) drift
+  // across the x boundary while one spins: the springs must evolve exactly
+  // as in a copy that stays inside the box.
+  auto make = [](double x0) {
+    Engine e;
+    e.init(settings(10.0, 0.5), 40, 3.98, {x0, x0}, {0.5, 2.49}, {1.0, 1.0}, ids(2));
+    for (std::size_t i = 0; i < 2; ++i) e.vx[i] = 50;
+    e.omega[find(e, 1)] = 0.3;
+    return e;
+  };
+  Engine crossing = make(39.0), inside = make(5.0);
+  for (int k = 0; k < 4000; ++k) {
+    crossing.step(1, 1);
+    inside.step(1, 1);
+  }
+  EXPECT_GT(crossing.rebuilds, 2);
+  EXPECT_EQ(crossing.totals.contacts, 2);
+  auto spring = [](const Engine& e) {
+    double xi = 0;
+    for (std::size_t p = 0; p < e.pair_count(); ++p) xi += std::fabs(e.pxi[p]);
+    return xi;
+  };
+  ASSERT_GT(spring(inside), 0.0);
+  EXPECT_NEAR(spring(crossing), spring(inside), 1e-9 * spring(inside));
+  EXPECT_NEAR(crossing.omega[find(crossing, 1)], inside.omega[find(inside, 1)], 1e-9);
+}
