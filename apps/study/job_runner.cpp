@@ -202,6 +202,10 @@ class Scheduler {
       it = pids_.erase(it);
       const Job& job = jobs_[k];
       const double seconds = std::chrono::duration<double>(Clock::now() - running_[k].start).count();
+      // The lock is held until job.done is written, so that no other study
+      // process sees the job unfinished and redoes it.
+      const auto lock = std::move(running_[k].lock);
+      running_.erase(k);  // before the progress line, which counts the running jobs
       JobResult& result = results_[k];
       result.seconds = seconds;
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
@@ -215,7 +219,6 @@ class Scheduler {
         say(job.name + ": FAILED (exit " + std::to_string(result.exit_code) + "), see " + job.dir +
             "/job.log: " + last_log_line(fs::path(job.dir) / "job.log"));
       }
-      running_.erase(k);
     }
   }
 
@@ -228,18 +231,25 @@ class Scheduler {
         per_stage[jobs_[k].stage].first += results_[k].seconds;
         per_stage[jobs_[k].stage].second += 1;
       }
+    // A stage with no job run yet counts as nothing: the estimate is then a
+    // lower bound, marked so.
     double left = 0;
+    bool lower_bound = false;
     for (std::size_t k = 0; k < jobs_.size(); ++k) {
       if (results_[k].status != JobStatus::pending) continue;
       auto it = per_stage.find(jobs_[k].stage);
-      if (it == per_stage.end()) return "?";
+      if (it == per_stage.end()) {
+        lower_bound = true;
+        continue;
+      }
       double mean = it->second.first / it->second.second;
       left += mean;
       auto r = running_.find(k);
       if (r != running_.end())
         left -= std::min(mean, std::chrono::duration<double>(Clock::now() - r->second.start).count());
     }
-    return io::format_duration(left / parallel_);
+    if (lower_bound && left == 0) return "?";
+    return (lower_bound ? ">" : "") + io::format_duration(left / parallel_);
   }
 
   void say(const std::string& what) {
