@@ -1,6 +1,7 @@
-// Fuzzes read_lammps_contact_dump against a fixed packing (atom ids 1..40
-// in an 11.4 x 11.4 box, as in data/lammps/discs.atoms, plus ids 5, 7, 9 of
-// data/lammps/tiny.atoms), with the column mappings of the shipped samples.
+// Fuzzes read_lammps_contact_dump against fixed packings (atom ids 1..40
+// in an 11.4 x 11.4 box as in data/lammps/discs.atoms; a 4 x 2 box with the
+// ids of data/lammps/tiny.atoms and self.atoms), with the column mappings
+// of the shipped samples.
 // Any input must either parse or throw InputError.
 #include <cstdint>
 #include <cstdlib>
@@ -14,7 +15,7 @@ using namespace cellstress::io;
 
 namespace {
 
-Packing fixed_packing() {
+Packing ids_1_to_40() {
   Packing packing;
   packing.lx = packing.ly = 11.4;
   for (int id = 1; id <= 40; ++id) {
@@ -28,21 +29,30 @@ Packing fixed_packing() {
   return packing;
 }
 
+// A box so small that discs overlap their own images (as data/lammps/tiny.atoms).
+Packing tiny_box() {
+  Packing packing;
+  packing.lx = 4;
+  packing.ly = 2;
+  packing.discs = {{5, 0.5, 1, 1.05}, {7, 2, 1, 0.5}, {9, 3.45, 1, 0.5}, {1, 0.5, 1, 1.05}, {2, 2, 1, 2.1}};
+  return packing;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const Packing base = fixed_packing();
+  static const Packing packings[] = {ids_1_to_40(), tiny_box()};
   static const ContactColumns mappings[] = {
       parse_contact_columns(default_contact_columns),
       parse_contact_columns("i=c_pa[1],j=c_pa[2],fx=c_f[1]+c_t[1],fy=c_f[2]+c_t[2],dx=-c_d[1],dy=-c_d[2]"),
   };
   const std::string text(reinterpret_cast<const char*>(data), size);
-  for (const ContactColumns& columns : mappings) {
-    for (ForceOn force_on : {ForceOn::i, ForceOn::j}) {
+  for (const Packing& base : packings) {
+    for (const ContactColumns& columns : mappings) {
       Packing packing = base;
       std::istringstream in(text);
       try {
-        read_lammps_contact_dump(in, "fuzz", columns, force_on, packing);
+        read_lammps_contact_dump(in, "fuzz", columns, &columns == mappings ? ForceOn::i : ForceOn::j, packing);
         for (const Contact& contact : packing.contacts)
           if (contact.i >= packing.discs.size() || contact.j >= packing.discs.size()) std::abort();
       } catch (const InputError&) {

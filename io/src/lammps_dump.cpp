@@ -325,6 +325,62 @@ bool nearest_shift(double target, double offset, double length, int& shift) {
   return true;
 }
 
+// Shifts s (in box lengths) for which |offset + (sx lx, sy ly)| < reach;
+// for a disc and its own images (`self`, offset zero) s != 0, one of each
+// pair +-s. Fails when reach exceeds 10 box lengths.
+std::vector<std::pair<int, int>> images_within(double offset_x, double offset_y, double reach, bool self,
+                                               const Packing& packing, const LineReader& reader,
+                                               const std::string& what) {
+  if (reach > 10 * packing.lx || reach > 10 * packing.ly)
+    reader.fail(what + " span more than 10 box lengths: map dx,dy in the contact columns");
+  std::vector<std::pair<int, int>> images;
+  const int lo_x = static_cast<int>(std::ceil((-reach - offset_x) / packing.lx));
+  const int hi_x = static_cast<int>(std::floor((reach - offset_x) / packing.lx));
+  const int lo_y = static_cast<int>(std::ceil((-reach - offset_y) / packing.ly));
+  const int hi_y = static_cast<int>(std::floor((reach - offset_y) / packing.ly));
+  for (int sx = lo_x; sx <= hi_x; ++sx)
+    for (int sy = lo_y; sy <= hi_y; ++sy) {
+      if (self && std::make_pair(sx, sy) <= std::make_pair(0, 0)) continue;
+      if (std::hypot(offset_x + sx * packing.lx, offset_y + sy * packing.ly) < reach) images.emplace_back(sx, sy);
+    }
+  return images;
+}
+
+// The periodic image of a contact row without branch-vector columns. For
+// two atoms: the minimum image, unless they overlap through several images
+// (a tiny box), which only dx,dy can tell apart. For an atom and its own
+// image: the one image it overlaps (up to sign), the sign chosen so that
+// the normal force is repulsive (the tangential part is perpendicular to
+// the branch vector, so f . d = -fn |d|).
+void image_without_branch(const Packing& packing, Contact& contact, const LineReader& reader) {
+  const Disc& a = packing.discs[contact.i];
+  const Disc& b = packing.discs[contact.j];
+  const double reach = a.r + b.r;
+  const double offset_x = b.x - a.x, offset_y = b.y - a.y;
+  if (contact.i != contact.j) {
+    contact.sx = static_cast<int>(std::round(-offset_x / packing.lx));
+    contact.sy = static_cast<int>(std::round(-offset_y / packing.ly));
+    // Beyond half a box no second image can be within reach.
+    if (2 * reach < packing.lx && 2 * reach < packing.ly) return;
+    const std::string pair = "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id);
+    const auto images = images_within(offset_x, offset_y, reach, false, packing, reader, pair);
+    if (images.size() > 1)
+      reader.fail(pair + " overlap through " + std::to_string(images.size()) +
+                  " periodic images: map dx,dy in the contact columns to tell which one each row is");
+    return;
+  }
+  const std::string atom = "atom " + std::to_string(a.id);
+  const auto images = images_within(0, 0, reach, true, packing, reader, atom);
+  if (images.empty()) reader.fail(atom + " is paired with itself but overlaps none of its periodic images");
+  if (images.size() > 1)
+    reader.fail(atom + " overlaps " + std::to_string(images.size()) +
+                " of its own periodic images: map dx,dy in the contact columns to tell which one each row is");
+  auto [sx, sy] = images[0];
+  const bool repulsive = contact.fx * sx * packing.lx + contact.fy * sy * packing.ly < 0;
+  contact.sx = repulsive ? sx : -sx;
+  contact.sy = repulsive ? sy : -sy;
+}
+
 ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const ContactColumns& columns,
                                       ForceOn force_on, const Packing& packing,
                                       const std::unordered_map<std::int64_t, std::size_t>& index_of_id,
@@ -382,11 +438,7 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
                     pair() + " (off by " + std::to_string(miss) +
                     "): dx,dy must map to the vector from atom i to atom j (check the sign)");
     } else {
-      if (contact.i == contact.j)
-        reader.fail("atom " + std::to_string(a.id) +
-                    " touches its own periodic image: map dx,dy in the contact columns to pick the image");
-      nearest_shift(0, offset_x, packing.lx, contact.sx);
-      nearest_shift(0, offset_y, packing.ly, contact.sy);
+      image_without_branch(packing, contact, reader);
     }
     if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
       reader.fail("atom " + std::to_string(a.id) + " is paired with itself with a zero branch vector");

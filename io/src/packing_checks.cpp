@@ -52,8 +52,8 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
       contact.py -= shift_y[contact.i] * packing.ly;
     }
   }
-  packing.notes.push_back(std::to_string(moved) + " disc" + (moved == 1 ? "" : "s") +
-                          " lay outside the box and were wrapped into it");
+  packing.notes.push_back(moved == 1 ? "1 disc lay outside the box and was wrapped into it"
+                                     : std::to_string(moved) + " discs lay outside the box and were wrapped into it");
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts) {

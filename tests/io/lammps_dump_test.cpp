@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 #include "cellstress/io/read_packing.hpp"
@@ -140,11 +141,36 @@ TEST(LammpsDump, ForceOnIKeepsTheSignsForceOnJNegates) {
   EXPECT_DOUBLE_EQ(on_i.contacts[1].fy, 0.5);
 }
 
-TEST(LammpsDump, SelfContactWithoutBranchColumnsIsAnError) {
+TEST(LammpsDump, SelfContactWithoutBranchColumnsTakesTheRepulsiveImage) {
   ReadOptions options = tiny_options();
   options.contact_columns = "i=c_pa[1],j=c_pa[2],fx=c_f[1]+c_t[1],fy=c_f[2]+c_t[2]";
-  expect_input_error([&] { read_packing_file(data_dir + "/lammps/tiny.atoms", options); },
-                     data_dir + "/lammps/tiny.contacts", 20, "atom 5 touches its own periodic image: map dx,dy");
+  const Packing without = read_packing_file(data_dir + "/lammps/tiny.atoms", options);
+  const Packing with = read_packing_file(data_dir + "/lammps/tiny.atoms", tiny_options());
+  ASSERT_EQ(without.contacts.size(), with.contacts.size());
+  for (std::size_t k = 0; k < with.contacts.size(); ++k) {
+    const Contact &a = without.contacts[k], &b = with.contacts[k];
+    EXPECT_EQ(std::tie(a.i, a.j, a.sx, a.sy, a.fx, a.fy), std::tie(b.i, b.j, b.sx, b.sy, b.fx, b.fy)) << k;
+  }
+  // The same row with the force reversed (attractive through +y) means the image at -y.
+  for (auto [force_y, image_y] : {std::pair{-3, 1}, {3, -1}}) {
+    Packing packing = read_atoms(atom_snapshot("5 1 1 1 0 2.6\n"));  // 10 x 5 box: overlaps its y images only
+    read_contacts(contact_snapshot("5 5 0.5 " + std::to_string(force_y) + "\n"), packing);
+    ASSERT_EQ(packing.contacts.size(), 1u);
+    EXPECT_EQ(std::make_pair(packing.contacts[0].sx, packing.contacts[0].sy), std::make_pair(0, image_y));
+  }
+}
+
+TEST(LammpsDump, WithoutBranchColumnsSeveralOverlappingImagesAreAnError) {
+  // r = 5.2 in a 10 x 5 box: the disc overlaps its images (1,0), (0,1), (0,2).
+  Packing packing = read_atoms(atom_snapshot("5 1 1 1 0 5.2\n"));
+  expect_input_error([&] { read_contacts(contact_snapshot("5 5 0 -3\n"), packing); }, "c.dump", 10,
+                     "atom 5 overlaps 3 of its own periodic images: map dx,dy");
+  Packing pair = read_atoms(atom_snapshot("1 1 1 1 0 2.6\n2 1 2 1 0 2.6\n"));
+  expect_input_error([&] { read_contacts(contact_snapshot("1 2 -1 0\n"), pair); }, "c.dump", 10,
+                     "atoms 1 and 2 overlap through 3 periodic images: map dx,dy");
+  Packing apart = read_atoms(atom_snapshot("5 1 1 1 0 1\n"));
+  expect_input_error([&] { read_contacts(contact_snapshot("5 5 0 -3\n"), apart); }, "c.dump", 10,
+                     "atom 5 is paired with itself but overlaps none of its periodic images");
 }
 
 TEST(LammpsDump, BranchColumnsWithTheWrongSignAreCaught) {
@@ -175,41 +201,43 @@ TEST(LammpsDump, BranchColumnsPickTheImageBetweenTwoPossibleOnes) {
       "c.dump", 11, "listed twice (first at line 10)");
 }
 
-// data/lammps/discs.*: written by LAMMPS from data/lammps/in.discs. The
-// contact forces read with the default columns must add up, on every disc,
-// to the total force LAMMPS reports for it (the fx fy atom columns).
-TEST(LammpsDump, RecipeOutputForcesAddUpToTheAtomForces) {
-  ReadOptions options;
-  options.contacts_path = data_dir + "/lammps/discs.contacts";
-  const Packing p = read_packing_file(data_dir + "/lammps/discs.atoms", options);
-  ASSERT_EQ(p.discs.size(), 40u);
-  ASSERT_EQ(p.contacts.size(), 95u);
-  EXPECT_FALSE(has_note_containing(p, "significant digits"));
-
-  std::map<std::int64_t, std::pair<double, double>> atom_force;
-  std::ifstream in(data_dir + "/lammps/discs.atoms");
+// LAMMPS's total force on each atom, from the fx fy columns of an atom dump
+// written as in data/lammps/in.discs (single snapshot).
+std::map<std::int64_t, std::pair<double, double>> lammps_atom_forces(const std::string& path) {
+  std::map<std::int64_t, std::pair<double, double>> force;
+  std::ifstream in(path);
   std::string line;
   while (std::getline(in, line) && line.rfind("ITEM: ATOMS", 0) != 0) {
   }
   while (std::getline(in, line)) {
     std::istringstream row(line);
     double id, type, x, y, z, r, vx, vy, omega, fx, fy;
-    ASSERT_TRUE(row >> id >> type >> x >> y >> z >> r >> vx >> vy >> omega >> fx >> fy);
-    atom_force[static_cast<std::int64_t>(id)] = {fx, fy};
+    if (!(row >> id >> type >> x >> y >> z >> r >> vx >> vy >> omega >> fx >> fy)) break;
+    force[static_cast<std::int64_t>(id)] = {fx, fy};
   }
-  ASSERT_EQ(atom_force.size(), 40u);
+  return force;
+}
 
+// Reads a LAMMPS atom + contact dump pair with the default columns and
+// checks that the contact forces add up, on every disc, to the total force
+// LAMMPS reports for it, and that each force on i pushes it away from j.
+Packing expect_lammps_forces_add_up(const std::string& stem) {
+  ReadOptions options;
+  options.contacts_path = data_dir + "/lammps/" + stem + ".contacts";
+  const Packing p = read_packing_file(data_dir + "/lammps/" + stem + ".atoms", options);
+  EXPECT_FALSE(has_note_containing(p, "significant digits"));
+  const auto atom_force = lammps_atom_forces(data_dir + "/lammps/" + stem + ".atoms");
+  EXPECT_EQ(atom_force.size(), p.discs.size());
   std::vector<std::pair<double, double>> sum(p.discs.size(), {0.0, 0.0});
   double mean_force = 0;
   for (const Contact& c : p.contacts) {
     sum[c.i].first += c.fx, sum[c.i].second += c.fy;
     sum[c.j].first -= c.fx, sum[c.j].second -= c.fy;
     mean_force += std::hypot(c.fx, c.fy) / p.contacts.size();
-    // Only touching pairs ("cutoff radius"), through the minimum image.
+    // Only touching pairs ("cutoff radius"), through the right image.
     const double dx = p.discs[c.j].x + c.sx * p.lx - p.discs[c.i].x;
     const double dy = p.discs[c.j].y + c.sy * p.ly - p.discs[c.i].y;
     EXPECT_LT(std::hypot(dx, dy), p.discs[c.i].r + p.discs[c.j].r);
-    // The force on i pushes it away from j.
     EXPECT_LT(c.fx * dx + c.fy * dy, 0.0);
   }
   for (std::size_t k = 0; k < p.discs.size(); ++k) {
@@ -217,6 +245,27 @@ TEST(LammpsDump, RecipeOutputForcesAddUpToTheAtomForces) {
     EXPECT_NEAR(sum[k].first, fx, 1e-6 * mean_force) << "disc " << p.discs[k].id;
     EXPECT_NEAR(sum[k].second, fy, 1e-6 * mean_force) << "disc " << p.discs[k].id;
   }
+  return p;
+}
+
+// data/lammps/discs.*: written by LAMMPS from data/lammps/in.discs.
+TEST(LammpsDump, RecipeOutputForcesAddUpToTheAtomForces) {
+  const Packing p = expect_lammps_forces_add_up("discs");
+  EXPECT_EQ(p.discs.size(), 40u);
+  EXPECT_EQ(p.contacts.size(), 95u);
+}
+
+// data/lammps/self.*: written by LAMMPS from data/lammps/in.self: disc 1
+// (r = 1.05) touches its own image across y (box 4 x 2), spinning.
+TEST(LammpsDump, RecipeOutputWithASelfContact) {
+  const Packing p = expect_lammps_forces_add_up("self");
+  ASSERT_EQ(p.contacts.size(), 2u);
+  const Contact& self = p.contacts[1];
+  EXPECT_EQ(self.i, self.j);
+  EXPECT_EQ(p.discs[self.i].id, 1);
+  EXPECT_EQ(std::make_pair(self.sx, self.sy), std::make_pair(0, 1));
+  EXPECT_DOUBLE_EQ(self.fy, -100.00000000000009);  // normal part: kn * overlap 0.1
+  EXPECT_DOUBLE_EQ(self.fx, 2.3990597821202888);   // tangential part, from the spin
 }
 
 TEST(LammpsAtomDump, MatchesColumnsByNameAndConvertsDiameterAndUnwrapped) {

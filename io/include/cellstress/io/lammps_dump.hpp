@@ -19,7 +19,8 @@ enum class ForceOn { i, j };
 // ids); fx, fy, dx, dy are signed sums of column names such as
 // "c_pl[1]+c_pl[3]" or "-c_f[1]". dx, dy (optional, both or neither) are
 // the branch vector from atom i to atom j; they pick the periodic image
-// (needed when a disc touches its own image). Empty when not mapped.
+// (needed only in boxes so small that a pair overlaps through several
+// images). Empty when not mapped.
 struct ContactColumns {
   std::string i, j, fx, fy, dx, dy;
 };
@@ -48,7 +49,10 @@ Packing read_lammps_atom_dump(std::istream& in, const std::string& name);
 // match the packing's. Each row gives a contact between atoms i and j with
 // force (fx, fy) on i from j, or on j from i when force_on is ForceOn::j
 // (then negated). The periodic image is the one whose branch vector is
-// closest to (dx, dy) when those are mapped, else the minimum image. Rows
+// closest to (dx, dy) when those are mapped. Otherwise: for two atoms the
+// minimum image (an error if they overlap through several images); for an
+// atom paired with itself the one image it overlaps, on the side where the
+// normal force is repulsive (an error if it overlaps several). Rows
 // whose force is exactly zero (pairs within the cutoff, not touching) are
 // skipped and counted in a note. Replaces packing.contacts, sets
 // has_forces and contacts_source. Throws InputError(name, line, message),
