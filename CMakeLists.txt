@@ -57,6 +57,10 @@ add_subdirectory(apps/cellify)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/geometry)
 endif()
+if(CELLSTRESS_BENCH)
+  add_executable(cellify_bench bench/cellify_bench.cpp)
+  target_link_libraries(cellify_bench PRIVATE cellstress::geometry cellstress::io)
+endif()
 
 # stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
 # and stresscorr, the study's tables and figures from cellify output folders.
@@ -70,4 +74,14 @@ endif()
 add_subdirectory(apps/study)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/study)
+endif()
+
+# solver: the DEM engine, the compression protocol and the compress program.
+add_subdirectory(solver)
+add_subdirectory(apps/compress)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/solver)
+endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench)
 endif()
