@@ -41,6 +41,7 @@ TEST(ReadPackingFile, UnknownFormatEmptyAndMissingFiles) {
   const std::string empty = write_temp("empty", "");
   expect_input_error([&] { read_packing_file(empty, {}); }, empty, 0, "empty file");
   expect_input_error([] { read_packing_file("/nonexistent/packing", {}); }, "/nonexistent/packing", 0, "cannot open");
+  expect_input_error([] { read_packing_file(data_dir, {}); }, data_dir, 0, "is a directory");
 }
 
 TEST(ReadPackingFile, ContactsFileGoesWithLammpsOnly) {
