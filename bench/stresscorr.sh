@@ -22,13 +22,16 @@ for protocol in iso aniso; do
 done
 du -sh "$work/in" | sed 's/^/input: /'
 
-times=()
+# Wall time and CPU time (user + sys, gnuplot included): the machine is
+# shared, so the load average is printed too.
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+walls=()
 for run in $(seq "$runs"); do
-  start=$(date +%s.%N)
-  "$build/bin/stresscorr" "$work"/in/* -o "$work/out" --require-figures > /dev/null 2>&1
-  end=$(date +%s.%N)
-  t=$(echo "$end - $start" | bc)
-  times+=("$t")
-  echo "run $run: ${t}s"
+  /usr/bin/time -f "%e %U %S" -o "$work/time" \
+    "$build/bin/stresscorr" "$work"/in/* -o "$work/out" --require-figures > /dev/null 2>&1
+  read -r wall user sys < "$work/time"
+  walls+=("$wall")
+  echo "run $run: wall ${wall}s, cpu $(echo "$user + $sys" | bc)s"
 done
-printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END {print "median: " a[int((NR+1)/2)] "s over " NR " runs"}'
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%s\n' "${walls[@]}" | sort -n | awk '{a[NR]=$1} END {print "median wall: " a[int((NR+1)/2)] "s over " NR " runs"}'

@@ -294,16 +294,18 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
     std::vector<std::vector<std::int64_t>> orders_of(systems.size());
     std::size_t block = 0;
     std::vector<std::vector<std::size_t>> block_of(systems.size());
-    for (std::size_t i = 0; i < systems.size(); ++i)
-      for (const auto& c : systems[i].classes) {
-        std::vector<double> h_of_class;
-        // Histograms of the class from the collapse values times hbar(n).
-        for (std::size_t k = 0; k < systems[i].h_hat.size(); ++k)
-          if (systems[i].h_hat_order[k] == c.n) h_of_class.push_back(systems[i].h_hat[k] * c.h.mean);
-        data << "# " << systems[i].label << " n=" << c.n << "\n" << histogram_block(st::histogram(h_of_class, edges)) << "\n\n";
-        orders_of[i].push_back(c.n);
+    for (std::size_t i = 0; i < systems.size(); ++i) {
+      // h of each kept cell, recovered from the collapse values: h = h_hat hbar(n).
+      std::map<std::int64_t, double> hbar;
+      for (const auto& c : systems[i].classes) hbar[c.n] = c.h.mean;
+      std::vector<double> h(systems[i].h_hat.size());
+      for (std::size_t k = 0; k < h.size(); ++k) h[k] = systems[i].h_hat[k] * hbar[systems[i].h_hat_order[k]];
+      for (const auto& [n, histogram] : st::conditional_histograms(systems[i].h_hat_order, h, edges)) {
+        data << "# " << systems[i].label << " n=" << n << "\n" << histogram_block(histogram) << "\n\n";
+        orders_of[i].push_back(n);
         block_of[i].push_back(block++);
       }
+    }
     const std::string file = f.data("", data.str());
     f.body << "set multiplot layout " << rows << "," << columns << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',11'\nset xrange [0:*]\n";
     for (std::size_t i = 0; i < systems.size(); ++i) {

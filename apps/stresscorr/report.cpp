@@ -106,7 +106,13 @@ std::string format_with_error(double value, double error) {
   if (!std::isfinite(value)) return "n/a";
   if (!(error > 0) || !std::isfinite(error)) return number(value);
   const int digits = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
-  return fixed(value, std::min(digits, 12)) + " ± " + fixed(error, std::min(digits, 12));
+  if (digits > 8 || std::abs(value) >= 1e8) {
+    // Tiny errors (lattices: every cell alike) or huge values: significant digits.
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.6g ± %.2g", value, error);
+    return buffer;
+  }
+  return fixed(value, digits) + " ± " + fixed(error, digits);
 }
 
 void write_fits_json(const std::string& path, const std::vector<SystemResult>& systems, const SystemResult& pooled) {

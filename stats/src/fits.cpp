@@ -6,6 +6,7 @@
 #include <boost/math/special_functions/digamma.hpp>
 #include <boost/math/special_functions/trigamma.hpp>
 #include <boost/math/tools/roots.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -82,6 +83,8 @@ void check_sample(const std::vector<double>& sample, double hmax, std::size_t mi
     if (truncated(hmax) && x > hmax * (1 + 1e-12))
       throw std::invalid_argument(std::string(what) + ": value above the truncation point");
   }
+  const auto [lo, hi] = std::minmax_element(sample.begin(), sample.end());
+  if (!(*hi > *lo * (1 + 1e-12))) throw std::invalid_argument(std::string(what) + ": sample has no spread");
 }
 
 // Starting point from the untruncated Weibull's log-moments:
@@ -177,6 +180,12 @@ WeibullFit fit_truncated_weibull(const std::vector<double>& sample, double hmax)
     }
     converged = shift == 0 && (factor * step).cwiseAbs().maxCoeff() < 1e-11;
   }
+  // With truncation the family's limit lambda -> infinity is the power law
+  // m h^(m-1) / hmax^m; a sample closer to it than to any Weibull has no
+  // finite maximum and the iteration runs away.
+  if (truncated(hmax) && lambda > 1e6 * hmax)
+    throw std::runtime_error("fit_truncated_weibull: no finite maximum (lambda runs to infinity: the sample looks "
+                             "like the power law m h^(m-1)/hmax^m)");
   if (!converged) throw std::runtime_error("fit_truncated_weibull: Newton iteration did not converge");
   const Eigen::Matrix2d information = -H;
   if (!(information.determinant() > 0) || !(information(0, 0) > 0))

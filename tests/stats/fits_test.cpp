@@ -123,7 +123,20 @@ TEST(TruncatedWeibullFit, RayleighTestRejectsAtTheNominalRateUnderTheNull) {
   EXPECT_LT(weibull_shape_test(truncated_weibull_sample(0.7, 3.0, 1.2, 2000, 1), 1.2, 2.0).p, 1e-6);
 }
 
+TEST(TruncatedWeibullFit, PowerLawSampleHasNoFiniteMaximumAndSaysSo) {
+  // Density 0.3 h^(-0.7) on (0, 1]: the truncated Weibull's lambda -> infinity limit.
+  std::vector<double> sample(2000);
+  for (std::size_t i = 0; i < sample.size(); ++i) sample[i] = std::pow((i + 0.5) / sample.size(), 1 / 0.3);
+  try {
+    fit_truncated_weibull(sample, 1.0);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no finite maximum"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TruncatedWeibullFit, RejectsBadSamples) {
+  EXPECT_THROW(fit_truncated_weibull(std::vector<double>(20, 1.0), 0), std::invalid_argument);  // no spread
   EXPECT_THROW(fit_truncated_weibull({1, 2, 3}, 0), std::invalid_argument);
   std::vector<double> with_zero(20, 1.0);
   with_zero[3] = 0;
