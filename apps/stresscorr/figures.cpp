@@ -307,7 +307,7 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       }
     }
     const std::string file = f.data("", data.str());
-    f.body << "set multiplot layout " << rows << "," << columns << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',11'\nset xrange [0:*]\n";
+    f.body << "set multiplot layout " << rows << "," << columns << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',12'\nset xrange [0:*]\n";
     for (std::size_t i = 0; i < systems.size(); ++i) {
       f.body << "set title " << quoted(systems[i].label) << "\nplot ";
       if (orders_of[i].empty()) f.body << "NaN notitle";
@@ -459,15 +459,18 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       data << "\n\n";
     }
     const std::string file = f.data("", data.str());
-    f.body << "set multiplot layout " << rows << "," << columns << "\nset xrange [-pi/2:pi/2]\nset yrange [-1:1]\n"
+    f.body << "set multiplot layout " << rows << "," << columns << "\nset xrange [-pi/2:pi/2]\nset yrange [-1.2:1.2]\n"
            << "set xtics (\"−π/2\" -pi/2, \"−π/4\" -pi/4, \"0\" 0, \"π/4\" pi/4, \"π/2\" pi/2)\n"
-           << "set xlabel 'Δθ = θ_σ − θ_c'\nset ylabel 'τ/p'\nset key off\nset samples 300\n";
+           << "set xlabel 'Δθ = θ_σ − θ_c'\nset ylabel 'τ/p'\nset samples 300\n";
+    // The curves tau/p = h sin(2 dtheta) are named in the first panel's key.
+    f.body << "set key bottom right samplen 1.5 spacing 1\n";
     for (std::size_t i = 0; i < systems.size(); ++i) {
       f.body << "set title " << quoted(systems[i].label + " (" + std::to_string(systems[i].scatter.size()) + " cells)") << "\nplot '" << file
-             << "' index " << i << " using 1:2 with dots lc rgb '#0072B2'";
+             << "' index " << i << " using 1:2 with points pt 7 ps 0.2 lc rgb '#0072B2' notitle";
+      int dash = 2;
       for (double h : {0.1, 0.25, 0.5, 1.0})
-        f.body << ", " << h << "*sin(2*x) with lines lw 1.5 lc rgb '#444444' dt 2";
-      f.body << "\n";
+        f.body << ", " << h << "*sin(2*x) with lines lw 1.5 lc rgb '#444444' dt " << dash++ << " title 'h = " << h << "'";
+      f.body << (i == 0 ? "\nset key off\n" : "\n");
     }
   }
 
