@@ -39,6 +39,16 @@ add_subdirectory(io)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/io)
 endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench/io)
+endif()
+
+# fuzz: libFuzzer targets for the readers (preset `fuzz`, clang). In this
+# mode only io and the fuzz targets are built.
+if(CELLSTRESS_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # geometry: contact network, backbone, cells on the torus, disc and cell
 # stresses and shapes; the cellify program.
@@ -46,6 +56,10 @@ add_subdirectory(geometry)
 add_subdirectory(apps/cellify)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/geometry)
+endif()
+if(CELLSTRESS_BENCH)
+  add_executable(cellify_bench bench/cellify_bench.cpp)
+  target_link_libraries(cellify_bench PRIVATE cellstress::geometry cellstress::io)
 endif()
 
 # stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
@@ -60,4 +74,14 @@ endif()
 add_subdirectory(apps/study)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/study)
+endif()
+
+# solver: the DEM engine, the compression protocol and the compress program.
+add_subdirectory(solver)
+add_subdirectory(apps/compress)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/solver)
+endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench)
 endif()
