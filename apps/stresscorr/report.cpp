@@ -104,7 +104,12 @@ bool usable(const st::Correlation& c, std::size_t min_cells) { return c.n >= std
 
 std::string format_with_error(double value, double error) {
   if (!std::isfinite(value)) return "n/a";
-  if (!(error > 0) || !std::isfinite(error)) return number(value);
+  if (!(error > 0) || !std::isfinite(error)) {
+    // No error (a single seed, or every value alike): six significant digits.
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", value);
+    return buffer;
+  }
   const int digits = std::max(0, 1 - static_cast<int>(std::floor(std::log10(error))));
   if (digits > 8 || std::abs(value) >= 1e8) {
     // Tiny errors (lattices: every cell alike) or huge values: significant digits.
