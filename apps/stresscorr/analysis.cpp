@@ -197,8 +197,13 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     for (const auto& [shape, theta_c] : cells.theta_c_by_shape)
       for (const auto& [stress, theta_s] : cells.theta_s_by_stress)
         c.angles[angle_key(shape, stress)] = angle_statistics(select(theta_c, rows), select(theta_s, rows));
-    if (n >= 3 && n <= 6)
-      c.joint = st::normalised_joint_density(select(cells.theta_c, rows), select(cells.theta_s, rows), options.angle_bins);
+    if (n >= 3 && n <= 6) {
+      // About ten cells per bin of the grid on average, between 3 and 12 bins per angle.
+      const auto pairs = static_cast<double>(c.angles[""].phi.n);
+      const std::size_t bins = options.angle_bins > 0 ? options.angle_bins
+                                                      : static_cast<std::size_t>(std::clamp(std::floor(std::sqrt(pairs / 10)), 3.0, 12.0));
+      c.joint = st::normalised_joint_density(select(cells.theta_c, rows), select(cells.theta_s, rows), bins);
+    }
     if (c.h.mean > 0) {
       for (double h : h_values) {
         result.h_hat.push_back(h / c.h.mean);

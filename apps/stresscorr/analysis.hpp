@@ -21,7 +21,7 @@ namespace st = cellstress::stats;
 struct Options {
   std::size_t min_cells = 50;   // per order class, for every per-order statistic
   std::size_t bins = 0;         // PDF bins; 0: Freedman-Diaconis
-  std::size_t angle_bins = 12;  // joint PDF of the angles
+  std::size_t angle_bins = 0;   // per angle in the joint PDFs; 0: from the cell count
   std::size_t bootstrap_resamples = 200;
   std::uint64_t seed = 1;
   std::size_t scatter_points = 2000;  // cells drawn for the (dtheta, tau/p) scatter

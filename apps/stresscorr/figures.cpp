@@ -182,8 +182,14 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
   const Styles styles(systems);
   std::vector<Figure> figures;
 
+  // Figures against mu need at least two values of it.
+  std::set<double> mus;
+  for (const auto& s : systems)
+    if (s.mu && *s.mu > 0) mus.insert(*s.mu);
+  const bool against_mu = mus.size() >= 2;
+
   // Coordination and stress ratio against mu.
-  if (std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.mu && *s.mu > 0; })) {
+  if (against_mu) {
     figures.emplace_back(figdir, "coordination", 1400, 600);
     coordination_figure(figures.back(), systems);
   }
@@ -234,7 +240,7 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
              << quoted("k-Gamma fit, all systems: k = " + format_with_error(pooled.kgamma->k, pooled.kgamma->k_error));
     f.body << "\n";
   }
-  if (std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.mu && *s.mu > 0 && s.kgamma; })) {
+  if (against_mu && std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.kgamma.has_value(); })) {
     Figure& f = figures.emplace_back(figdir, "kgamma_k");
     std::map<std::string, std::ostringstream> blocks;
     for (const auto& s : systems)
@@ -406,17 +412,14 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       data << "\n";
     }
     const std::string file = f.data("", data.str());
-    // Colour scale from 0 to the largest ratio (at least 2), white at 1 (independence).
-    double colour_top = 2;
-    for (const auto* c : panels)
-      for (double r : c->joint->ratio)
-        if (std::isfinite(r)) colour_top = std::max(colour_top, std::ceil(r));
-    f.body << "set multiplot layout 1," << panels.size() << " title " << quoted(s->label + ": normalised joint PDF P(θ_c, θ_σ | n) / (P(θ_c | n) P(θ_σ | n))") << "\n"
+    f.body << "set multiplot layout 1," << panels.size() << " title " << quoted(s->label + ": P(θ_c, θ_σ | n) / (P(θ_c | n) P(θ_σ | n)), log colour scale clipped to [1/4, 4]") << "\n"
            << "set xtics " << pi_tics << "\nset ytics " << pi_tics << "\nset xrange [0:pi]\nset yrange [0:pi]\nset size ratio -1\n"
-           << "set palette defined (0 '#2166AC', 1 'white', " << colour_top << " '#B2182B')\nset cbrange [0:" << colour_top << "]\nset xlabel 'θ_c (cell axis)'\nset ylabel 'θ_σ (stress axis)'\n";
+           << "set logscale cb 2\nset cbrange [0.25:4]\nset cbtics ('1/4' 0.25, '1/2' 0.5, '1' 1, '2' 2, '4' 4)\n"
+           << "set palette defined (-2 '#2166AC', 0 'white', 2 '#B2182B')\nset xlabel 'θ_c (cell axis)'\nset ylabel 'θ_σ (stress axis)'\n";
     for (std::size_t k = 0; k < panels.size(); ++k)
       f.body << "set title " << quoted("n = " + std::to_string(panels[k]->n) + " (" + std::to_string(panels[k]->joint->n) + " cells)")
-             << "\nplot '" << file << "' index " << k << " using 1:2:3 with image notitle\n";
+             << "\nplot '" << file << "' index " << k
+             << " using 1:2:($3 < 0.25 ? 0.25 : $3 > 4 ? 4 : $3) with image notitle\n";
   }
 
   // Phi(n), axial correlation and alignment.

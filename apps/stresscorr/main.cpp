@@ -69,7 +69,7 @@ int run(int argc, char** argv) {
       ("mu", po::value(&mu), "friction coefficient of the folders whose summary.json has none")
       ("min-cells", po::value(&options.min_cells)->default_value(options.min_cells), "fewest cells of an order class to report it")
       ("bins", po::value(&options.bins)->default_value(0), "bins of the PDFs (0: Freedman-Diaconis)")
-      ("angle-bins", po::value(&options.angle_bins)->default_value(options.angle_bins), "bins per angle of the joint PDFs")
+      ("angle-bins", po::value(&options.angle_bins)->default_value(options.angle_bins), "bins per angle of the joint PDFs (0: sqrt(cells/10), 3 to 12)")
       ("bootstrap", po::value(&options.bootstrap_resamples)->default_value(options.bootstrap_resamples), "bootstrap resamples for the slope error")
       ("seed", po::value(&options.seed)->default_value(options.seed), "seed of the bootstrap and of the scatter subsample")
       ("gnuplot", po::value(&gnuplot), "gnuplot executable (default: gnuplot from PATH)")
@@ -100,8 +100,8 @@ int run(int argc, char** argv) {
     std::cerr << "stresscorr: give at least one cellify output folder and -o OUTDIR (stresscorr --help)\n";
     return 2;
   }
-  if (options.min_cells < 3 || options.angle_bins == 0 || options.bootstrap_resamples < 2) {
-    std::cerr << "stresscorr: --min-cells must be >= 3, --angle-bins >= 1, --bootstrap >= 2\n";
+  if (options.min_cells < 3 || options.bootstrap_resamples < 2) {
+    std::cerr << "stresscorr: --min-cells must be >= 3 and --bootstrap >= 2\n";
     return 2;
   }
 
