@@ -149,7 +149,7 @@ int run(int argc, char** argv) {
   analysing.finish();
 
   fs::create_directories(outdir);
-  write_fits_json((fs::path(outdir) / "fits.json").string(), results, pooled);
+  write_fits_json((fs::path(outdir) / "fits.json").string(), results, pooled, options);
 
   const std::string figdir = (fs::path(outdir) / "figures").string();
   const auto scripts = write_figure_scripts(figdir, results, pooled, options);

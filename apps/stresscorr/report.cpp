@@ -60,7 +60,11 @@ const OrderClass* find_class(const SystemResult& r, std::int64_t n) {
 
 Json correlation_json(const st::Correlation& c) { return Json{{"value", c.value}, {"err", c.error}, {"n", c.n}}; }
 
-Json system_json(const SystemResult& r) {
+bool usable(const st::Correlation& c, std::size_t min_cells) {
+  return c.n >= std::max<std::size_t>(min_cells, 3) && std::isfinite(c.value);
+}
+
+Json system_json(const SystemResult& r, std::size_t min_cells) {
   Json j;
   j["protocol"] = r.protocol.empty() ? Json() : Json(r.protocol);
   j["mu"] = r.mu ? Json(*r.mu) : Json();
@@ -82,10 +86,10 @@ Json system_json(const SystemResult& r) {
   for (const auto& c : r.classes) {
     const auto& a = c.angles.at("");
     const std::string key = std::to_string(c.n);
-    // Fewer than 3 usable angle pairs give no value: leave the order out.
-    if (a.phi.n >= 3 && std::isfinite(a.phi.value)) phi[key] = correlation_json(a.phi);
-    if (a.axial.n >= 3 && std::isfinite(a.axial.value)) axial[key] = correlation_json(a.axial);
-    if (a.alignment.n >= 3 && std::isfinite(a.alignment.value)) align[key] = correlation_json(a.alignment);
+    // Orders with fewer than --min-cells cells with both angles are left out, as in the tables.
+    if (usable(a.phi, min_cells)) phi[key] = correlation_json(a.phi);
+    if (usable(a.axial, min_cells)) axial[key] = correlation_json(a.axial);
+    if (usable(a.alignment, min_cells)) align[key] = correlation_json(a.alignment);
   }
   j["phi"] = phi;
   j["phi_axial"] = axial;
@@ -97,8 +101,6 @@ template <class Fill>
 void write(const std::string& outdir, const std::string& name, Fill fill) {
   write_file_atomically((std::filesystem::path(outdir) / name).string(), fill);
 }
-
-bool usable(const st::Correlation& c, std::size_t min_cells) { return c.n >= std::max<std::size_t>(min_cells, 3) && std::isfinite(c.value); }
 
 }  // namespace
 
@@ -120,11 +122,12 @@ std::string format_with_error(double value, double error) {
   return fixed(value, digits) + " ± " + fixed(error, digits);
 }
 
-void write_fits_json(const std::string& path, const std::vector<SystemResult>& systems, const SystemResult& pooled) {
+void write_fits_json(const std::string& path, const std::vector<SystemResult>& systems, const SystemResult& pooled,
+                     const Options& options) {
   Json root;
   root["systems"] = Json::object();
-  for (const auto& s : systems) root["systems"][s.label] = system_json(s);
-  root["pooled"] = system_json(pooled);
+  for (const auto& s : systems) root["systems"][s.label] = system_json(s, options.min_cells);
+  root["pooled"] = system_json(pooled, options.min_cells);
   write_file_atomically(path, [&](std::ostream& out) { out << root.dump(2) << "\n"; });
 }
 

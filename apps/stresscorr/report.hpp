@@ -14,7 +14,10 @@ namespace stresscorr {
 // NAME.png), linked from tables.md beside their tables.
 void write_tables(const std::string& outdir, const std::vector<SystemResult>& systems, const SystemResult& pooled,
                   const Options& options, const std::vector<std::string>& figures);
-void write_fits_json(const std::string& path, const std::vector<SystemResult>& systems, const SystemResult& pooled);
+// Orders with fewer than options.min_cells cells with both angles are left
+// out of phi, phi_axial and alignment, as in the tables.
+void write_fits_json(const std::string& path, const std::vector<SystemResult>& systems, const SystemResult& pooled,
+                     const Options& options);
 
 // "0.123 ± 0.004": the error to two significant digits, the value to the same place.
 std::string format_with_error(double value, double error);
