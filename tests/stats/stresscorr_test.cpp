@@ -292,6 +292,25 @@ TEST_F(StresscorrSynthetic, RecoversTheParametersTheFoldersWereMadeWith) {
   EXPECT_GE(checked, 10u);
 }
 
+TEST_F(StresscorrSynthetic, SameSeedSameOutputsOtherSeedOtherBootstrap) {
+  const std::string input = (root_ / "iso_1").string() + " --gnuplot /nonexistent --seed ";
+  const Outcome first = stresscorr("seed_a", input + "5");
+  const Outcome again = stresscorr("seed_b", input + "5");
+  const Outcome other = stresscorr("seed_c", input + "6");
+  ASSERT_EQ(first.status, 0) << first.err;
+  ASSERT_EQ(again.status, 0) << again.err;
+  ASSERT_EQ(other.status, 0) << other.err;
+  for (const char* file : {"fits.json", "tables.md", "hbar_slope.csv", "robustness.csv", "figures/scatter.dat"})
+    EXPECT_EQ(slurp(first.out / file), slurp(again.out / file)) << file;
+  // The seed drives the bootstrap and the scatter subsample only.
+  EXPECT_EQ(slurp(first.out / "fits.json"), slurp(other.out / "fits.json"));
+  const auto a = CsvTable::read((first.out / "hbar_slope.csv").string()).numbers("slope_err_bootstrap");
+  const auto c = CsvTable::read((other.out / "hbar_slope.csv").string()).numbers("slope_err_bootstrap");
+  EXPECT_NE(a[0], c[0]);
+  EXPECT_NEAR(a[0], c[0], 0.2 * a[0]);  // two estimates of one error
+  EXPECT_NE(slurp(first.out / "figures/scatter.dat"), slurp(other.out / "figures/scatter.dat"));
+}
+
 TEST_F(StresscorrSynthetic, FiguresAreDrawnAsSvgAndPngWhenGnuplotIsThere) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
   const Outcome run = stresscorr("figures", (root_ / "iso_1").string() + " " + (root_ / "aniso_1").string() + " --require-figures");
