@@ -1,5 +1,5 @@
 #pragma once
-// Reading cellify output folders (format: notes in docs/stresscorr.md) and
+// Reading cellify output folders (format: docs/cell-tables.md) and
 // grouping them into systems.
 //
 // A folder holds cells.csv, discs.csv, cell_neighbours.csv, summary.json.

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes the hand-made cellify output folders of the stresscorr end-to-end
-tests (format version 1, notes/CELL_TABLES.md). Their answers are known by
+tests (format version 1, docs/cell-tables.md). Their answers are known by
 hand; the test (tests/stats/stresscorr_test.cpp) states them. Run once from
 this folder: /usr/bin/python3 make_data.py
 """
