@@ -52,6 +52,9 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);
+  // The walk centres again, compact: the disc loop below reads them in
+  // random order.
+  std::vector<Eigen::Vector2d> walk_centre(n_faces);
   std::vector<Eigen::Vector2d> centres_polygon, contacts_polygon;
   for (std::size_t f = 0; f < n_faces; ++f) {
     CellMeasures& cell = out.cells[f];
@@ -70,6 +73,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     Eigen::Vector2d sum{0, 0};
     for (const Eigen::Vector2d& c : contacts_polygon) sum += c;
     cell.walk_centre = sum / static_cast<double>(cell.order);
+    walk_centre[f] = cell.walk_centre;
     cell.centre = {wrap(cell.walk_centre.x(), p.lx), wrap(cell.walk_centre.y(), p.ly)};
     cell.area = signed_area(centres_polygon);
     cell.shape_centres = second_moment_ellipse(centres_polygon);
@@ -93,11 +97,10 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     for (std::size_t r = em.ring_start[g]; r < em.ring_start[g + 1]; ++r) {
       const std::size_t h = em.ring[r];
       const std::size_t w = faces.walk_index[h];
-      const CellMeasures& cell = out.cells[faces.face_of[h]];
       // The cell to the left of h lies between h and the next contact
       // counterclockwise.
       disc_polygon.push_back(views[h].arm);
-      disc_polygon.push_back(cell.walk_centre - position(p, g, faces.walk_image[w]));
+      disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, g, faces.walk_image[w]));
       disc_moment[g] -= views[h].arm * views[h].force.transpose();
       net_force += views[h].force;
       torque += views[h].arm.x() * views[h].force.y() - views[h].arm.y() * views[h].force.x();
