@@ -69,13 +69,16 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       boundary_moment -= em.branch[h] * views[h].force.transpose();
     }
     cell.order = centres_polygon.size();
-    cell.contractible = faces.net_image[f] == Image{};
     Eigen::Vector2d sum{0, 0};
     for (const Eigen::Vector2d& c : contacts_polygon) sum += c;
     cell.walk_centre = sum / static_cast<double>(cell.order);
     walk_centre[f] = cell.walk_centre;
     cell.centre = {wrap(cell.walk_centre.x(), p.lx), wrap(cell.walk_centre.y(), p.ly)};
     cell.area = signed_area(centres_polygon);
+    // A topological disc: the walk closes on the torus and goes around the
+    // face counterclockwise. The walk around the outside of a backbone that
+    // does not wrap the box closes too, but clockwise (or with zero area).
+    cell.contractible = faces.net_image[f] == Image{} && cell.area > 0;
     cell.shape_centres = second_moment_ellipse(centres_polygon);
     cell.shape_contacts = second_moment_ellipse(contacts_polygon);
     cell.stress_boundary = principal_stress(boundary_moment / cell.area);

@@ -97,6 +97,29 @@ std::multiset<std::int64_t> id_set(const io::Packing& p, const CellDecomposition
   return ids;
 }
 
+TEST(RattlerThreshold, InvariantsHoldForEveryThreshold) {
+  const io::Packing p = testing::jittered_packing(24, 20, 0.06, 0.47, 0.57, 9);
+  std::size_t previous_backbone = p.discs.size() + 1;
+  for (int threshold : {1, 2, 3}) {
+    SCOPED_TRACE("threshold " + std::to_string(threshold));
+    Options options;
+    options.rattler_threshold = threshold;
+    const CellDecomposition d = analyse_packing(p, options);
+    const Invariants& inv = d.measures.invariants;
+    EXPECT_EQ(inv.euler, 0);
+    EXPECT_EQ(inv.sum_order, inv.twice_edges);
+    EXPECT_LT(inv.area_sum_residual, 1e-12);
+    EXPECT_LT(inv.stress_sum_residual, 1e-12);
+    for (const DiscMeasures& disc : d.measures.discs)
+      if (!disc.rattler) {
+        EXPECT_GE(disc.z, threshold);
+      }
+    // A higher threshold removes more discs.
+    EXPECT_LT(d.backbone.n_discs, previous_backbone);
+    previous_backbone = d.backbone.n_discs;
+  }
+}
+
 TEST(Reordering, ShufflingTheDiscsChangesNothing) {
   const io::Packing p = testing::jittered_packing(20, 16, 0.06, 0.47, 0.57, 11);
   io::Packing shuffled = p;

@@ -288,6 +288,25 @@ TEST(SelfContact, TouchingOnlyAlongXLeavesTwoNonContractibleFaces) {
   EXPECT_EQ(d.measures.invariants.sum_order, d.measures.invariants.twice_edges);
 }
 
+TEST(Cluster, ABackboneThatDoesNotWrapTheBoxHasAnOuterFace) {
+  // A disc and its six neighbours, alone in a large box.
+  io::Packing p;
+  p.lx = p.ly = 20;
+  p.discs.push_back(io::Disc{0, 10, 10, 0.5});
+  for (int k = 0; k < 6; ++k)
+    p.discs.push_back(io::Disc{k + 1, 10 + 0.99 * std::cos(k * M_PI / 3), 10 + 0.99 * std::sin(k * M_PI / 3), 0.5});
+  const CellDecomposition d = analyse(p);
+  ASSERT_EQ(d.measures.cells.size(), 7u);
+  EXPECT_EQ(d.measures.invariants.euler, 2);  // 7 - 12 + 7: the plane, not the torus
+  EXPECT_EQ(d.measures.invariants.n_noncontractible_faces, 1u);
+  for (const CellMeasures& cell : d.measures.cells) {
+    EXPECT_EQ(cell.contractible, cell.order == 3);
+    if (cell.order == 6) {
+      EXPECT_NEAR(cell.area, -6 * std::sqrt(3.0) / 4 * 0.99 * 0.99, 1e-12);  // walked clockwise
+    }
+  }
+}
+
 TEST(TwoImages, TwoDiscsTouchingThroughTwoImagesHaveTwoEdges) {
   io::Packing p;
   p.lx = 2 * 0.99;

@@ -16,7 +16,8 @@
 // counterclockwise order, so every face lies to the left of its walk and an
 // ordinary cell is walked counterclockwise (positive area). The image offset
 // of the walk's current disc is accumulated along the way; a non-zero net
-// offset marks a non-contractible face.
+// offset marks a face that wraps around the torus (measure_cells also
+// flags the clockwise walk around a backbone that does not wrap the box).
 
 #include <cstddef>
 #include <vector>

@@ -39,7 +39,7 @@ namespace cellstress::geometry {
 struct CellMeasures {
   std::size_t order = 0;           // number of boundary edges
   bool simple = true;              // no disc met twice
-  bool contractible = true;        // net image offset of the walk is zero
+  bool contractible = true;        // a topological disc: net image offset zero and area > 0
   Eigen::Vector2d centre{0, 0};    // wrapped into the box
   Eigen::Vector2d walk_centre{0, 0};  // the same point in the frame of the boundary walk
   double area = 0;                 // V^c, signed
