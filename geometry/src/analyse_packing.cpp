@@ -54,11 +54,16 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   progress.update(1, "contacts");
 
   out.backbone = find_backbone(packing.discs.size(), net.edges, options.rattler_threshold);
-  if (out.backbone.n_discs == 0)
-    throw io::InputError(packing.source, "no load-bearing backbone: all " + std::to_string(packing.discs.size()) +
-                                             " discs are rattlers (fewer than " +
-                                             std::to_string(options.rattler_threshold) +
-                                             " contacts after repeated removal)");
+  if (out.backbone.n_discs == 0) {
+    std::string why = "no load-bearing backbone: all " + std::to_string(packing.discs.size()) +
+                      " discs are rattlers (fewer than " + std::to_string(options.rattler_threshold) +
+                      " contacts after repeated removal)";
+    if (net.n_nonrepulsive_dropped > 0)
+      why += "; " + std::to_string(net.n_nonrepulsive_dropped) +
+             " listed contacts were left out because their force is not repulsive (are the force columns and the "
+             "side the force acts on right?)";
+    throw io::InputError(packing.source, why);
+  }
   progress.update(2, "rattlers");
 
   check_planarity(packing, net.edges, out.backbone.edges);

@@ -118,6 +118,33 @@ TEST(ListedContacts, OverlapsOptionIgnoresTheListedContacts) {
   EXPECT_NEAR(net.edges[0].force.x(), -1.0, 1e-12);  // kn * overlap = 100 * 0.01, pushing disc 1 left
 }
 
+TEST(ListedContacts, ForcesOnTheWrongDiscLeaveNoBackboneAndSaySo) {
+  // The hexagonal lattice with its overlap forces listed, reversed: as if
+  // the force acted on j, not i.
+  io::Packing p = testing::hexagonal_lattice(6, 4, 0.99, 0.5);
+  p.source = "reversed.packing";
+  for (const ContactEdge& e : build_contact_network(p, Options{}).edges) {
+    io::Contact c;
+    c.i = e.i;
+    c.j = e.j;
+    c.sx = e.sx;
+    c.sy = e.sy;
+    c.fx = -e.force.x();
+    c.fy = -e.force.y();
+    p.contacts.push_back(c);
+  }
+  p.has_forces = true;
+  try {
+    analyse_packing(p, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("reversed.packing: no load-bearing backbone"), std::string::npos) << what;
+    EXPECT_NE(what.find("72 listed contacts were left out because their force is not repulsive"), std::string::npos)
+        << what;
+  }
+}
+
 TEST(Planarity, CrossingOverlapsNameTheDiscs) {
   // Square of side 1 with radius 0.75: the diagonals overlap too and cross.
   io::Packing p;
