@@ -1,4 +1,4 @@
-// cellify_bench [N ...] [--runs R] [--kn] [--dir DIR]: times each stage of
+// cellify_bench [N ...] [--runs R] [--kn] [--dir DIR] [--keep]: times each stage of
 // cellify on generated packings of N discs and prints a Markdown table of
 // the medians over R runs (default N = 1e4 5e4 1e5 1e6, R = 5). Stage times
 // are CPU seconds of the process (the machine is shared: CPU time is far
@@ -9,7 +9,9 @@
 // [0.47, 0.57], so that about 4.5 contacts per disc overlap and cells of
 // orders 3 to ~20 appear. It is written once as a native file with its
 // contacts and forces (fn = overlap), as the solver writes packings; with
-// --kn the file has positions only and contacts come from overlaps.
+// --kn the file has positions only and contacts come from overlaps. The
+// files land in DIR (default: the temporary folder) and are removed unless
+// --keep is given.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -98,13 +100,14 @@ const std::vector<std::string> stages = {"read", "contacts", "rattlers", "planar
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes;
   int runs = 5;
-  bool from_overlaps = false;
+  bool from_overlaps = false, keep = false;
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "cellify_bench";
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--runs" && a + 1 < argc) runs = std::stoi(argv[++a]);
     else if (arg == "--kn") from_overlaps = true;
     else if (arg == "--dir" && a + 1 < argc) dir = argv[++a];
+    else if (arg == "--keep") keep = true;
     else sizes.push_back(static_cast<std::size_t>(std::stod(arg)));
   }
   if (sizes.empty()) sizes = {10000, 50000, 100000, 1000000};
@@ -163,7 +166,7 @@ int main(int argc, char** argv) {
     for (const std::string& s : stages) std::printf(" %.4f |", median(times[s]));
     std::printf(" %.4f | %.2f | %.4f |\n", median(totals), median(totals) / median(times["read"]), median(walls));
     std::fflush(stdout);
-    std::filesystem::remove(file);
+    if (!keep) std::filesystem::remove(file);
   }
   std::filesystem::remove_all(dir / "out");
   return 0;

@@ -35,7 +35,19 @@ ContactNetwork listed_contacts(const io::Packing& p, double gap_tolerance) {
     const bool flip = k.i > k.j || (k.i == k.j && std::make_pair(k.sx, k.sy) < std::make_pair(0, 0));
     keys.push_back({flip ? Key{k.j, k.i, -k.sx, -k.sy} : Key{k.i, k.j, k.sx, k.sy}, c});
   }
-  std::sort(keys.begin(), keys.end());
+  // Duplicates: bucket the keys by their first disc (counting sort, linear),
+  // then sort each bucket's few entries.
+  std::vector<std::size_t> start(p.discs.size() + 1, 0);
+  for (const auto& key : keys) ++start[std::get<0>(key.first) + 1];
+  for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+  std::vector<std::pair<Key, std::size_t>> bucketed(keys.size());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const auto& key : keys) bucketed[fill[std::get<0>(key.first)]++] = key;
+  }
+  keys.swap(bucketed);
+  for (std::size_t d = 0; d + 1 < start.size(); ++d)
+    std::sort(keys.begin() + static_cast<std::ptrdiff_t>(start[d]), keys.begin() + static_cast<std::ptrdiff_t>(start[d + 1]));
   for (std::size_t a = 1; a < keys.size(); ++a) {
     if (keys[a].first != keys[a - 1].first) continue;
     const io::Contact& first = p.contacts[std::min(keys[a].second, keys[a - 1].second)];

@@ -2,12 +2,6 @@
 
 namespace cellstress::geometry {
 
-std::size_t Embedding::ccw_next(std::size_t h) const {
-  const std::size_t g = source[h];
-  const std::size_t pos = ring_position[h] + 1;
-  return ring[pos == ring_start[g + 1] ? ring_start[g] : pos];
-}
-
 std::size_t Embedding::ccw_prev(std::size_t h) const {
   const std::size_t g = source[h];
   const std::size_t pos = ring_position[h];

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <ostream>
 
@@ -13,52 +14,66 @@
 namespace cellstress::geometry {
 namespace {
 
-// A CSV row assembled in a buffer. Numbers take std::to_chars's shortest
-// round-trip form: exact like %.17g, but shorter and several times faster
-// than printf for the millions of numbers of a large packing.
+// CSV rows assembled in a fixed buffer, flushed to the stream when it fills.
+// Numbers take std::to_chars's shortest round-trip form: exact like %.17g,
+// but shorter and several times faster than printf for the millions of
+// numbers of a large packing.
 class Row {
  public:
+  explicit Row(std::ostream& out) : out_(out), buffer_(capacity) {}
+  ~Row() { flush(); }
+
   Row& number(double x) {
-    separate();
+    char* at = field(32);
     if (std::isnan(x)) {
-      text_ += "nan";
-      return *this;
+      std::memcpy(at, "nan", 3);
+      size_ += 3;
+    } else {
+      size_ = static_cast<std::size_t>(std::to_chars(at, at + 32, x).ptr - buffer_.data());
     }
-    char buffer[32];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-    text_.append(buffer, result.ptr);
     return *this;
   }
   Row& integer(long long x) {
-    separate();
-    char buffer[24];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-    text_.append(buffer, result.ptr);
+    char* at = field(24);
+    size_ = static_cast<std::size_t>(std::to_chars(at, at + 24, x).ptr - buffer_.data());
     return *this;
   }
   Row& flag(bool b) { return integer(b ? 1 : 0); }
   Row& text(const std::string& s) {
-    separate();
-    text_ += s;
+    if (s.size() + 2 > capacity - size_) {
+      flush();
+      if (!first_) out_.put(',');
+      first_ = false;
+      out_.write(s.data(), static_cast<std::streamsize>(s.size()));
+      return *this;
+    }
+    char* at = field(s.size());
+    std::memcpy(at, s.data(), s.size());
+    size_ += s.size();
     return *this;
   }
-  // Ends the row; flushes to `out` once the buffer is large.
-  void end(std::ostream& out) {
-    text_ += '\n';
+  void end() {
+    if (size_ + 1 > capacity) flush();
+    buffer_[size_++] = '\n';
     first_ = true;
-    if (text_.size() > (1u << 16)) flush(out);
   }
-  void flush(std::ostream& out) {
-    out.write(text_.data(), static_cast<std::streamsize>(text_.size()));
-    text_.clear();
+  void flush() {
+    out_.write(buffer_.data(), static_cast<std::streamsize>(size_));
+    size_ = 0;
   }
 
  private:
-  void separate() {
-    if (!first_) text_ += ',';
+  static constexpr std::size_t capacity = 1u << 16;
+  // Room for a separator and `width` characters; returns where they go.
+  char* field(std::size_t width) {
+    if (size_ + width + 1 > capacity) flush();
+    if (!first_) buffer_[size_++] = ',';
     first_ = false;
+    return buffer_.data() + size_;
   }
-  std::string text_;
+  std::ostream& out_;
+  std::vector<char> buffer_;
+  std::size_t size_ = 0;
   bool first_ = true;
 };
 
@@ -66,7 +81,7 @@ void write_cells(std::ostream& out, const io::Packing& p, const CellDecompositio
   out << "cell,order,cx,cy,area,aspect,theta_c,sxx,sxy,syy,s1,s2,p,q,h,theta_s,dtheta,tau_over_p,simple,"
          "contractible,theta_c_centres,aspect_centres,theta_c_contacts,aspect_contacts,theta_s_discs,h_discs,"
          "theta_s_boundary,h_boundary,discs\n";
-  Row row;
+  Row row(out);
   std::string ids;
   char buffer[24];
   for (std::size_t c = 0; c < d.measures.cells.size(); ++c) {
@@ -107,14 +122,13 @@ void write_cells(std::ostream& out, const io::Packing& p, const CellDecompositio
         .number(cell.stress_boundary.theta)
         .number(cell.stress_boundary.h)
         .text(ids)
-        .end(out);
+        .end();
   }
-  row.flush(out);
 }
 
 void write_discs(std::ostream& out, const io::Packing& p, const CellDecomposition& d) {
   out << "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy\n";
-  Row row;
+  Row row(out);
   for (std::size_t g = 0; g < p.discs.size(); ++g) {
     const io::Disc& disc = p.discs[g];
     const DiscMeasures& m = d.measures.discs[g];
@@ -129,17 +143,15 @@ void write_discs(std::ostream& out, const io::Packing& p, const CellDecompositio
         .number(m.stress(0, 1))
         .number(m.stress(1, 0))
         .number(m.stress(1, 1))
-        .end(out);
+        .end();
   }
-  row.flush(out);
 }
 
 void write_neighbours(std::ostream& out, const CellDecomposition& d) {
   out << "cell_a,cell_b\n";
-  Row row;
+  Row row(out);
   for (const auto& [a, b] : d.measures.cell_neighbours)
-    row.integer(static_cast<long long>(a)).integer(static_cast<long long>(b)).end(out);
-  row.flush(out);
+    row.integer(static_cast<long long>(a)).integer(static_cast<long long>(b)).end();
 }
 
 nlohmann::ordered_json stress_json(const Eigen::Matrix2d& s) {

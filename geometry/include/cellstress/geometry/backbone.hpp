@@ -5,8 +5,9 @@
 // Inputs: number of discs, the contact edges, the threshold K.
 // Output: every disc with fewer than K contacts is removed, repeatedly
 // until none is left (a self-contact counts 2); of what remains, the largest
-// connected component (Boost.Graph connected_components; the first one on a
-// tie) is the backbone. All other discs are rattlers.
+// connected component (union-find with Boost's disjoint_sets; on a tie the
+// one whose representative disc comes first) is the backbone. All other
+// discs are rattlers.
 
 #include <cstddef>
 #include <vector>

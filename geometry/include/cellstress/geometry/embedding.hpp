@@ -32,7 +32,6 @@ namespace cellstress::geometry {
 struct Image {
   int x = 0, y = 0;
   friend bool operator==(Image a, Image b) { return a.x == b.x && a.y == b.y; }
-  friend bool operator!=(Image a, Image b) { return !(a == b); }
   friend Image operator+(Image a, Image b) { return {a.x + b.x, a.y + b.y}; }
 };
 
@@ -51,8 +50,6 @@ struct Embedding {
 
   std::size_t n_half_edges() const { return source.size(); }
   static std::size_t twin(std::size_t h) { return h ^ 1u; }
-  // The half-edge after h in the counterclockwise order around its source.
-  std::size_t ccw_next(std::size_t h) const;
   // The half-edge before h in the counterclockwise order around its source.
   std::size_t ccw_prev(std::size_t h) const;
 };
@@ -70,7 +67,6 @@ struct Faces {
   std::vector<std::size_t> walk_index;    // per half-edge: its index into walk
 
   std::size_t n_faces() const { return net_image.size(); }
-  std::size_t order(std::size_t f) const { return face_start[f + 1] - face_start[f]; }
 };
 
 Faces trace_faces(const Embedding& embedding);
