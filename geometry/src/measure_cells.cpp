@@ -86,7 +86,6 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
 
   // Disc areas and stresses.
   out.discs.resize(p.discs.size());
-  std::vector<Eigen::Matrix2d> disc_moment(p.discs.size(), Eigen::Matrix2d::Zero());
   std::vector<Eigen::Vector2d> disc_polygon;
   double area_sum = 0, max_net_force = 0;
   for (std::size_t g = 0; g < p.discs.size(); ++g) {
@@ -104,13 +103,14 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       // counterclockwise.
       disc_polygon.push_back(views[h].arm);
       disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, g, faces.walk_image[w]));
-      disc_moment[g] -= views[h].arm * views[h].force.transpose();
+      disc.moment -= views[h].arm * views[h].force.transpose();
       net_force += views[h].force;
       torque += views[h].arm.x() * views[h].force.y() - views[h].arm.y() * views[h].force.x();
       torque_scale += views[h].arm.norm() * views[h].force.norm();
     }
     disc.area = signed_area(disc_polygon);
-    disc.stress = disc_moment[g] / disc.area;
+    // A disc with one contact has a degenerate polygon: no area, no stress.
+    if (disc.area != 0) disc.stress = disc.moment / disc.area;
     disc.torque_residual = torque_scale > 0 ? std::abs(torque) / torque_scale : NAN;
     disc.net_force = net_force.norm();
     area_sum += disc.area;
@@ -139,7 +139,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
     double weight = 0;
     for (std::size_t g : around) {
-      moment += disc_moment[g];
+      moment += out.discs[g].moment;
       weight += out.discs[g].area;
     }
     cell.stress_discs = principal_stress(moment / weight);
@@ -163,7 +163,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
   const Eigen::Matrix2d backbone_moment = contact_moment(net, &backbone.edges);
   out.system_stress_backbone = backbone_moment / box_area;
   Eigen::Matrix2d disc_moment_sum = Eigen::Matrix2d::Zero();
-  for (const Eigen::Matrix2d& m : disc_moment) disc_moment_sum += m;
+  for (const DiscMeasures& disc : out.discs) disc_moment_sum += disc.moment;
   Invariants& inv = out.invariants;
   inv.euler = static_cast<long>(backbone.n_discs) - static_cast<long>(backbone.edges.size()) +
               static_cast<long>(n_faces);

@@ -97,6 +97,42 @@ std::multiset<std::int64_t> id_set(const io::Packing& p, const CellDecomposition
   return ids;
 }
 
+// Listed contacts with tangential forces that balance nothing: the stress
+// identities still hold (they are algebraic), while the torque and net-force
+// checks see the imbalance.
+TEST(ListedForces, IdentitiesHoldAndTheImbalanceShows) {
+  io::Packing p = testing::jittered_packing(20, 16, 0.06, 0.47, 0.57, 21);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> tangential(-0.3, 0.3);
+  for (const ContactEdge& e : build_contact_network(p, Options{}).edges) {
+    const Eigen::Vector2d t(-e.branch.y(), e.branch.x());
+    const Eigen::Vector2d f = e.force + tangential(rng) * e.force.norm() * t.normalized();
+    io::Contact c;
+    c.i = e.i;
+    c.j = e.j;
+    c.sx = e.sx;
+    c.sy = e.sy;
+    c.fx = f.x();
+    c.fy = f.y();
+    c.line = static_cast<long>(p.contacts.size()) + 10;
+    p.contacts.push_back(c);
+  }
+  p.has_forces = true;
+  const CellDecomposition d = analyse_packing(p, Options{});
+  EXPECT_FALSE(d.network.from_overlaps);
+  EXPECT_EQ(d.network.edges.size(), p.contacts.size());
+  const Invariants& inv = d.measures.invariants;
+  EXPECT_EQ(inv.euler, 0);
+  EXPECT_LT(inv.area_sum_residual, 1e-12);
+  EXPECT_LT(inv.stress_sum_residual, 1e-12);
+  EXPECT_GT(inv.max_torque_residual, 0.05);
+  for (const DiscMeasures& disc : d.measures.discs) {
+    if (disc.rattler || disc.torque_residual < 1e-3) continue;
+    // The antisymmetric part of sigma^g is the net torque over 2 A^g.
+    EXPECT_GT(std::abs(disc.stress(0, 1) - disc.stress(1, 0)), 1e-12);
+  }
+}
+
 TEST(RattlerThreshold, InvariantsHoldForEveryThreshold) {
   const io::Packing p = testing::jittered_packing(24, 20, 0.06, 0.47, 0.57, 9);
   std::size_t previous_backbone = p.discs.size() + 1;

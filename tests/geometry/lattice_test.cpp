@@ -2,6 +2,7 @@
 // (derivations in data/handmade/README.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cellstress/geometry/analyse_packing.hpp"
@@ -304,6 +305,59 @@ TEST(Cluster, ABackboneThatDoesNotWrapTheBoxHasAnOuterFace) {
     if (cell.order == 6) {
       EXPECT_NEAR(cell.area, -6 * std::sqrt(3.0) / 4 * 0.99 * 0.99, 1e-12);  // walked clockwise
     }
+  }
+}
+
+// A small disc in a vacancy, touching one neighbour only: with threshold 1
+// it stays, and the hexagonal cell's walk meets its host twice.
+TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
+  const int nx = 6;
+  const double a = 0.99;
+  const io::Packing full = hexagonal_lattice(nx, 6, a, 0.5);
+  const std::size_t vacancy = hexagonal_index(nx, 2, 2);
+  io::Packing p = testing::remove_discs(full, {vacancy});
+  io::Disc small{100, full.discs[vacancy].x + 0.3, full.discs[vacancy].y, 0.25};
+  p.discs.push_back(small);
+  Options distinct;
+  distinct.rattler_threshold = 1;
+  Options per_occurrence = distinct;
+  per_occurrence.disc_weighting = DiscWeighting::per_occurrence;
+  const CellDecomposition d = analyse(p, distinct);
+  const CellDecomposition o = analyse(p, per_occurrence);
+  const std::size_t dangler = p.discs.size() - 1;
+  EXPECT_EQ(d.measures.discs[dangler].z, 1);
+  EXPECT_FALSE(d.measures.discs[dangler].rattler);
+  EXPECT_EQ(d.measures.discs[dangler].area, 0);  // one contact point and one cell centre
+  EXPECT_TRUE(std::isnan(d.measures.discs[dangler].stress(0, 0)));
+  EXPECT_EQ(d.measures.invariants.euler, 0);
+  EXPECT_LT(d.measures.invariants.area_sum_residual, kTight);
+  ASSERT_EQ(d.measures.order_histogram.at(8), 1u);  // 6 discs + the dangling edge walked both ways
+  for (std::size_t c = 0; c < d.measures.cells.size(); ++c) {
+    const CellMeasures& cell = d.measures.cells[c];
+    if (cell.order != 8) {
+      EXPECT_TRUE(cell.simple);
+      continue;
+    }
+    EXPECT_FALSE(cell.simple);
+    // The hand-made weighted means over the walk's discs.
+    const std::vector<std::size_t> walk = boundary_discs(d, c);
+    std::vector<std::size_t> unique = walk;
+    std::sort(unique.begin(), unique.end());
+    unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+    EXPECT_EQ(unique.size(), 7u);
+    const auto weighted_mean = [&](const std::vector<std::size_t>& discs) {
+      Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
+      double area = 0;
+      for (std::size_t g : discs) {
+        moment += d.measures.discs[g].moment;
+        area += d.measures.discs[g].area;
+      }
+      const Eigen::Matrix2d s = moment / area;
+      return Eigen::Matrix2d(0.5 * (s + s.transpose()));
+    };
+    EXPECT_LT((cell.stress_discs.tensor - weighted_mean(unique)).norm(), kTight);
+    EXPECT_LT((o.measures.cells[c].stress_discs.tensor - weighted_mean(walk)).norm(), kTight);
+    EXPECT_GT((cell.stress_discs.tensor - o.measures.cells[c].stress_discs.tensor).norm(), 1e-6);
   }
 }
 

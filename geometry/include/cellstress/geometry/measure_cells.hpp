@@ -56,7 +56,8 @@ struct DiscMeasures {
   int z = 0;             // Backbone::z
   bool rattler = true;
   double area = 0;       // A^g; 0 for rattlers
-  Eigen::Matrix2d stress = Eigen::Matrix2d::Constant(NAN);  // full sigma^g; NaN for rattlers
+  Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();  // -sum l (x) f = A^g sigma^g; 0 for rattlers
+  Eigen::Matrix2d stress = Eigen::Matrix2d::Constant(NAN);  // full sigma^g; NaN for rattlers and A^g = 0
   double torque_residual = NAN;  // |sum l x f| / sum |l||f|; NaN for rattlers or no force
   double net_force = NAN;        // |sum f|
 };
