@@ -182,8 +182,14 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
   const Styles styles(systems);
   std::vector<Figure> figures;
 
+  // Figures against mu need at least two values of it.
+  std::set<double> mus;
+  for (const auto& s : systems)
+    if (s.mu && *s.mu > 0) mus.insert(*s.mu);
+  const bool against_mu = mus.size() >= 2;
+
   // Coordination and stress ratio against mu.
-  if (std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.mu && *s.mu > 0; })) {
+  if (against_mu) {
     figures.emplace_back(figdir, "coordination", 1400, 600);
     coordination_figure(figures.back(), systems);
   }
@@ -234,7 +240,7 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
              << quoted("k-Gamma fit, all systems: k = " + format_with_error(pooled.kgamma->k, pooled.kgamma->k_error));
     f.body << "\n";
   }
-  if (std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.mu && *s.mu > 0 && s.kgamma; })) {
+  if (against_mu && std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.kgamma.has_value(); })) {
     Figure& f = figures.emplace_back(figdir, "kgamma_k");
     std::map<std::string, std::ostringstream> blocks;
     for (const auto& s : systems)
@@ -294,18 +300,20 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
     std::vector<std::vector<std::int64_t>> orders_of(systems.size());
     std::size_t block = 0;
     std::vector<std::vector<std::size_t>> block_of(systems.size());
-    for (std::size_t i = 0; i < systems.size(); ++i)
-      for (const auto& c : systems[i].classes) {
-        std::vector<double> h_of_class;
-        // Histograms of the class from the collapse values times hbar(n).
-        for (std::size_t k = 0; k < systems[i].h_hat.size(); ++k)
-          if (systems[i].h_hat_order[k] == c.n) h_of_class.push_back(systems[i].h_hat[k] * c.h.mean);
-        data << "# " << systems[i].label << " n=" << c.n << "\n" << histogram_block(st::histogram(h_of_class, edges)) << "\n\n";
-        orders_of[i].push_back(c.n);
+    for (std::size_t i = 0; i < systems.size(); ++i) {
+      // h of each kept cell, recovered from the collapse values: h = h_hat hbar(n).
+      std::map<std::int64_t, double> hbar;
+      for (const auto& c : systems[i].classes) hbar[c.n] = c.h.mean;
+      std::vector<double> h(systems[i].h_hat.size());
+      for (std::size_t k = 0; k < h.size(); ++k) h[k] = systems[i].h_hat[k] * hbar[systems[i].h_hat_order[k]];
+      for (const auto& [n, histogram] : st::conditional_histograms(systems[i].h_hat_order, h, edges)) {
+        data << "# " << systems[i].label << " n=" << n << "\n" << histogram_block(histogram) << "\n\n";
+        orders_of[i].push_back(n);
         block_of[i].push_back(block++);
       }
+    }
     const std::string file = f.data("", data.str());
-    f.body << "set multiplot layout " << rows << "," << columns << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',11'\nset xrange [0:*]\n";
+    f.body << "set multiplot layout " << rows << "," << columns << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',12'\nset xrange [0:*]\n";
     for (std::size_t i = 0; i < systems.size(); ++i) {
       f.body << "set title " << quoted(systems[i].label) << "\nplot ";
       if (orders_of[i].empty()) f.body << "NaN notitle";
@@ -404,17 +412,14 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       data << "\n";
     }
     const std::string file = f.data("", data.str());
-    // Colour scale from 0 to the largest ratio (at least 2), white at 1 (independence).
-    double colour_top = 2;
-    for (const auto* c : panels)
-      for (double r : c->joint->ratio)
-        if (std::isfinite(r)) colour_top = std::max(colour_top, std::ceil(r));
-    f.body << "set multiplot layout 1," << panels.size() << " title " << quoted(s->label + ": normalised joint PDF P(θ_c, θ_σ | n) / (P(θ_c | n) P(θ_σ | n))") << "\n"
+    f.body << "set multiplot layout 1," << panels.size() << " title " << quoted(s->label + ": P(θ_c, θ_σ | n) / (P(θ_c | n) P(θ_σ | n)), log colour scale clipped to [1/4, 4]") << "\n"
            << "set xtics " << pi_tics << "\nset ytics " << pi_tics << "\nset xrange [0:pi]\nset yrange [0:pi]\nset size ratio -1\n"
-           << "set palette defined (0 '#2166AC', 1 'white', " << colour_top << " '#B2182B')\nset cbrange [0:" << colour_top << "]\nset xlabel 'θ_c (cell axis)'\nset ylabel 'θ_σ (stress axis)'\n";
+           << "set logscale cb 2\nset cbrange [0.25:4]\nset cbtics ('1/4' 0.25, '1/2' 0.5, '1' 1, '2' 2, '4' 4)\n"
+           << "set palette defined (-2 '#2166AC', 0 'white', 2 '#B2182B')\nset xlabel 'θ_c (cell axis)'\nset ylabel 'θ_σ (stress axis)'\n";
     for (std::size_t k = 0; k < panels.size(); ++k)
       f.body << "set title " << quoted("n = " + std::to_string(panels[k]->n) + " (" + std::to_string(panels[k]->joint->n) + " cells)")
-             << "\nplot '" << file << "' index " << k << " using 1:2:3 with image notitle\n";
+             << "\nplot '" << file << "' index " << k
+             << " using 1:2:($3 < 0.25 ? 0.25 : $3 > 4 ? 4 : $3) with image notitle\n";
   }
 
   // Phi(n), axial correlation and alignment.
@@ -457,15 +462,18 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       data << "\n\n";
     }
     const std::string file = f.data("", data.str());
-    f.body << "set multiplot layout " << rows << "," << columns << "\nset xrange [-pi/2:pi/2]\nset yrange [-1:1]\n"
+    f.body << "set multiplot layout " << rows << "," << columns << "\nset xrange [-pi/2:pi/2]\nset yrange [-1.2:1.2]\n"
            << "set xtics (\"−π/2\" -pi/2, \"−π/4\" -pi/4, \"0\" 0, \"π/4\" pi/4, \"π/2\" pi/2)\n"
-           << "set xlabel 'Δθ = θ_σ − θ_c'\nset ylabel 'τ/p'\nset key off\nset samples 300\n";
+           << "set xlabel 'Δθ = θ_σ − θ_c'\nset ylabel 'τ/p'\nset samples 300\n";
+    // The curves tau/p = h sin(2 dtheta) are named in the first panel's key.
+    f.body << "set key bottom right samplen 1.5 spacing 1\n";
     for (std::size_t i = 0; i < systems.size(); ++i) {
       f.body << "set title " << quoted(systems[i].label + " (" + std::to_string(systems[i].scatter.size()) + " cells)") << "\nplot '" << file
-             << "' index " << i << " using 1:2 with dots lc rgb '#0072B2'";
+             << "' index " << i << " using 1:2 with points pt 7 ps 0.2 lc rgb '#0072B2' notitle";
+      int dash = 2;
       for (double h : {0.1, 0.25, 0.5, 1.0})
-        f.body << ", " << h << "*sin(2*x) with lines lw 1.5 lc rgb '#444444' dt 2";
-      f.body << "\n";
+        f.body << ", " << h << "*sin(2*x) with lines lw 1.5 lc rgb '#444444' dt " << dash++ << " title 'h = " << h << "'";
+      f.body << (i == 0 ? "\nset key off\n" : "\n");
     }
   }
 

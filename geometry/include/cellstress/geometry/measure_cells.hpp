@@ -39,7 +39,7 @@ namespace cellstress::geometry {
 struct CellMeasures {
   std::size_t order = 0;           // number of boundary edges
   bool simple = true;              // no disc met twice
-  bool contractible = true;        // net image offset of the walk is zero
+  bool contractible = true;        // a topological disc: net image offset zero and area > 0
   Eigen::Vector2d centre{0, 0};    // wrapped into the box
   Eigen::Vector2d walk_centre{0, 0};  // the same point in the frame of the boundary walk
   double area = 0;                 // V^c, signed
@@ -56,7 +56,8 @@ struct DiscMeasures {
   int z = 0;             // Backbone::z
   bool rattler = true;
   double area = 0;       // A^g; 0 for rattlers
-  Eigen::Matrix2d stress = Eigen::Matrix2d::Constant(NAN);  // full sigma^g; NaN for rattlers
+  Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();  // -sum l (x) f = A^g sigma^g; 0 for rattlers
+  Eigen::Matrix2d stress = Eigen::Matrix2d::Constant(NAN);  // full sigma^g; NaN for rattlers and A^g = 0
   double torque_residual = NAN;  // |sum l x f| / sum |l||f|; NaN for rattlers or no force
   double net_force = NAN;        // |sum f|
 };
