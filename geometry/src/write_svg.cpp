@@ -21,18 +21,19 @@ const char* order_colour(std::size_t order) {
   return order_colours[k];
 }
 
-// Stress ratio h in [0, 1] on a light-to-dark blue-to-red ramp.
+// Stress ratio h in [0, 1] on the viridis ramp (dark blue to yellow);
+// cells without h (p <= 0) stay white.
 std::string h_colour(double h) {
-  if (std::isnan(h)) return "#cccccc";
-  const double t = std::clamp(h, 0.0, 1.0);
-  const std::array<std::array<double, 3>, 3> stops{{{49, 54, 149}, {255, 255, 191}, {165, 0, 38}}};
-  const double u = t * 2;
-  const std::size_t k = std::min<std::size_t>(1, static_cast<std::size_t>(u));
+  if (std::isnan(h)) return "#ffffff";
+  constexpr std::array<std::array<double, 3>, 5> stops{
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+  const double u = std::clamp(h, 0.0, 1.0) * (stops.size() - 1);
+  const std::size_t k = std::min<std::size_t>(stops.size() - 2, static_cast<std::size_t>(u));
   const double w = u - static_cast<double>(k);
+  int rgb[3];
+  for (int c = 0; c < 3; ++c) rgb[c] = static_cast<int>(std::lround(stops[k][c] + w * (stops[k + 1][c] - stops[k][c])));
   char text[8];
-  std::snprintf(text, sizeof text, "#%02x%02x%02x", static_cast<int>(stops[k][0] + w * (stops[k + 1][0] - stops[k][0])),
-                static_cast<int>(stops[k][1] + w * (stops[k + 1][1] - stops[k][1])),
-                static_cast<int>(stops[k][2] + w * (stops[k + 1][2] - stops[k][2])));
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
   return text;
 }
 
@@ -131,7 +132,7 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
   y += font;
   const auto entry = [&](const std::string& colour, const std::string& label) {
     out << "<rect x=\"" << x0 << "\" y=\"" << y << "\" width=\"" << size << "\" height=\"" << size << "\" fill=\""
-        << colour << "\" fill-opacity=\"0.75\"/>\n"
+        << colour << "\" fill-opacity=\"0.75\" stroke=\"#888888\" stroke-width=\"" << 0.05 * size << "\"/>\n"
         << "<text x=\"" << x0 + 1.5 * size << "\" y=\"" << y + 0.85 * size << "\">" << label << "</text>\n";
     y += 1.4 * size;
   };
@@ -144,7 +145,7 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
       std::snprintf(label, sizeof label, "%.2f%s", h, h == 1.0 ? "+" : "");
       entry(h_colour(h), label);
     }
-    entry(h_colour(NAN), "p &lt;= 0");
+    entry(h_colour(NAN), "p &lt;= 0 (no h)");
   }
   out << "<text x=\"" << x0 << "\" y=\"" << y + font << "\">grey: rattlers</text>\n</g>\n</svg>\n";
 }

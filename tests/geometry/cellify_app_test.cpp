@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -72,6 +73,14 @@ TEST(CellifyApp, WritesTheTablesOfTheContract) {
   for (const char* c : {"xx", "xy", "yy"}) EXPECT_TRUE(summary["system_stress"].contains(c)) << c;
   EXPECT_EQ(summary["contacts_from"], "overlaps");
   EXPECT_EQ(first_line(svg).rfind("<?xml", 0), 0u);
+  std::ifstream svg_in(svg);
+  const std::string picture((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
+  std::size_t polygons = 0;
+  for (std::size_t at = picture.find("<polygon"); at != std::string::npos; at = picture.find("<polygon", at + 1))
+    ++polygons;
+  EXPECT_GE(polygons, 48u);  // every cell, and again at each image for cells crossing the boundary
+  EXPECT_NE(picture.find("cell order n"), std::string::npos);
+  EXPECT_NE(picture.find("</svg>"), std::string::npos);
   fs::remove_all(out);
 }
 
