@@ -75,3 +75,13 @@ add_subdirectory(apps/study)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/study)
 endif()
+
+# solver: the DEM engine, the compression protocol and the compress program.
+add_subdirectory(solver)
+add_subdirectory(apps/compress)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/solver)
+endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench)
+endif()
