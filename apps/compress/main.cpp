@@ -148,11 +148,7 @@ int main(int argc, char** argv) {
           throw io::InputError(checkpoint_path, "checkpoint was made with --" + name + " " + saved[k].second +
                                                     ", the command line asks for " + given[k].second);
       }
-      if (!vm["max-steps"].defaulted()) {
-        Params q = run->params();
-        q.max_steps = p.max_steps;
-        run.emplace(q, run->engine(), run->state());
-      }
+      if (!vm["max-steps"].defaulted()) run->set_max_steps(p.max_steps);
       start = "checkpoint";
       std::cerr << "resuming " << checkpoint_path << " at step " << run->state().step << "\n";
     } else if (!from.empty()) {
@@ -205,6 +201,7 @@ int main(int argc, char** argv) {
                             fmt("%.2e", ek / params.kn) + " z " + fmt("%.3f", run->mean_contacts()) + eta);
       }
     }
+    if (!checkpoint_path.empty()) solver::save_checkpoint(*run, checkpoint_path);
     const double wall = seconds_since(t0);
     solver::RunRecord record;
     record.wall_seconds = wall;

@@ -13,7 +13,6 @@ std::string to_string(Phase phase) {
     case Phase::disperse: return "disperse";
     case Phase::load: return "load";
     case Phase::hold: return "hold";
-    case Phase::done: return "done";
   }
   return "?";
 }
@@ -131,7 +130,10 @@ void Compression::control() {
   const double rate_c = params_.inertial_number * std::sqrt(sigma_c / params_.density) / 2;
   const double rate_gas = std::max(rate_c, params_.max_strain_per_step / dt());
   if (state_.rate_level == 0) state_.rate_level = rate_gas;
-  const double loading = params_.strain_rate > 0 ? params_.strain_rate : state_.rate_level;
+  // Near the target the loading rate tapers to rate_c: rate_c Sigma_c / S,
+  // capped by the current level.
+  const double tapered = s > 0 ? std::clamp(rate_c * sigma_c / s, rate_c, state_.rate_level) : state_.rate_level;
+  const double loading = params_.strain_rate > 0 ? params_.strain_rate : tapered;
   switch (state_.phase) {
     case Phase::disperse:
       state_.strain_rate = 0;
@@ -155,8 +157,10 @@ void Compression::control() {
         if (was_loading) state_.inertial_at_load_end = inertial_number();
         state_.strain_rate = 0;
       } else if (error > 0) {
-        if (!was_loading) {
+        if (!was_loading && s < 0.5 * sigma_c) {
           state_.rate_level = std::max(rate_c, 0.25 * state_.rate_level);
+          state_.steps_at_level = 0;
+        } else if (!was_loading) {
           state_.steps_at_level = 0;
         } else if (++state_.steps_at_level >= level_steps) {
           // Loading for long without meeting the band: the packing is not
@@ -164,27 +168,28 @@ void Compression::control() {
           state_.rate_level = std::min(rate_gas, 2 * state_.rate_level);
           state_.steps_at_level = 0;
         }
-        state_.strain_rate = params_.strain_rate > 0 ? params_.strain_rate : state_.rate_level;
+        state_.strain_rate = params_.strain_rate > 0 ? params_.strain_rate
+                                                     : std::clamp(rate_c * sigma_c / s, rate_c, state_.rate_level);
       } else {
         state_.strain_rate = rate_c * std::max(error / params_.hold_band, -1.0);
       }
       break;
     }
-    case Phase::done: break;
   }
-  if (state_.phase == Phase::hold && s >= sigma_c && ek_per_disc() < ek_threshold()) {
-    state_.phase = Phase::done;
+  if (state_.phase == Phase::hold && s >= sigma_c && ek_per_disc() < ek_threshold())
     state_.stop_reason = "stable";
-    state_.strain_rate = 0;
-  } else if (params_.max_steps > 0 && state_.step >= params_.max_steps && state_.phase != Phase::done) {
-    state_.phase = Phase::done;
+  else if (params_.max_steps > 0 && state_.step >= params_.max_steps)
     state_.stop_reason = "max-steps";
-    state_.strain_rate = 0;
-  }
+}
+
+void Compression::set_max_steps(long max_steps) {
+  params_.max_steps = max_steps;
+  validate(params_);
+  if (state_.stop_reason == "max-steps" && (max_steps == 0 || state_.step < max_steps)) state_.stop_reason.clear();
 }
 
 bool Compression::advance() {
-  if (state_.step == 0 && state_.phase == Phase::disperse) control();
+  if (state_.step == 0 && state_.phase == Phase::disperse && state_.rate_level == 0) control();
   if (done()) return false;
   const double scale = 1 - state_.strain_rate * dt();
   engine_.step(params_.protocol == Protocol::iso ? scale : 1.0, scale);

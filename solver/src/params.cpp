@@ -32,8 +32,8 @@ void validate(const Params& p) {
   require(finite(p.mu) && p.mu >= 0, "mu", p.mu, ">= 0");
   require(finite(p.kn) && p.kn > 0, "kn", p.kn, "> 0");
   require(finite(p.kt_over_kn) && p.kt_over_kn > 0, "kt/kn", p.kt_over_kn, "> 0");
-  require(finite(p.restitution) && p.restitution > 0 && p.restitution <= 1, "restitution", p.restitution,
-          "in (0, 1]");
+  require(finite(p.restitution) && p.restitution > min_restitution && p.restitution <= 1, "restitution",
+          p.restitution, "in (exp(-2), 1] (exp(-2) = 0.135: critical damping)");
   require(finite(p.local_damping) && p.local_damping >= 0 && p.local_damping < 1, "local damping",
           p.local_damping, "in [0, 1)");
   require(finite(p.drag) && p.drag >= 0, "drag", p.drag, ">= 0");

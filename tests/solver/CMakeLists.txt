@@ -1,5 +1,7 @@
 add_executable(solver_tests
   engine_test.cpp
+  compression_test.cpp
+  lammps_input_test.cpp
 )
 target_link_libraries(solver_tests PRIVATE cellstress::solver_io GTest::gtest_main)
 target_compile_definitions(solver_tests PRIVATE

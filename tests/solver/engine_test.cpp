@@ -68,10 +68,17 @@ Engine random_dense(double mu, double restitution, unsigned seed, std::size_t n 
 }  // namespace
 
 TEST(ContactLaw, RestitutionFormulaInvertsDampingRatio) {
-  for (double e : {0.05, 0.1, 0.5, 0.9}) {
+  for (double e : {0.14, 0.2, 0.5, 0.9}) {
     EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(LinearCoulombLaw::zeta_from_restitution(e)), e, 1e-12);
   }
   EXPECT_EQ(LinearCoulombLaw::zeta_from_restitution(1.0), 0.0);
+  // Critical damping is the most a spring-dashpot cut at zero force can dissipate.
+  EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(1 - 1e-9), std::exp(-2.0), 1e-4);
+  // Weak damping: the force cut hardly matters, e -> exp(-pi z).
+  EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(1e-3), std::exp(-M_PI * 1e-3), 1e-5);
+  // Continuous across the two branches at z = 1/sqrt(2).
+  EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(std::sqrt(0.5) - 1e-9),
+              LinearCoulombLaw::restitution_from_zeta(std::sqrt(0.5) + 1e-9), 1e-6);
 }
 
 TEST(ContactLaw, TangentialLoadBelowCoulombLimitSticksAboveItSlides) {
@@ -122,7 +129,7 @@ double measured_restitution(double e, double dt_fraction) {
 
 TEST(Engine, HeadOnCollisionHasTheAnalyticRestitution) {
   // The dashpot sees the half-step velocity: the error is first order in dt.
-  for (double e : {0.1, 0.5, 0.9}) {
+  for (double e : {0.2, 0.5, 0.9}) {
     const double coarse = measured_restitution(e, 0.04), fine = measured_restitution(e, 0.0025);
     EXPECT_NEAR(coarse, e, 0.25 * e) << "restitution " << e;
     EXPECT_NEAR(fine, e, 0.02 * e) << "restitution " << e;

@@ -10,15 +10,17 @@
 //   hold     - a servo keeps S in a band around hold_target Sigma_c: the
 //              box is still inside the band, above it the packing is
 //              unloaded at rate_c = I sqrt(Sigma_c / density) / (2 rbar)
-//              (the target inertial number I at Sigma_c); when S falls
-//              below the band (the packing was not jammed, its stress was
-//              dynamic) loading resumes at a quarter of the previous rate,
+//              (the target inertial number I at Sigma_c); below it loading
+//              resumes; when S has fallen below Sigma_c / 2 (the packing
+//              was not jammed, its stress was mostly dynamic) it resumes at
+//              a quarter of the previous rate,
 //              never below rate_c; after 5000 steps of loading
 //              without reaching the band it doubles again. So compression is fast in the gas and
 //              slows down each time it meets jamming. Meanwhile the
 //              damping drains the kinetic energy;
-//   done     - Ek per disc < ek_over_kn kn rbar^2 and S >= Sigma_c, or the
-//              step limit.
+// The run stops (stop_reason set) when Ek per disc < ek_over_kn kn rbar^2
+// and S >= Sigma_c ("stable"), or at the step limit ("max-steps"; a resumed
+// run with a higher limit continues).
 // Everything the next step depends on is in Engine and CompressionState, so
 // a run restored from a checkpoint continues bit for bit.
 
@@ -30,7 +32,7 @@
 
 namespace cellstress::solver {
 
-enum class Phase : int { disperse = 0, load = 1, hold = 2, done = 3 };
+enum class Phase : int { disperse = 0, load = 1, hold = 2 };
 std::string to_string(Phase phase);
 
 struct CompressionState {
@@ -40,7 +42,7 @@ struct CompressionState {
   double rate_level = 0;             // current loading rate (0: not yet set)
   long steps_at_level = 0;           // steps loaded at rate_level since it last changed
   double inertial_at_load_end = -1;  // inertial number when S first reached Sigma_c (-1: not yet)
-  std::string stop_reason;           // "stable", "max-steps" (empty while running)
+  std::string stop_reason;           // "stable", "max-steps"; empty while running
 };
 
 // Discs for a start given from outside (--from): box, centres, radii, velocities.
@@ -61,7 +63,9 @@ class Compression {
 
   // Advances one step (no-op when done). Returns true while not done.
   bool advance();
-  bool done() const { return state_.phase == Phase::done; }
+  bool done() const { return !state_.stop_reason.empty(); }
+  // Raises the step limit of a run stopped by it (for a resumed run).
+  void set_max_steps(long max_steps);
 
   const Params& params() const { return params_; }
   const Engine& engine() const { return engine_; }

@@ -33,14 +33,28 @@ struct LinearCoulombLaw {
   // depend on the masses.
   double zeta = 0;
 
-  // Damping ratio giving restitution e of a binary collision of the linear
-  // spring-dashpot: e = exp(-pi zeta / sqrt(1 - zeta^2)).
+  // Restitution of a binary collision with damping ratio z. The normal
+  // force is cut at zero (no attraction), so the contact ends before the
+  // overlap does (Schwager & Poeschel, Granular Matter 9, 465 (2007)):
+  //   e = exp(-(b/w) (pi - atan(2bw / (w^2 - b^2))))  for z < 1/sqrt(2),
+  //   e = exp(-(b/w) atan(2bw / (b^2 - w^2)))         for 1/sqrt(2) < z < 1,
+  // with b = z w0, w = w0 sqrt(1 - z^2).
+  static double restitution_from_zeta(double z) {
+    if (z <= 0) return 1;
+    const double w = std::sqrt(1 - z * z), b = z;
+    if (z * z < 0.5) return std::exp(-(b / w) * (M_PI - std::atan(2 * b * w / (w * w - b * b))));
+    return std::exp(-(b / w) * std::atan(2 * b * w / (b * b - w * w)));
+  }
+  // Inverse of restitution_from_zeta (decreasing in z) by bisection.
   static double zeta_from_restitution(double e) {
     if (e >= 1) return 0;
-    const double l = std::log(e);
-    return -l / std::sqrt(M_PI * M_PI + l * l);
+    double lo = 0, hi = 1 - 1e-12;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (restitution_from_zeta(mid) > e ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
   }
-  static double restitution_from_zeta(double z) { return std::exp(-M_PI * z / std::sqrt(1 - z * z)); }
 
   // xi: tangential spring elongation of the pair, updated in place.
   // dt: timestep; affine_t: tangential relative displacement of i from the
@@ -51,9 +65,15 @@ struct LinearCoulombLaw {
     const double gamma_t = 2 * zeta * sqrt_m * std::sqrt(kt);
     PairForce f;
     f.fn = kn * m.overlap + gamma_n * m.vn;
+    if (f.fn <= 0) {
+      // Separating faster than the spring pushes: no attraction, no friction.
+      f.fn = f.ft = 0;
+      xi = 0;
+      return f;
+    }
     xi += m.vt * dt + affine_t;
     f.ft = -kt * xi - gamma_t * m.vt;
-    const double f_max = mu * (f.fn > 0 ? f.fn : 0.0);
+    const double f_max = mu * f.fn;
     if (std::fabs(f.ft) > f_max) {
       // Slip: the force sits on the Coulomb cone; the spring keeps only the
       // elongation consistent with it.

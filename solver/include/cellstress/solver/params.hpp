@@ -25,9 +25,9 @@ struct Params {
   // Contact law.
   double kn = 1e7;              // normal spring stiffness
   double kt_over_kn = 2.0 / 7;  // tangential spring stiffness kt = kt_over_kn * kn
-  double restitution = 0.1;     // normal restitution of a binary collision (sets the dashpot)
+  double restitution = 0.2;     // normal restitution of a binary collision (sets the dashpot)
   double local_damping = 0.0;   // Cundall non-viscous damping coefficient alpha in [0, 1)
-  double drag = 0.05;           // background viscous drag rate, in units of sqrt(kn / m_mean)
+  double drag = 0.01;           // background viscous drag rate, in units of sqrt(kn / m_mean)
   double density = 1.0;         // mass per unit area (2D discs: m = density * pi r^2)
 
   // Start.
@@ -42,8 +42,8 @@ struct Params {
   double strain_rate = 0.0;     // > 0: fixed compression rate in the loading phase; 0: adaptive
   double max_strain_per_step = 1e-5;  // adaptive rate cap while the packing is a gas
   double inertial_number = 1e-3;      // target inertial number when the driven stress reaches Sigma_c
-  double hold_target = 1.05;    // servo target, in units of Sigma_c, after loading
-  double hold_band = 0.04;      // box held still while |S/Sigma_c - hold_target| < hold_band
+  double hold_target = 1.3;     // servo target, in units of Sigma_c, after loading
+  double hold_band = 0.25;      // box held still while |S/Sigma_c - hold_target| < hold_band
 
   // Stop criteria (reduced by kn and rbar).
   double sigma_c_over_kn = 1e-5;  // driven stress to reach
@@ -59,6 +59,9 @@ struct Params {
 // sqrt(6) * omega_pair, omega_pair * t_c = pi, so dt must stay below
 // 2 / (pi sqrt 6) t_c ~= 0.26 t_c; 0.2 t_c leaves a margin.
 inline constexpr double max_dt_fraction = 0.2;
+// A linear dashpot whose force is cut at zero cannot give a restitution
+// below exp(-2) (critical damping).
+inline constexpr double min_restitution = 0.1353352832366127;
 
 // Throws std::invalid_argument naming the parameter and the allowed range.
 void validate(const Params& params);

@@ -1,0 +1,239 @@
+// The compression protocol: reproducibility, resume, parameter checks and
+// the physics of the jammed packings it makes.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <string>
+
+#include "cellstress/io/input_error.hpp"
+#include "cellstress/solver/checkpoint.hpp"
+#include "cellstress/solver/compression.hpp"
+
+using namespace cellstress::solver;
+
+namespace {
+
+Params small(Protocol protocol, double mu, long n, std::uint64_t seed) {
+  Params p;
+  p.protocol = protocol;
+  p.mu = mu;
+  p.n_discs = n;
+  p.seed = seed;
+  return p;
+}
+
+void expect_same_state(const Engine& a, const Engine& b) {
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.pair_count(), b.pair_count());
+  EXPECT_EQ(a.lx, b.lx);
+  EXPECT_EQ(a.ly, b.ly);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.omega, b.omega);
+  EXPECT_EQ(a.pxi, b.pxi);
+  EXPECT_EQ(a.pfx, b.pfx);
+}
+
+// Mean contact number of the backbone: repeatedly drop discs with fewer
+// than two contacts (a self-contact counts two), then keep the largest
+// connected component.
+double backbone_z(const Engine& e) {
+  const std::size_t n = e.size();
+  const auto first = e.pair_first();
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  for (std::size_t p = 0; p < e.pair_count(); ++p)
+    if (e.pfn[p] > 0) edges.emplace_back(first[p], static_cast<std::size_t>(e.pj[p]));
+  std::vector<bool> alive(n, true);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<int> z(n, 0);
+    for (auto [i, j] : edges)
+      if (alive[i] && alive[j]) ++z[i], ++z[j];
+    for (std::size_t i = 0; i < n; ++i)
+      if (alive[i] && z[i] < 2) alive[i] = false, changed = true;
+  }
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (auto [i, j] : edges)
+    if (alive[i] && alive[j]) parent[root(i)] = root(j);
+  std::map<std::size_t, long> size;
+  for (std::size_t i = 0; i < n; ++i)
+    if (alive[i]) ++size[root(i)];
+  if (size.empty()) return 0;
+  const std::size_t big = std::max_element(size.begin(), size.end(), [](auto& a, auto& b) {
+                            return a.second < b.second;
+                          })->first;
+  long contacts = 0;
+  for (auto [i, j] : edges)
+    if (alive[i] && alive[j] && root(i) == big) contacts += 2;
+  return static_cast<double>(contacts) / static_cast<double>(size[big]);
+}
+
+Compression run_to_end(const Params& p) {
+  Compression run(p);
+  while (run.advance()) {
+  }
+  return run;
+}
+
+}  // namespace
+
+TEST(Params, ImpossibleValuesAreRejectedWithTheirName) {
+  auto rejects = [](auto change, const std::string& name) {
+    Params p;
+    change(p);
+    try {
+      validate(p);
+      ADD_FAILURE() << name << " accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+    }
+  };
+  rejects([](Params& p) { p.kn = -1; }, "kn");
+  rejects([](Params& p) { p.kn = 0; }, "kn");
+  rejects([](Params& p) { p.mu = -0.1; }, "mu");
+  rejects([](Params& p) { p.phi0 = 1.0; }, "phi0");
+  rejects([](Params& p) { p.n_discs = 0; }, "N");
+  rejects([](Params& p) { p.dt_fraction = 0.3; }, "dt fraction");
+  rejects([](Params& p) { p.restitution = 0; }, "restitution");
+  rejects([](Params& p) { p.r_max = 0.5; }, "r_max");
+  EXPECT_NO_THROW(validate(Params{}));
+}
+
+TEST(Compression, RandomStartHasTheBoxOfPhi0) {
+  const Compression run(small(Protocol::iso, 0.5, 300, 7));
+  EXPECT_NEAR(run.phi(), 0.7, 1e-12);
+  EXPECT_EQ(run.engine().lx, run.engine().ly);
+  for (double r : run.engine().r) {
+    EXPECT_GE(r, 0.667);
+    EXPECT_LE(r, 1.333);
+  }
+}
+
+TEST(Compression, SameSeedGivesTheSameStateBitForBit) {
+  Params p = small(Protocol::aniso, 0.5, 200, 11);
+  p.max_steps = 3000;
+  const Compression a = run_to_end(p), b = run_to_end(p);
+  expect_same_state(a.engine(), b.engine());
+  p.seed = 12;
+  const Compression c = run_to_end(p);
+  EXPECT_NE(a.engine().x, c.engine().x);
+}
+
+TEST(Compression, ThreadCountDoesNotChangeTheResult) {
+  // Large enough for the parallel loops to run.
+  Params p = small(Protocol::iso, 0.5, 3000, 5);
+  p.max_steps = 300;
+  omp_set_num_threads(1);
+  const Compression one = run_to_end(p);
+  omp_set_num_threads(2);
+  const Compression two = run_to_end(p), again = run_to_end(p);
+  omp_set_num_threads(1);
+  expect_same_state(one.engine(), two.engine());
+  expect_same_state(two.engine(), again.engine());
+}
+
+TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
+  Params p = small(Protocol::aniso, 1.0, 200, 3);
+  p.max_steps = 6000;
+  const Compression whole = run_to_end(p);
+
+  Compression first(p);
+  for (int k = 0; k < 2500; ++k) first.advance();
+  const std::string path = ::testing::TempDir() + "resume_test.ckpt";
+  save_checkpoint(first, path);
+  Compression resumed = load_checkpoint(path);
+  EXPECT_EQ(resumed.state().step, 2500);
+  while (resumed.advance()) {
+  }
+  EXPECT_EQ(resumed.state().step, 6000);
+  expect_same_state(whole.engine(), resumed.engine());
+  std::remove(path.c_str());
+}
+
+TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
+  Params p = small(Protocol::iso, 0.5, 50, 3);
+  Compression run(p);
+  for (int k = 0; k < 10; ++k) run.advance();
+  const std::string path = ::testing::TempDir() + "corrupt_test.ckpt";
+  save_checkpoint(run, path);
+  std::string bytes;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    char buffer[4096];
+    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, f)) > 0;) bytes.append(buffer, got);
+    std::fclose(f);
+  }
+  auto write = [&](const std::string& content) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    std::fwrite(content.data(), 1, content.size(), f);
+    std::fclose(f);
+  };
+  auto refuses = [&](const std::string& content, const std::string& why) {
+    write(content);
+    try {
+      load_checkpoint(path);
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const cellstress::io::InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(why), std::string::npos) << error.what();
+      EXPECT_EQ(error.file(), path);
+    }
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x10;
+  refuses(flipped, "checksum");
+  refuses(bytes.substr(0, bytes.size() - 100), "truncated");
+  refuses("cellstress-packing 1\n", "not a compress checkpoint");
+  std::string other_version = bytes;
+  other_version[sizeof("cellstress-compress-checkpoint") + 4] = 9;
+  refuses(other_version, "version 9");
+  write(bytes);
+  EXPECT_NO_THROW(load_checkpoint(path));
+  std::remove(path.c_str());
+}
+
+// Small jammed packings of the study's extreme frictions.
+struct Jammed {
+  Protocol protocol;
+  double mu;
+  double z_low, z_high;
+  bool check_anisotropy;  // ANISO: Sxx / Syy < 1
+};
+
+class JammedPacking : public ::testing::TestWithParam<Jammed> {};
+
+TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
+  const Jammed c = GetParam();
+  const Params p = small(c.protocol, c.mu, 160, 1);
+  const Compression run = run_to_end(p);
+  EXPECT_EQ(run.state().stop_reason, "stable");
+  EXPECT_LT(run.ek_per_disc(), 1e-17 * p.kn);
+  EXPECT_GE(run.driven_stress(), 1e-5 * p.kn);
+  EXPECT_LT(run.state().inertial_at_load_end, 2e-3);
+  const double z = backbone_z(run.engine());
+  EXPECT_GT(z, c.z_low);
+  EXPECT_LT(z, c.z_high);
+  const Totals& t = run.engine().totals;
+  if (c.check_anisotropy) EXPECT_LT(t.sxx / t.syy, 1.0);
+  if (c.protocol == Protocol::iso) EXPECT_NEAR(t.sxx / t.syy, 1.0, 0.3);
+  std::printf("mu %g %s: phi %.4f z %.3f Sxx/Syy %.3f steps %ld\n", c.mu, to_string(c.protocol).c_str(), run.phi(),
+              z, t.sxx / t.syy, run.state().step);
+}
+
+INSTANTIATE_TEST_SUITE_P(StudyExtremes, JammedPacking,
+                         ::testing::Values(Jammed{Protocol::iso, 0.01, 3.7, 4.2, false},
+                                           Jammed{Protocol::iso, 10, 2.9, 3.35, false},
+                                           Jammed{Protocol::aniso, 10, 2.9, 3.35, false},
+                                           Jammed{Protocol::aniso, 1, 2.9, 3.6, true}));
