@@ -17,6 +17,7 @@
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
 #include "cellstress/io/progress.hpp"
+#include "cellstress/io/read_packing.hpp"
 #include "cellstress/solver/checkpoint.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "cellstress/solver/packing_adapter.hpp"
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
       ("seed", po::value(&p.seed)->default_value(p.seed), "seed of the random start")
       ("output,o", po::value(&output), "packing file to write (native format)")
       ("params", po::value(&params_file), "file of 'option = value' lines (command line wins)")
-      ("from", po::value(&from), "start from this packing (native format) instead of a random one")
+      ("from", po::value(&from), "start from this packing (native, or a LAMMPS atom dump with velocities if present) instead of a random one")
       ("strain-rate", po::value(&p.strain_rate)->default_value(p.strain_rate),
        "fixed compression rate (1/time) while loading; 0: adaptive")
       ("max-steps", po::value(&p.max_steps)->default_value(p.max_steps), "stop after this many steps (0: no limit)")
@@ -152,9 +153,7 @@ int main(int argc, char** argv) {
       start = "checkpoint";
       std::cerr << "resuming " << checkpoint_path << " at step " << run->state().step << "\n";
     } else if (!from.empty()) {
-      std::ifstream in(from);
-      if (!in) throw io::InputError(from, "cannot open packing");
-      const io::Packing packing = io::read_native_packing(in, from);
+      const io::Packing packing = io::read_packing_file(from, io::ReadOptions{});
       run.emplace(p, solver::start_from_packing(packing));
       start = from;
     } else {

@@ -1,7 +1,11 @@
 #pragma once
-// Wrapping disc centres into the periodic box (private to io).
+// Checks and fixes shared by the packing readers (private to io).
 
+#include <cstddef>
 #include <string>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "cellstress/io/packing.hpp"
 
@@ -17,5 +21,13 @@ constexpr double max_wrap_box_lengths = 1e6;
 // the number of discs moved. Throws InputError(file, disc line) for a centre
 // farther than max_wrap_box_lengths from the box.
 void wrap_discs_into_box(Packing& packing, const std::string& file);
+
+// The first contact of `contacts` (in list order) that repeats an earlier
+// one, as (earlier index, later index); a contact and its mirror
+// (j, i, -s) are the same contact. Sorts a copy of the keys: O(n log n).
+std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts);
+
+// "contact 3-7 image (1,0)", for messages.
+std::string describe_contact(const Packing& packing, const Contact& contact);
 
 }  // namespace cellstress::io::detail

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The same dense compression in compress's engine and in LAMMPS, one after
+# the other, on this machine: throughput in disc-steps/s for 1 and 2 cores
+# (LAMMPS: 1 and 2 MPI ranks, its Debian build has no OpenMP pair styles)
+# and the ratio. Installs Debian's lammps if missing.
+#
+# Usage: bench/solver_vs_lammps.sh [N] [STEPS] [BUILD_DIR]
+# The start: compress's random start at phi0 = 0.80 (N discs, mu 0.5) with
+# its overlaps relaxed for 20000 steps; then STEPS steps of iso compression
+# at true strain rate 1e-3 per time unit, kn 1e7, compress's default
+# timestep and damping (examples/lammps/in.compress).
+set -euo pipefail
+n=${1:-10000}
+steps=${2:-5000}
+build=${3:-build/release}
+here=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+if ! command -v lmp > /dev/null; then
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq lammps > /dev/null
+fi
+lmp -h > /dev/null || { echo "lmp does not run" >&2; exit 1; }
+
+"$build/bin/compress" --protocol iso --mu 0.5 -N "$n" --seed 1 --phi0 0.80 --max-steps 20000 \
+  -o "$work/start.packing" 2> /dev/null
+"$build/bin/solver_bench" --lammps-data "$work/start.packing" "$work/start.data"
+
+erate=1e-3
+declare -A rate
+for threads in 1 2; do
+  rate[solver$threads]=$("$build/bin/solver_bench" "$work/start.packing" "$steps" "$erate" "$threads" |
+    awk '{ print $2 }')
+  (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$threads" lmp -in "$here/examples/lammps/in.compress" \
+    -var data start.data -var erate "$erate" -var steps "$steps" -log lammps$threads.log > /dev/null)
+  rate[lammps$threads]=$(awk '/^Loop time of/ { print $9 * $12 / $4 }' "$work/lammps$threads.log")
+done
+printf "N %s, %s steps, machine: %s (%s cores)\n" "$n" "$steps" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)"
+printf "| cores | compress disc-steps/s | LAMMPS disc-steps/s | ratio |\n|---|---|---|---|\n"
+for threads in 1 2; do
+  printf "| %s | %.3g | %.3g | %.2f |\n" "$threads" "${rate[solver$threads]}" "${rate[lammps$threads]}" \
+    "$(echo "${rate[solver$threads]} / ${rate[lammps$threads]}" | bc -l)"
+done
+printf "speed-up on 2 cores: compress %.2f, LAMMPS %.2f\n" \
+  "$(echo "${rate[solver2]} / ${rate[solver1]}" | bc -l)" "$(echo "${rate[lammps2]} / ${rate[lammps1]}" | bc -l)"
