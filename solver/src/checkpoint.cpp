@@ -171,7 +171,7 @@ Compression load_checkpoint(const std::string& path) {
     r.fail(std::string("invalid parameters: ") + error.what());
   }
   e.settings = engine_settings(p);
-  e.rebuild_columns();
+  e.restore_derived();
   return Compression(p, std::move(e), std::move(s));
 }
 

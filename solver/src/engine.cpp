@@ -80,24 +80,16 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
     mass[i] = s.density * M_PI * r[i] * r[i];
     inertia[i] = 0.5 * mass[i] * r[i] * r[i];
   }
+  r_max_ = n ? *std::max_element(r.begin(), r.end()) : 0;
   row.assign(n + 1, 0);
   rebuild();
   compute_forces(1, 1, 0);
 }
 
-bool Engine::needs_rebuild() const {
+bool Engine::skin_used_up(double max_d2) const {
   const double s_min = std::min({lx / lx_ref, ly / ly_ref, 1.0});
   const double s_max = std::max({lx / lx_ref, ly / ly_ref, 1.0});
-  const double ax = lx / lx_ref, ay = ly / ly_ref;
-  const std::size_t n = size();
-  double max_d2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x[i] - x_ref[i] * ax, dy = y[i] - y_ref[i] * ay;
-    max_d2 = std::max(max_d2, dx * dx + dy * dy);
-  }
-  const double r_max = n ? *std::max_element(r.begin(), r.end()) : 0;
-  const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max + settings.skin);
+  const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max_ + settings.skin);
   return 2 * std::sqrt(max_d2) + affine >= settings.skin;
 }
 
@@ -127,8 +119,7 @@ void Engine::rebuild() {
   }
 
   // Cell order: counting sort by cell (stable, so a sorted state stays as it is).
-  const double r_max = n ? *std::max_element(r.begin(), r.end()) : 0;
-  const double cut = 2 * r_max + settings.skin;
+  const double cut = 2 * r_max_ + settings.skin;
   const int ncx = std::max(1, static_cast<int>(lx / cut)), ncy = std::max(1, static_cast<int>(ly / cut));
   std::vector<int> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -178,8 +169,7 @@ void Engine::rebuild() {
 void Engine::build_pairs() {
   const std::size_t n = size();
   const double skin = settings.skin;
-  const double r_max = n ? *std::max_element(r.begin(), r.end()) : 0;
-  const double cut = 2 * r_max + skin;
+  const double cut = 2 * r_max_ + skin;
   const int ncx = std::max(1, static_cast<int>(lx / cut)), ncy = std::max(1, static_cast<int>(ly / cut));
   // With three cells or more per side every pair has at most one image in
   // range and cells give it; a smaller box is searched over all images.
@@ -259,6 +249,11 @@ void Engine::build_pairs() {
   }
 }
 
+void Engine::restore_derived() {
+  r_max_ = size() ? *std::max_element(r.begin(), r.end()) : 0;
+  rebuild_columns();
+}
+
 void Engine::rebuild_columns() {
   const std::size_t n = size();
   col.assign(n + 1, 0);
@@ -272,7 +267,10 @@ void Engine::rebuild_columns() {
 void Engine::step(double scale_x, double scale_y) {
   const double dt = settings.dt, half = 0.5 * dt;
   const std::size_t n = size();
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  // Affine image of the reference positions after this step's box change.
+  const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
+  double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     const double inv_m = 1 / mass[i];
     vx[i] += fx[i] * half * inv_m;
@@ -280,17 +278,20 @@ void Engine::step(double scale_x, double scale_y) {
     omega[i] += torque[i] * half / inertia[i];
     x[i] = (x[i] + vx[i] * dt) * scale_x;
     y[i] = (y[i] + vy[i] * dt) * scale_y;
+    const double dx = x[i] - x_ref[i] * ax, dy = y[i] - y_ref[i] * ay;
+    max_d2 = std::max(max_d2, dx * dx + dy * dy);
   }
   lx *= scale_x;
   ly *= scale_y;
-  if (needs_rebuild()) rebuild();
+  if (skin_used_up(max_d2)) rebuild();
   compute_forces(scale_x, scale_y, half);
 }
 
 void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   const std::size_t n = size();
   const std::size_t nblocks = (n + block_size - 1) / block_size;
-  std::vector<Totals> block(nblocks);
+  std::vector<Totals>& block = block_totals_;
+  block.assign(nblocks, Totals{});
   const LinearCoulombLaw law = settings.law;
   const double dt = settings.dt;
   // Relative displacement of i from the affine rescaling of this step, per

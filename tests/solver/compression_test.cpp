@@ -236,4 +236,12 @@ INSTANTIATE_TEST_SUITE_P(StudyExtremes, JammedPacking,
                          ::testing::Values(Jammed{Protocol::iso, 0.01, 3.7, 4.2, false},
                                            Jammed{Protocol::iso, 10, 2.9, 3.35, false},
                                            Jammed{Protocol::aniso, 10, 2.9, 3.35, false},
-                                           Jammed{Protocol::aniso, 1, 2.9, 3.6, true}));
+                                           Jammed{Protocol::aniso, 1, 2.9, 3.6, true}),
+                         [](const ::testing::TestParamInfo<Jammed>& info) {
+                           char mu[32];
+                           std::snprintf(mu, sizeof mu, "%g", info.param.mu);
+                           std::string name = to_string(info.param.protocol) + "_mu" + mu;
+                           for (char& c : name)
+                             if (c == '.') c = 'p';
+                           return name;
+                         });

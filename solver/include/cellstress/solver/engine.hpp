@@ -96,15 +96,22 @@ class Engine {
 
   // Rebuilds the neighbour list now (wrap, sort, list, carry the springs over).
   void rebuild();
-  bool needs_rebuild() const;
 
-  // Rebuilds the column index (col, col_pair) from the pair list.
-  void rebuild_columns();
+  // Recomputes what follows from the stored arrays (column index, largest
+  // radius): after they were loaded from a checkpoint.
+  void restore_derived();
 
   int threads() const;
 
  private:
   void build_pairs();
+  void rebuild_columns();
+  // Whether displacements (largest squared non-affine one: max_d2) and the
+  // box change since the rebuild could have brought an unlisted pair into contact.
+  bool skin_used_up(double max_d2) const;
+
+  double r_max_ = 0;                  // largest radius (radii never change)
+  std::vector<Totals> block_totals_;  // per-block sums of the last evaluation
 };
 
 // Smallest binary-collision time pi sqrt(m_eff / kn) for discs of radius
