@@ -110,6 +110,9 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   meta("program", std::string("cellstress-compress ") + cellstress::version);
   meta("start", record.start);
   meta("threads", std::to_string(record.threads));
+  meta("kt", text(run.params().kt()));
+  meta("damping-ratio", text(run.engine().settings.law.zeta));
+  meta("drag-rate", text(run.engine().settings.drag_rate));
   meta("dt", text(run.dt()));
   meta("final-phi", text(run.phi()));
   meta("Sigma-xx", text(e.totals.sxx));

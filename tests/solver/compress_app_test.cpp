@@ -108,3 +108,20 @@ TEST(CompressApp, StartsFromAPackingFile) {
   EXPECT_EQ(*cellstress::io::find_metadata(packing, "start"), start);
   EXPECT_NE(compress("--from " + dir + "missing.packing -o " + out), 0);
 }
+
+TEST(CompressApp, ReadsParametersFromAFileAndNamesItOnError) {
+  const std::string params = dir + "soft.params", out = dir + "params.packing";
+  put(params, "# softer tangential springs\nkt-over-kn = 0.5\nrestitution = 0.3\n");
+  ASSERT_EQ(compress("-N 30 --max-steps 10 --params " + params + " -o " + out), 0);
+  std::ifstream in(out);
+  const auto packing = cellstress::io::read_native_packing(in, out);
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "kt-over-kn"), "0.5");
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "kt"), "5000000");
+  // The command line wins over the file.
+  ASSERT_EQ(compress("-N 30 --max-steps 10 --params " + params + " --kt-over-kn 0.25 -o " + out), 0);
+  std::ifstream again(out);
+  EXPECT_EQ(*cellstress::io::find_metadata(cellstress::io::read_native_packing(again, out), "kt-over-kn"), "0.25");
+  put(params, "kt-over-kn = 0.5\nstiffness = 3\n");
+  EXPECT_NE(compress("-N 30 --max-steps 10 --params " + params + " -o " + out), 0);
+  EXPECT_NE(slurp(log_path()).find(params), std::string::npos) << slurp(log_path());
+}
