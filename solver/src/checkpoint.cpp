@@ -104,8 +104,8 @@ void fields(Io& io, P& p, S& s, E& e) {
   s.phase = static_cast<Phase>(phase);
   f(s.step), f(s.strain_rate), f(s.rate_level), f(s.steps_at_level), f(s.inertial_at_load_end), f(s.stop_reason);
   f(e.x), f(e.y), f(e.vx), f(e.vy), f(e.omega), f(e.r), f(e.fx), f(e.fy), f(e.torque), f(e.mass), f(e.inertia);
-  f(e.id), f(e.lx), f(e.ly), f(e.row), f(e.pj), f(e.psx), f(e.psy), f(e.pxi), f(e.pfx), f(e.pfy), f(e.pti);
-  f(e.ptj), f(e.pfn), f(e.x_ref), f(e.y_ref), f(e.lx_ref), f(e.ly_ref), f(e.rebuilds);
+  f(e.id), f(e.lx), f(e.ly), f(e.row), f(e.pj), f(e.psx), f(e.psy), f(e.pxi), f(e.pout);
+  f(e.pfn), f(e.x_ref), f(e.y_ref), f(e.lx_ref), f(e.ly_ref), f(e.rebuilds);
   f(e.totals.sxx), f(e.totals.syy), f(e.totals.sxy), f(e.totals.syx), f(e.totals.kinetic), f(e.totals.elastic);
   f(e.totals.contacts), f(e.totals.max_overlap);
 }

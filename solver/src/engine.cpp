@@ -157,7 +157,8 @@ void Engine::rebuild() {
     }
   }
   const std::size_t np = pair_count();
-  for (auto* a : {&pfx, &pfy, &pti, &ptj, &pfn}) a->assign(np, 0);
+  pout.assign(np, PairOutput{});
+  pfn.assign(np, 0);
   rebuild_columns();
   x_ref = x;
   y_ref = y;
@@ -312,7 +313,8 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
         const double d2 = dx * dx + dy * dy;
         if (d2 >= rsum * rsum) {
           pxi[p] = 0;
-          pfx[p] = pfy[p] = pti[p] = ptj[p] = pfn[p] = 0;
+          pout[p] = PairOutput{};
+          pfn[p] = 0;
           continue;
         }
         const double dist = std::sqrt(d2), inv = 1 / dist;
@@ -328,10 +330,7 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
         const double affine_t = -(ex * dx * tx + ey * dy * ty);
         const PairForce f = law.evaluate(motion, pxi[p], dt, affine_t);
         const double fxi = -f.fn * nx + f.ft * tx, fyi = -f.fn * ny + f.ft * ty;
-        pfx[p] = fxi;
-        pfy[p] = fyi;
-        pti[p] = ai * f.ft;
-        ptj[p] = aj * f.ft;
+        pout[p] = PairOutput{fxi, fyi, ai * f.ft, aj * f.ft};
         pfn[p] = f.fn;
         t.sxx -= dx * fxi;
         t.syy -= dy * fyi;
@@ -354,15 +353,15 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
     for (std::size_t i = b * block_size; i < i_end; ++i) {
       double Fx = 0, Fy = 0, T = 0;
       for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-        Fx += pfx[p];
-        Fy += pfy[p];
-        T += pti[p];
+        Fx += pout[p].fx;
+        Fy += pout[p].fy;
+        T += pout[p].ti;
       }
       for (std::int64_t q = col[i]; q < col[i + 1]; ++q) {
-        const std::int64_t p = col_pair[q];
-        Fx -= pfx[p];
-        Fy -= pfy[p];
-        T += ptj[p];
+        const PairOutput& o = pout[col_pair[q]];
+        Fx -= o.fx;
+        Fy -= o.fy;
+        T += o.tj;
       }
       if (drag > 0) {
         Fx -= drag * mass[i] * vx[i];

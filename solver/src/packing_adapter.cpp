@@ -94,8 +94,8 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
       c.j = out_index[j];
       c.sx = e.psx[p] + wx[j] - wx[i];
       c.sy = e.psy[p] + wy[j] - wy[i];
-      c.fx = e.pfx[p];
-      c.fy = e.pfy[p];
+      c.fx = e.pout[p].fx;
+      c.fy = e.pout[p].fy;
       c.has_point = true;
       const io::Disc& di = packing.discs[c.i];
       c.px = di.x + a * dx / dist;

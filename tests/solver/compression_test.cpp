@@ -39,7 +39,11 @@ void expect_same_state(const Engine& a, const Engine& b) {
   EXPECT_EQ(a.vy, b.vy);
   EXPECT_EQ(a.omega, b.omega);
   EXPECT_EQ(a.pxi, b.pxi);
-  EXPECT_EQ(a.pfx, b.pfx);
+  EXPECT_EQ(a.pfn, b.pfn);
+  for (std::size_t p = 0; p < a.pair_count(); ++p) {
+    EXPECT_EQ(a.pout[p].fx, b.pout[p].fx);
+    EXPECT_EQ(a.pout[p].ti, b.pout[p].ti);
+  }
 }
 
 // Mean contact number of the backbone: repeatedly drop discs with fewer

@@ -204,8 +204,8 @@ TEST(Engine, ForcesAndTorquesBalanceNewtonsThirdLaw) {
   for (std::size_t p = 0; p < e.pair_count(); ++p) {
     double dx, dy;
     e.branch(first[p], p, dx, dy);
-    orbital -= dx * e.pfy[p] - dy * e.pfx[p];  // the force on j is -F_i at offset d from i
-    if (e.pti[p] != 0) ++sliding_or_sticking;
+    orbital -= dx * e.pout[p].fy - dy * e.pout[p].fx;  // the force on j is -F_i at offset d from i
+    if (e.pout[p].ti != 0) ++sliding_or_sticking;
   }
   ASSERT_GT(scale, 0);
   ASSERT_GT(sliding_or_sticking, 10);

@@ -33,6 +33,13 @@ struct EngineSettings {
   double local_damping = 0;  // Cundall: F_a -= alpha |F_a| sign(v_a), per component
 };
 
+// What the pair loop leaves for pair p: force on i (the force on j is its
+// opposite) and the torques on i and j. One struct, so that the sum over the
+// pairs in which a disc is second reads one cache line per pair.
+struct PairOutput {
+  double fx = 0, fy = 0, ti = 0, tj = 0;
+};
+
 // Sums over all discs/pairs after a force evaluation.
 struct Totals {
   double sxx = 0, syy = 0, sxy = 0, syx = 0;  // system stress (compression positive), contacts only
@@ -52,12 +59,14 @@ class Engine {
   double lx = 0, ly = 0;
 
   // Half neighbour list in CSR form: pairs of disc i are [row[i], row[i+1]).
-  // For a pair p: partner j, image shift, tangential spring, last force on i.
+  // For a pair p: partner j, image shift, tangential spring, last forces and
+  // normal force (> 0 for a contact).
   std::vector<std::int64_t> row;
   std::vector<std::int32_t> pj;
   std::vector<std::int8_t> psx, psy;
   std::vector<double> pxi;
-  std::vector<double> pfx, pfy, pti, ptj, pfn;
+  std::vector<PairOutput> pout;
+  std::vector<double> pfn;
   // Pairs in which disc j is the second member, ascending: [col[j], col[j+1]) of col_pair.
   std::vector<std::int64_t> col, col_pair;
 
