@@ -104,6 +104,17 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
     }
   }
 
+  // Distance from static equilibrium: the largest net force and torque on a
+  // disc, relative to the mean contact force (and times the mean radius).
+  double mean_force = 0;
+  for (const io::Contact& c : packing.contacts) mean_force += std::hypot(c.fx, c.fy);
+  if (!packing.contacts.empty()) mean_force /= static_cast<double>(packing.contacts.size());
+  double max_force = 0, max_torque = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    max_force = std::max(max_force, std::hypot(e.fx[i], e.fy[i]));
+    max_torque = std::max(max_torque, std::fabs(e.torque[i]));
+  }
+
   const CompressionState& s = run.state();
   packing.metadata = parameter_records(run.params());
   auto meta = [&](const std::string& key, const std::string& value) { packing.metadata.emplace_back(key, value); };
@@ -126,6 +137,8 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   meta("ek-per-disc-over-kn", text(run.ek_per_disc() / run.params().kn));
   meta("ek-over-elastic", text(run.ek_to_elastic()));
   meta("inertial-number-at-load-end", text(s.inertial_at_load_end));
+  meta("max-net-force-over-mean-contact-force", text(mean_force > 0 ? max_force / mean_force : 0.0));
+  meta("max-net-torque-over-mean-contact-force", text(mean_force > 0 ? max_torque / mean_force : 0.0));
   return packing;
 }
 

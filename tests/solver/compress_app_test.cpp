@@ -67,7 +67,8 @@ TEST(CompressApp, WritesAPackingThatSaysHowItWasMade) {
   EXPECT_TRUE(packing.has_velocities);
   for (const char* key : {"protocol", "mu", "seed", "N", "program", "kn", "kt-over-kn", "restitution", "drag",
                           "density", "dt", "final-phi", "Sigma-xx", "Sigma-yy", "steps", "wall-seconds",
-                          "stop-reason", "ek-over-elastic", "inertial-number-at-load-end"})
+                          "stop-reason", "ek-over-elastic", "inertial-number-at-load-end",
+                          "max-net-force-over-mean-contact-force"})
     EXPECT_NE(cellstress::io::find_metadata(packing, key), nullptr) << key;
   EXPECT_EQ(*cellstress::io::find_metadata(packing, "protocol"), "aniso");
   EXPECT_EQ(*cellstress::io::find_metadata(packing, "steps"), "2000");

@@ -226,6 +226,16 @@ TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
   EXPECT_LT(run.ek_per_disc(), 1e-17 * p.kn);
   EXPECT_GE(run.driven_stress(), 1e-5 * p.kn);
   EXPECT_LT(run.state().inertial_at_load_end, 2e-3);
+  // Static equilibrium: every disc's net force is tiny next to a contact force.
+  const Engine& e = run.engine();
+  double mean_force = 0, max_net = 0;
+  long contacts = 0;
+  for (std::size_t p = 0; p < e.pair_count(); ++p)
+    if (e.pfn[p] > 0) mean_force += std::hypot(e.pout[p].fx, e.pout[p].fy), ++contacts;
+  ASSERT_GT(contacts, 0);
+  mean_force /= static_cast<double>(contacts);
+  for (std::size_t i = 0; i < e.size(); ++i) max_net = std::max(max_net, std::hypot(e.fx[i], e.fy[i]));
+  EXPECT_LT(max_net, 1e-3 * mean_force);
   const double z = backbone_z(run.engine());
   EXPECT_GT(z, c.z_low);
   EXPECT_LT(z, c.z_high);
