@@ -197,8 +197,13 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     for (const auto& [shape, theta_c] : cells.theta_c_by_shape)
       for (const auto& [stress, theta_s] : cells.theta_s_by_stress)
         c.angles[angle_key(shape, stress)] = angle_statistics(select(theta_c, rows), select(theta_s, rows));
-    if (n >= 3 && n <= 6)
-      c.joint = st::normalised_joint_density(select(cells.theta_c, rows), select(cells.theta_s, rows), options.angle_bins);
+    if (n >= 3 && n <= 6) {
+      // About ten cells per bin of the grid on average, between 3 and 12 bins per angle.
+      const auto pairs = static_cast<double>(c.angles[""].phi.n);
+      const std::size_t bins = options.angle_bins > 0 ? options.angle_bins
+                                                      : static_cast<std::size_t>(std::clamp(std::floor(std::sqrt(pairs / 10)), 3.0, 12.0));
+      c.joint = st::normalised_joint_density(select(cells.theta_c, rows), select(cells.theta_s, rows), bins);
+    }
     if (c.h.mean > 0) {
       for (double h : h_values) {
         result.h_hat.push_back(h / c.h.mean);
@@ -214,7 +219,10 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     result.classes.push_back(std::move(c));
   }
 
-  if (hbar_x.size() >= 2) {
+  if (hbar_x.size() < 2) {
+    result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
+                           std::to_string(options.min_cells) + " and a spread of h");
+  } else try {
     result.hbar_slope = st::weighted_linear_fit(hbar_x, hbar_y, hbar_sigma);
     // Stratified bootstrap of the slope: cells resampled within each order class.
     std::mt19937_64 rng(options.seed);
@@ -222,20 +230,26 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     std::vector<double> means(hbar_x.size()), errors(hbar_x.size());
     for (std::size_t b = 0; b < options.bootstrap_resamples; ++b) {
       for (std::size_t k = 0; k < h_of_class.size(); ++k) {
+        // Mean and standard error of a resample, in one pass about the class mean.
         const auto& values = h_of_class[k];
+        const double centre = hbar_y[k], n = static_cast<double>(values.size());
         std::uniform_int_distribution<std::size_t> pick(0, values.size() - 1);
-        std::vector<double> resample(values.size());
-        for (auto& v : resample) v = values[pick(rng)];
-        const auto m = st::mean_with_error(resample);
-        means[k] = m.mean;
-        errors[k] = m.error > 0 ? m.error : hbar_sigma[k];
+        double sum = 0, squares = 0;
+        for (std::size_t draw = 0; draw < values.size(); ++draw) {
+          const double d = values[pick(rng)] - centre;
+          sum += d;
+          squares += d * d;
+        }
+        means[k] = centre + sum / n;
+        const double variance = (squares - sum * sum / n) / (n - 1);
+        errors[k] = variance > 0 ? std::sqrt(variance / n) : hbar_sigma[k];
       }
       slopes.push_back(st::weighted_linear_fit(hbar_x, means, errors).slope);
     }
     if (slopes.size() >= 2) result.hbar_slope_bootstrap_error = st::mean_with_error(slopes).std_dev;
-  } else {
-    result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
-                           std::to_string(options.min_cells));
+  } catch (const std::exception& e) {
+    result.hbar_slope.reset();
+    result.notes.push_back(std::string("slope d hbar/dn skipped: ") + e.what());
   }
   if (fit_distributions) fit_collapse(options, result);
 

@@ -52,6 +52,9 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);
+  // The walk centres again, compact: the disc loop below reads them in
+  // random order.
+  std::vector<Eigen::Vector2d> walk_centre(n_faces);
   std::vector<Eigen::Vector2d> centres_polygon, contacts_polygon;
   for (std::size_t f = 0; f < n_faces; ++f) {
     CellMeasures& cell = out.cells[f];
@@ -66,12 +69,16 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       boundary_moment -= em.branch[h] * views[h].force.transpose();
     }
     cell.order = centres_polygon.size();
-    cell.contractible = faces.net_image[f] == Image{};
     Eigen::Vector2d sum{0, 0};
     for (const Eigen::Vector2d& c : contacts_polygon) sum += c;
     cell.walk_centre = sum / static_cast<double>(cell.order);
+    walk_centre[f] = cell.walk_centre;
     cell.centre = {wrap(cell.walk_centre.x(), p.lx), wrap(cell.walk_centre.y(), p.ly)};
     cell.area = signed_area(centres_polygon);
+    // A topological disc: the walk closes on the torus and goes around the
+    // face counterclockwise. The walk around the outside of a backbone that
+    // does not wrap the box closes too, but clockwise (or with zero area).
+    cell.contractible = faces.net_image[f] == Image{} && cell.area > 0;
     cell.shape_centres = second_moment_ellipse(centres_polygon);
     cell.shape_contacts = second_moment_ellipse(contacts_polygon);
     cell.stress_boundary = principal_stress(boundary_moment / cell.area);
@@ -79,7 +86,6 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
 
   // Disc areas and stresses.
   out.discs.resize(p.discs.size());
-  std::vector<Eigen::Matrix2d> disc_moment(p.discs.size(), Eigen::Matrix2d::Zero());
   std::vector<Eigen::Vector2d> disc_polygon;
   double area_sum = 0, max_net_force = 0;
   for (std::size_t g = 0; g < p.discs.size(); ++g) {
@@ -93,18 +99,18 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     for (std::size_t r = em.ring_start[g]; r < em.ring_start[g + 1]; ++r) {
       const std::size_t h = em.ring[r];
       const std::size_t w = faces.walk_index[h];
-      const CellMeasures& cell = out.cells[faces.face_of[h]];
       // The cell to the left of h lies between h and the next contact
       // counterclockwise.
       disc_polygon.push_back(views[h].arm);
-      disc_polygon.push_back(cell.walk_centre - position(p, g, faces.walk_image[w]));
-      disc_moment[g] -= views[h].arm * views[h].force.transpose();
+      disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, g, faces.walk_image[w]));
+      disc.moment -= views[h].arm * views[h].force.transpose();
       net_force += views[h].force;
       torque += views[h].arm.x() * views[h].force.y() - views[h].arm.y() * views[h].force.x();
       torque_scale += views[h].arm.norm() * views[h].force.norm();
     }
     disc.area = signed_area(disc_polygon);
-    disc.stress = disc_moment[g] / disc.area;
+    // A disc with one contact has a degenerate polygon: no area, no stress.
+    if (disc.area != 0) disc.stress = disc.moment / disc.area;
     disc.torque_residual = torque_scale > 0 ? std::abs(torque) / torque_scale : NAN;
     disc.net_force = net_force.norm();
     area_sum += disc.area;
@@ -133,7 +139,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
     double weight = 0;
     for (std::size_t g : around) {
-      moment += disc_moment[g];
+      moment += out.discs[g].moment;
       weight += out.discs[g].area;
     }
     cell.stress_discs = principal_stress(moment / weight);
@@ -157,7 +163,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
   const Eigen::Matrix2d backbone_moment = contact_moment(net, &backbone.edges);
   out.system_stress_backbone = backbone_moment / box_area;
   Eigen::Matrix2d disc_moment_sum = Eigen::Matrix2d::Zero();
-  for (const Eigen::Matrix2d& m : disc_moment) disc_moment_sum += m;
+  for (const DiscMeasures& disc : out.discs) disc_moment_sum += disc.moment;
   Invariants& inv = out.invariants;
   inv.euler = static_cast<long>(backbone.n_discs) - static_cast<long>(backbone.edges.size()) +
               static_cast<long>(n_faces);
