@@ -55,8 +55,6 @@ double contact_time(double kn, double r_min, double density) {
   return M_PI * std::sqrt(0.5 * m_min / kn);
 }
 
-int Engine::threads() const { return omp_get_max_threads(); }
-
 void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vector<double> x0, std::vector<double> y0,
                   std::vector<double> r0, std::vector<std::int64_t> ids) {
   settings = s;

@@ -240,8 +240,12 @@ TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
   EXPECT_GT(z, c.z_low);
   EXPECT_LT(z, c.z_high);
   const Totals& t = run.engine().totals;
-  if (c.check_anisotropy) EXPECT_LT(t.sxx / t.syy, 1.0);
-  if (c.protocol == Protocol::iso) EXPECT_NEAR(t.sxx / t.syy, 1.0, 0.3);
+  if (c.check_anisotropy) {
+    EXPECT_LT(t.sxx / t.syy, 1.0);
+  }
+  if (c.protocol == Protocol::iso) {
+    EXPECT_NEAR(t.sxx / t.syy, 1.0, 0.3);
+  }
   std::printf("mu %g %s: phi %.4f z %.3f Sxx/Syy %.3f steps %ld\n", c.mu, to_string(c.protocol).c_str(), run.phi(),
               z, t.sxx / t.syy, run.state().step);
 }

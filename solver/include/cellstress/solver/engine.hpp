@@ -110,8 +110,6 @@ class Engine {
   // radius): after they were loaded from a checkpoint.
   void restore_derived();
 
-  int threads() const;
-
  private:
   void build_pairs();
   void rebuild_columns();
