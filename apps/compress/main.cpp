@@ -211,7 +211,9 @@ int main(int argc, char** argv) {
     progress.finish(run->state().stop_reason + ", phi " + fmt("%.5f", run->phi()));
     std::cerr << "steps " << steps << ", wall " << fmt("%.2f", wall) << " s, disc-steps/s "
               << fmt("%.3e", steps * static_cast<double>(params.n_discs) / std::max(wall, 1e-9)) << ", stop "
-              << run->state().stop_reason << ", I at load end " << fmt("%.2e", run->state().inertial_at_load_end)
+              << run->state().stop_reason << ", I at load end "
+              << (run->state().inertial_at_load_end < 0 ? std::string("(not reached)")
+                                                        : fmt("%.2e", run->state().inertial_at_load_end))
               << ", Ek/elastic " << fmt("%.2e", run->ek_to_elastic()) << "\n";
     return 0;
   } catch (const std::exception& error) {
