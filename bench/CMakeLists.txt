@@ -1,1 +1,0 @@
-# Benchmarks of the solver (Google Benchmark); results in bench/solver.md.

@@ -1,0 +1,128 @@
+// The compress program: exit codes, untouched outputs on bad input, the
+// written packing, and resume through the command line.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cellstress/io/native_format.hpp"
+
+namespace {
+
+const std::string dir = ::testing::TempDir();
+
+// Per-test log of the last compress run (tests may run in parallel).
+std::string log_path() {
+  return dir + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
+}
+
+int compress(const std::string& args) {
+  const std::string command = std::string(COMPRESS_EXE) + " " + args + " >" + log_path() + " 2>&1";
+  return std::system(command.c_str());
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void put(const std::string& path, const std::string& content) { std::ofstream(path) << content; }
+
+// The packing without the records that differ between runs of the same physics.
+std::string physics_only(const std::string& path) {
+  std::istringstream in(slurp(path));
+  std::string line, kept;
+  while (std::getline(in, line)) {
+    if (line.rfind("meta wall-seconds", 0) == 0 || line.rfind("meta start", 0) == 0) continue;
+    kept += line + "\n";
+  }
+  return kept;
+}
+
+}  // namespace
+
+TEST(CompressApp, ImpossibleParametersFailWithoutTouchingTheOutput) {
+  const std::string out = dir + "kept.packing";
+  for (const std::string bad : {"--kn -1", "--mu -0.5", "--phi0 1", "-N 0", "--dt-fraction 0.5",
+                                "--protocol diagonal", "--restitution 0.1", "--checkpoint-interval 5x"}) {
+    put(out, "previous content\n");
+    EXPECT_NE(compress(bad + " -o " + out), 0) << bad;
+    EXPECT_EQ(slurp(out), "previous content\n") << bad;
+  }
+  EXPECT_NE(slurp(log_path()).find("checkpoint-interval"), std::string::npos);
+}
+
+TEST(CompressApp, WritesAPackingThatSaysHowItWasMade) {
+  const std::string out = dir + "small.packing";
+  ASSERT_EQ(compress("--protocol aniso --mu 0.2 -N 40 --seed 9 --max-steps 2000 -o " + out), 0);
+  std::ifstream in(out);
+  const auto packing = cellstress::io::read_native_packing(in, out);
+  EXPECT_EQ(packing.discs.size(), 40u);
+  EXPECT_TRUE(packing.has_velocities);
+  for (const char* key : {"protocol", "mu", "seed", "N", "program", "kn", "kt-over-kn", "restitution", "drag",
+                          "density", "dt", "final-phi", "Sigma-xx", "Sigma-yy", "steps", "wall-seconds",
+                          "stop-reason", "ek-over-elastic", "inertial-number-at-load-end",
+                          "max-net-force-over-mean-contact-force"})
+    EXPECT_NE(cellstress::io::find_metadata(packing, key), nullptr) << key;
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "protocol"), "aniso");
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "steps"), "2000");
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "stop-reason"), "max-steps");
+  for (std::size_t k = 1; k < packing.discs.size(); ++k) EXPECT_LT(packing.discs[k - 1].id, packing.discs[k].id);
+}
+
+TEST(CompressApp, ResumeEndsWithTheSamePackingAsAnUninterruptedRun) {
+  const std::string whole = dir + "whole.packing", part = dir + "part.packing", resumed = dir + "resumed.packing";
+  const std::string checkpoint = dir + "resume.ckpt";
+  std::remove(checkpoint.c_str());
+  const std::string run = "--protocol iso --mu 0.5 -N 60 --seed 4 ";
+  ASSERT_EQ(compress(run + "--max-steps 6000 -o " + whole), 0);
+  ASSERT_EQ(compress(run + "--max-steps 2500 --checkpoint " + checkpoint + " --checkpoint-interval 1000 -o " + part), 0);
+  ASSERT_EQ(compress("--resume --checkpoint " + checkpoint + " --max-steps 6000 -o " + resumed), 0);
+  EXPECT_EQ(physics_only(resumed), physics_only(whole));
+  // A resumed run must not silently change the physics.
+  put(resumed, "previous content\n");
+  EXPECT_NE(compress("--resume --checkpoint " + checkpoint + " --mu 0.2 -o " + resumed), 0);
+  EXPECT_NE(slurp(log_path()).find("--mu"), std::string::npos);
+  EXPECT_EQ(slurp(resumed), "previous content\n");
+  // Nor read a damaged checkpoint.
+  std::string bytes = slurp(checkpoint);
+  bytes[bytes.size() / 3] ^= 0x55;
+  put(checkpoint, bytes);
+  EXPECT_NE(compress("--resume --checkpoint " + checkpoint + " -o " + resumed), 0);
+  EXPECT_NE(slurp(log_path()).find("checksum"), std::string::npos);
+  EXPECT_EQ(slurp(resumed), "previous content\n");
+}
+
+TEST(CompressApp, StartsFromAPackingFile) {
+  const std::string start = dir + "start.packing", out = dir + "continued.packing";
+  ASSERT_EQ(compress("--protocol iso --mu 0.5 -N 50 --seed 2 --max-steps 500 -o " + start), 0);
+  ASSERT_EQ(compress("--from " + start + " --max-steps 500 -o " + out), 0);
+  std::ifstream in(out);
+  const auto packing = cellstress::io::read_native_packing(in, out);
+  EXPECT_EQ(packing.discs.size(), 50u);
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "start"), start);
+  EXPECT_NE(compress("--from " + dir + "missing.packing -o " + out), 0);
+}
+
+TEST(CompressApp, ReadsParametersFromAFileAndNamesItOnError) {
+  const std::string params = dir + "soft.params", out = dir + "params.packing";
+  put(params, "# softer tangential springs\nkt-over-kn = 0.5\nrestitution = 0.3\n");
+  ASSERT_EQ(compress("-N 30 --max-steps 10 --params " + params + " -o " + out), 0);
+  std::ifstream in(out);
+  const auto packing = cellstress::io::read_native_packing(in, out);
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "kt-over-kn"), "0.5");
+  EXPECT_EQ(*cellstress::io::find_metadata(packing, "kt"), "5000000");
+  // The command line wins over the file.
+  ASSERT_EQ(compress("-N 30 --max-steps 10 --params " + params + " --kt-over-kn 0.25 -o " + out), 0);
+  std::ifstream again(out);
+  EXPECT_EQ(*cellstress::io::find_metadata(cellstress::io::read_native_packing(again, out), "kt-over-kn"), "0.25");
+  put(params, "kt-over-kn = 0.5\nstiffness = 3\n");
+  EXPECT_NE(compress("-N 30 --max-steps 10 --params " + params + " -o " + out), 0);
+  EXPECT_NE(slurp(log_path()).find(params), std::string::npos) << slurp(log_path());
+}
