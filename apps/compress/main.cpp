@@ -17,6 +17,7 @@
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
 #include "cellstress/io/progress.hpp"
+#include "cellstress/io/read_packing.hpp"
 #include "cellstress/solver/checkpoint.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "cellstress/solver/packing_adapter.hpp"
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
       ("seed", po::value(&p.seed)->default_value(p.seed), "seed of the random start")
       ("output,o", po::value(&output), "packing file to write (native format)")
       ("params", po::value(&params_file), "file of 'option = value' lines (command line wins)")
-      ("from", po::value(&from), "start from this packing (native format) instead of a random one")
+      ("from", po::value(&from), "start from this packing (native, or a LAMMPS atom dump with velocities if present) instead of a random one")
       ("strain-rate", po::value(&p.strain_rate)->default_value(p.strain_rate),
        "fixed compression rate (1/time) while loading; 0: adaptive")
       ("max-steps", po::value(&p.max_steps)->default_value(p.max_steps), "stop after this many steps (0: no limit)")
@@ -148,17 +149,11 @@ int main(int argc, char** argv) {
           throw io::InputError(checkpoint_path, "checkpoint was made with --" + name + " " + saved[k].second +
                                                     ", the command line asks for " + given[k].second);
       }
-      if (!vm["max-steps"].defaulted()) {
-        Params q = run->params();
-        q.max_steps = p.max_steps;
-        run.emplace(q, run->engine(), run->state());
-      }
+      if (!vm["max-steps"].defaulted()) run->set_max_steps(p.max_steps);
       start = "checkpoint";
       std::cerr << "resuming " << checkpoint_path << " at step " << run->state().step << "\n";
     } else if (!from.empty()) {
-      std::ifstream in(from);
-      if (!in) throw io::InputError(from, "cannot open packing");
-      const io::Packing packing = io::read_native_packing(in, from);
+      const io::Packing packing = io::read_packing_file(from, io::ReadOptions{});
       run.emplace(p, solver::start_from_packing(packing));
       start = from;
     } else {
@@ -205,6 +200,7 @@ int main(int argc, char** argv) {
                             fmt("%.2e", ek / params.kn) + " z " + fmt("%.3f", run->mean_contacts()) + eta);
       }
     }
+    if (!checkpoint_path.empty()) solver::save_checkpoint(*run, checkpoint_path);
     const double wall = seconds_since(t0);
     solver::RunRecord record;
     record.wall_seconds = wall;
@@ -215,7 +211,9 @@ int main(int argc, char** argv) {
     progress.finish(run->state().stop_reason + ", phi " + fmt("%.5f", run->phi()));
     std::cerr << "steps " << steps << ", wall " << fmt("%.2f", wall) << " s, disc-steps/s "
               << fmt("%.3e", steps * static_cast<double>(params.n_discs) / std::max(wall, 1e-9)) << ", stop "
-              << run->state().stop_reason << ", I at load end " << fmt("%.2e", run->state().inertial_at_load_end)
+              << run->state().stop_reason << ", I at load end "
+              << (run->state().inertial_at_load_end < 0 ? std::string("(not reached)")
+                                                        : fmt("%.2e", run->state().inertial_at_load_end))
               << ", Ek/elastic " << fmt("%.2e", run->ek_to_elastic()) << "\n";
     return 0;
   } catch (const std::exception& error) {
