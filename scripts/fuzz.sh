@@ -34,7 +34,7 @@ run() {  # run TARGET DICTIONARY
   echo "== $target: $(ls "$corpus_root/$target" | wc -l) seeds, ${seconds}s"
   # -timeout: an input taking over 10 s is a hang; -malloc_limit_mb: a
   # reader must not trust a claimed count with its memory.
-  if ! "build/fuzz/fuzz/$target" "$corpus_root/$target" \
+  if ! "build/fuzz/bin/$target" "$corpus_root/$target" \
       -dict="fuzz/$dict" -max_total_time="$seconds" -max_len=16384 \
       -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=256 \
       -artifact_prefix="$artifacts/$target-" -print_final_stats=1 2>"$corpus_root/$target.log"; then
