@@ -50,6 +50,16 @@ if(CELLSTRESS_FUZZ)
   return()
 endif()
 
+# solver: the DEM engine, the compression protocol and the compress program.
+add_subdirectory(solver)
+add_subdirectory(apps/compress)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/solver)
+endif()
+if(CELLSTRESS_BENCH)
+  add_subdirectory(bench/solver)
+endif()
+
 # geometry: contact network, backbone, cells on the torus, disc and cell
 # stresses and shapes; the cellify program.
 add_subdirectory(geometry)
@@ -58,8 +68,7 @@ if(CELLSTRESS_TESTS)
   add_subdirectory(tests/geometry)
 endif()
 if(CELLSTRESS_BENCH)
-  add_executable(cellify_bench bench/cellify_bench.cpp)
-  target_link_libraries(cellify_bench PRIVATE cellstress::geometry cellstress::io)
+  add_subdirectory(bench/cellify)
 endif()
 
 # stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
@@ -74,14 +83,4 @@ endif()
 add_subdirectory(apps/study)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/study)
-endif()
-
-# solver: the DEM engine, the compression protocol and the compress program.
-add_subdirectory(solver)
-add_subdirectory(apps/compress)
-if(CELLSTRESS_TESTS)
-  add_subdirectory(tests/solver)
-endif()
-if(CELLSTRESS_BENCH)
-  add_subdirectory(bench/solver)
 endif()
