@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   options.add_options()("help,h", "this help")
       ("preset", po::value(&config.preset)->default_value("quick"),
        "tiny: N=300, mu 0.01 and 10, 1 seed (a test run);\n"
-       "quick: N=500, all twelve systems, 2 seeds;\n"
+       "quick: N=1000, all twelve systems, 2 seeds;\n"
        "paper: N=50000, all twelve systems, 1 seed")
       ("N,N", po::value(&config.n_discs)->default_value(0), "discs per packing (0: the preset's)")
       ("seeds", po::value(&config.seeds)->default_value(0), "seeds per system (0: the preset's)")

@@ -34,7 +34,7 @@ StudyConfig resolve_preset(StudyConfig config) {
   if (config.preset == "tiny") {
     n = 300, seeds = 1, mus = {"0.01", "10"};
   } else if (config.preset == "quick") {
-    n = 500, seeds = 2;
+    n = 1000, seeds = 2;
   } else if (config.preset == "paper") {
     n = 50000, seeds = 1;
   } else {
