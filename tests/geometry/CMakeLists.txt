@@ -6,10 +6,12 @@ add_executable(geometry_tests
   contact_network_test.cpp
   tensor_measures_test.cpp
   cellify_app_test.cpp
+  solver_sample_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE cellstress::geometry nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(geometry_tests PRIVATE
   CELLSTRESS_HANDMADE_DIR="${PROJECT_SOURCE_DIR}/data/handmade"
+  CELLSTRESS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/samples"
   CELLIFY_PROGRAM="$<TARGET_FILE:cellify>")
 add_dependencies(geometry_tests cellify)
 gtest_discover_tests(geometry_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
