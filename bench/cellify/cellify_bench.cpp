@@ -102,13 +102,23 @@ int main(int argc, char** argv) {
   int runs = 5;
   bool from_overlaps = false, keep = false;
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "cellify_bench";
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--runs" && a + 1 < argc) runs = std::stoi(argv[++a]);
-    else if (arg == "--kn") from_overlaps = true;
-    else if (arg == "--dir" && a + 1 < argc) dir = argv[++a];
-    else if (arg == "--keep") keep = true;
-    else sizes.push_back(static_cast<std::size_t>(std::stod(arg)));
+  const char* usage = "usage: cellify_bench [N...] [--runs K] [--kn] [--dir DIR] [--keep]\n";
+  try {
+    for (int a = 1; a < argc; ++a) {
+      const std::string arg = argv[a];
+      if (arg == "--runs" && a + 1 < argc) runs = std::stoi(argv[++a]);
+      else if (arg == "--kn") from_overlaps = true;
+      else if (arg == "--dir" && a + 1 < argc) dir = argv[++a];
+      else if (arg == "--keep") keep = true;
+      else sizes.push_back(static_cast<std::size_t>(std::stod(arg)));
+    }
+  } catch (const std::exception&) {
+    std::fprintf(stderr, "%s", usage);
+    return 2;
+  }
+  if (runs < 1) {
+    std::fprintf(stderr, "%s", usage);
+    return 2;
   }
   if (sizes.empty()) sizes = {10000, 50000, 100000, 1000000};
   std::filesystem::create_directories(dir);
