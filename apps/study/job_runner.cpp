@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "cellstress/io/atomic_file.hpp"
+#include "read_text.hpp"
 #include "cellstress/io/progress.hpp"
 
 namespace fs = std::filesystem;
@@ -27,14 +28,6 @@ namespace cellstress::study {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return "";
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   io::write_file_atomically(path.string(), [&](std::ostream& out) { out << text; });

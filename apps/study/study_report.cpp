@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cellstress/io/atomic_file.hpp"
+#include "read_text.hpp"
 #include "cellstress/io/progress.hpp"
 #include "cellstress/version.hpp"
 
@@ -32,13 +33,6 @@ json read_json(const fs::path& path) {
   } catch (const json::exception&) {
     return json();
   }
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // "key value" metadata lines of a native packing file ("meta KEY VALUE").

@@ -1,0 +1,16 @@
+#include "read_text.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace cellstress::study {
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return "";
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace cellstress::study
