@@ -7,13 +7,15 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using namespace cellstress::study;
 
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("cellstress_study_" + name);
+  fs::path dir = fs::temp_directory_path() / ("cellstress_study_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -92,7 +92,7 @@ cellstress::io::Packing read_packing(const fs::path& p) {
 
 // One test, because the killed run is compared with the whole one.
 TEST(StudyEndToEnd, TinyStudyReportsItsFilesAndAKilledRunResumesToTheSamePackings) {
-  const fs::path root = fs::temp_directory_path() / "cellstress_study_e2e";
+  const fs::path root = fs::temp_directory_path() / ("cellstress_study_e2e_" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root);
   const int exit_code = wait_exit_code(start_study(root / "whole", root / "whole.log"));
@@ -170,4 +170,5 @@ TEST(StudyEndToEnd, TinyStudyReportsItsFilesAndAKilledRunResumesToTheSamePacking
     for (std::size_t k = 0; k < a.contacts.size(); ++k) EXPECT_EQ(a.contacts[k].fx, b.contacts[k].fx);
   }
   EXPECT_EQ(slurp(root / "whole" / "stats" / "fits.json"), slurp(killed / "stats" / "fits.json"));
+  if (!HasFailure()) fs::remove_all(root);  // kept for inspection when the test fails
 }
