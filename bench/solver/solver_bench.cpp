@@ -65,9 +65,11 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     double area = 0;
     for (double r : engine.r) area += M_PI * r * r;
-    std::printf("disc-steps/s %.4g wall %.3f steps %ld N %zu threads %d phi %.5f rebuilds %ld\n",
-                steps * static_cast<double>(engine.size()) / wall, wall, steps, engine.size(), omp_get_max_threads(),
-                area / (engine.lx * engine.ly), engine.rebuilds);
+    const double n = static_cast<double>(engine.size());
+    std::printf("disc-steps/s %.4g wall %.3f steps %ld N %zu threads %d phi %.5f rebuilds %ld pairs/disc %.2f "
+                "contacts/disc %.2f\n",
+                steps * n / wall, wall, steps, engine.size(), omp_get_max_threads(), area / (engine.lx * engine.ly),
+                engine.rebuilds, static_cast<double>(engine.pair_count()) / n, static_cast<double>(engine.totals.contacts) / n);
     return 0;
   } catch (const std::exception& error) {
     std::cerr << "solver_bench: " << error.what() << "\n";

@@ -11,10 +11,11 @@
 namespace cellstress::solver {
 namespace {
 
-// Discs per block of the fixed-order sums (independent of the thread count).
-constexpr std::size_t block_size = 256;
 // Below this many discs a parallel region costs more than it saves.
 constexpr std::size_t parallel_threshold = 2048;
+
+// Threads of the parallel regions (one block of discs each).
+int team_size(std::size_t n) { return n >= parallel_threshold ? omp_get_max_threads() : 1; }
 
 // Wraps v into [0, l) and returns the number of box lengths removed.
 int wrap(double& v, double l) {
@@ -82,6 +83,46 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
   row.assign(n + 1, 0);
   rebuild();
   compute_forces(1, 1, 0);
+}
+
+void Engine::derive_constants() {
+  const std::size_t n = size();
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_mass_[i] = 1 / mass[i];
+    inv_inertia_[i] = 1 / inertia[i];
+  }
+  pair_gamma_.resize(pair_count());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
+      const double mj = mass[pj[p]];
+      pair_gamma_[p] = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
+    }
+  blocks_valid_ = false;
+}
+
+void Engine::prepare_blocks(int blocks) {
+  if (blocks_valid_ && parts_.size() == static_cast<std::size_t>(blocks)) return;
+  const std::size_t n = size();
+  // Work of the discs before i: their pairs plus one unit per disc (drift and kick).
+  auto work_before = [&](std::size_t i) { return static_cast<double>(row[i]) + static_cast<double>(i); };
+  block_begin_.assign(blocks + 1, n);
+  block_begin_[0] = 0;
+  for (int b = 1; b < blocks; ++b) {
+    const double goal = work_before(n) * b / blocks;
+    std::size_t lo = block_begin_[b - 1], hi = n;  // first i with work_before(i) >= goal
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (work_before(mid) < goal)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    block_begin_[b] = lo;
+  }
+  parts_.resize(blocks);
+  blocks_valid_ = true;
 }
 
 bool Engine::skin_used_up(double max_d2) const {
@@ -158,6 +199,7 @@ void Engine::rebuild() {
   pout.assign(np, PairOutput{});
   pfn.assign(np, 0);
   rebuild_columns();
+  derive_constants();
   x_ref = x;
   y_ref = y;
   lx_ref = lx;
@@ -251,6 +293,7 @@ void Engine::build_pairs() {
 void Engine::restore_derived() {
   r_max_ = size() ? *std::max_element(r.begin(), r.end()) : 0;
   rebuild_columns();
+  derive_constants();
 }
 
 void Engine::rebuild_columns() {
@@ -264,127 +307,202 @@ void Engine::rebuild_columns() {
 }
 
 void Engine::step(double scale_x, double scale_y) {
-  const double dt = settings.dt, half = 0.5 * dt;
-  const std::size_t n = size();
+  const double half = 0.5 * settings.dt;
+  const int threads = team_size(size());
+  prepare_blocks(threads);
   // Affine image of the reference positions after this step's box change.
   const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, half};
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads())
+      drift_block(b, scale_x, scale_y, ax, ay);
+#pragma omp barrier
+#pragma omp single
+    {
+      lx *= scale_x;
+      ly *= scale_y;
+      double max_d2 = 0;
+      for (const auto& part : parts_) max_d2 = std::max(max_d2, part.max_d2);
+      if (skin_used_up(max_d2)) {
+        rebuild();
+        prepare_blocks(threads);
+      }
+    }
+    force_team(pass);
+  }
+  sum_totals();
+}
+
+void Engine::compute_forces(double scale_x, double scale_y, double kick) {
+  const int threads = team_size(size());
+  prepare_blocks(threads);
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick};
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  force_team(pass);
+  sum_totals();
+}
+
+void Engine::force_team(const ForcePass& pass) {
+  const std::size_t first = omp_get_thread_num(), stride = omp_get_num_threads();
+  for (std::size_t b = first; b < parts_.size(); b += stride) pair_block(b, pass);
+#pragma omp barrier
+  for (std::size_t b = first; b < parts_.size(); b += stride) deferred_block(b, pass);
+}
+
+void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
+  const double dt = settings.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double inv_m = 1 / mass[i];
-    vx[i] += fx[i] * half * inv_m;
-    vy[i] += fy[i] * half * inv_m;
-    omega[i] += torque[i] * half / inertia[i];
+  for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
+    vx[i] += fx[i] * half * inv_mass_[i];
+    vy[i] += fy[i] * half * inv_mass_[i];
+    omega[i] += torque[i] * half * inv_inertia_[i];
     x[i] = (x[i] + vx[i] * dt) * scale_x;
     y[i] = (y[i] + vy[i] * dt) * scale_y;
     const double dx = x[i] - x_ref[i] * ax, dy = y[i] - y_ref[i] * ay;
     max_d2 = std::max(max_d2, dx * dx + dy * dy);
   }
-  lx *= scale_x;
-  ly *= scale_y;
-  if (skin_used_up(max_d2)) rebuild();
-  compute_forces(scale_x, scale_y, half);
+  parts_[b].max_d2 = max_d2;
 }
 
-void Engine::compute_forces(double scale_x, double scale_y, double kick) {
-  const std::size_t n = size();
-  const std::size_t nblocks = (n + block_size - 1) / block_size;
-  std::vector<Totals>& block = block_totals_;
-  block.assign(nblocks, Totals{});
-  const LinearCoulombLaw law = settings.law;
-  const double dt = settings.dt;
-  // Relative displacement of i from the affine rescaling of this step, per
-  // unit of the current branch component: d_old = d / scale.
-  const double ex = (scale_x - 1) / scale_x, ey = (scale_y - 1) / scale_y;
-  const double box_x = lx, box_y = ly;
-
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    Totals t;
-    const std::size_t i_end = std::min(n, (b + 1) * block_size);
-    for (std::size_t i = b * block_size; i < i_end; ++i) {
-      const double xi_ = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = omega[i], mi = mass[i];
-      for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-        const std::size_t j = pj[p];
-        const double dx = x[j] + psx[p] * box_x - xi_, dy = y[j] + psy[p] * box_y - yi;
-        const double rsum = ri + r[j];
-        const double d2 = dx * dx + dy * dy;
-        if (d2 >= rsum * rsum) {
-          pxi[p] = 0;
-          pout[p] = PairOutput{};
-          pfn[p] = 0;
-          continue;
-        }
-        const double dist = std::sqrt(d2), inv = 1 / dist;
-        const double nx = dx * inv, ny = dy * inv, tx = -ny, ty = nx;
-        const double overlap = rsum - dist;
-        const double ai = ri - 0.5 * overlap, aj = r[j] - 0.5 * overlap;
-        const double dvx = vxi - vx[j], dvy = vyi - vy[j];
-        PairMotion motion;
-        motion.overlap = overlap;
-        motion.vn = dvx * nx + dvy * ny;
-        motion.vt = dvx * tx + dvy * ty + wi * ai + omega[j] * aj;
-        motion.m_eff = mi * mass[j] / (mi + mass[j]);
-        const double affine_t = -(ex * dx * tx + ey * dy * ty);
-        const PairForce f = law.evaluate(motion, pxi[p], dt, affine_t);
-        const double fxi = -f.fn * nx + f.ft * tx, fyi = -f.fn * ny + f.ft * ty;
-        pout[p] = PairOutput{fxi, fyi, ai * f.ft, aj * f.ft};
-        pfn[p] = f.fn;
-        t.sxx -= dx * fxi;
-        t.syy -= dy * fyi;
-        t.sxy -= dx * fyi;
-        t.syx -= dy * fxi;
-        t.elastic += 0.5 * (law.kn * overlap * overlap + law.kt * pxi[p] * pxi[p]);
-        ++t.contacts;
-        t.max_overlap = std::max(t.max_overlap, overlap);
-      }
-    }
-    block[b] = t;
-  }
-
+double Engine::finish_disc(std::size_t i, double Fx, double Fy, double T, double kick) {
   const double drag = settings.drag_rate, alpha = settings.local_damping;
-  auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    double kinetic = 0;
-    const std::size_t i_end = std::min(n, (b + 1) * block_size);
-    for (std::size_t i = b * block_size; i < i_end; ++i) {
-      double Fx = 0, Fy = 0, T = 0;
-      for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-        Fx += pout[p].fx;
-        Fy += pout[p].fy;
-        T += pout[p].ti;
-      }
-      for (std::int64_t q = col[i]; q < col[i + 1]; ++q) {
-        const PairOutput& o = pout[col_pair[q]];
-        Fx -= o.fx;
-        Fy -= o.fy;
-        T += o.tj;
-      }
-      if (drag > 0) {
-        Fx -= drag * mass[i] * vx[i];
-        Fy -= drag * mass[i] * vy[i];
-        T -= drag * inertia[i] * omega[i];
-      }
-      if (alpha > 0) {
-        Fx -= alpha * std::fabs(Fx) * sign(vx[i]);
-        Fy -= alpha * std::fabs(Fy) * sign(vy[i]);
-        T -= alpha * std::fabs(T) * sign(omega[i]);
-      }
-      fx[i] = Fx;
-      fy[i] = Fy;
-      torque[i] = T;
-      const double inv_m = 1 / mass[i];
-      vx[i] += Fx * kick * inv_m;
-      vy[i] += Fy * kick * inv_m;
-      omega[i] += T * kick / inertia[i];
-      kinetic += 0.5 * (mass[i] * (vx[i] * vx[i] + vy[i] * vy[i]) + inertia[i] * omega[i] * omega[i]);
-    }
-    block[b].kinetic = kinetic;
+  if (drag > 0) {
+    Fx -= drag * mass[i] * vx[i];
+    Fy -= drag * mass[i] * vy[i];
+    T -= drag * inertia[i] * omega[i];
   }
+  if (alpha > 0) {
+    auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
+    Fx -= alpha * std::fabs(Fx) * sign(vx[i]);
+    Fy -= alpha * std::fabs(Fy) * sign(vy[i]);
+    T -= alpha * std::fabs(T) * sign(omega[i]);
+  }
+  fx[i] = Fx;
+  fy[i] = Fy;
+  torque[i] = T;
+  const double wx = vx[i] += Fx * kick * inv_mass_[i];
+  const double wy = vy[i] += Fy * kick * inv_mass_[i];
+  const double w = omega[i] += T * kick * inv_inertia_[i];
+  return 0.5 * (mass[i] * (wx * wx + wy * wy) + inertia[i] * w * w);
+}
 
+void Engine::pair_block(std::size_t b, const ForcePass& pass) {
+  const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
+  double* force_x = fx.data();
+  double* force_y = fy.data();
+  double* force_t = torque.data();
+  double* spring = pxi.data();
+  double* normal = pfn.data();
+  PairOutput* out = pout.data();
+  const double* px = x.data();
+  const double* py = y.data();
+  const double* pr = r.data();
+  const double* pvx = vx.data();
+  const double* pvy = vy.data();
+  const double* pw = omega.data();
+  const double* gamma = pair_gamma_.data();
+  const std::int32_t* partner = pj.data();
+  const std::int8_t* shift_x = psx.data();
+  const std::int8_t* shift_y = psy.data();
+  const LinearCoulombLaw law = settings.law;
+  const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
+  const double box_x = lx, box_y = ly, ex = pass.ex, ey = pass.ey;
+  // Pairs before this one belong to earlier blocks.
+  const std::int64_t own_pairs_begin = row[begin];
+
+  std::fill(force_x + begin, force_x + end, 0.0);
+  std::fill(force_y + begin, force_y + end, 0.0);
+  std::fill(force_t + begin, force_t + end, 0.0);
+  Totals t;
+  BlockPart& part = parts_[b];
+  part.deferred.clear();
+  for (std::size_t i = begin; i < end; ++i) {
+    const double xi_ = px[i], yi = py[i], ri = pr[i], vxi = pvx[i], vyi = pvy[i], wi = pw[i];
+    double Fx = 0, Fy = 0, T = 0;
+    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
+      const std::size_t j = partner[p];
+      const double dx = px[j] + shift_x[p] * box_x - xi_, dy = py[j] + shift_y[p] * box_y - yi;
+      const double rsum = ri + pr[j];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= rsum * rsum) {
+        if (normal[p] != 0 || spring[p] != 0) {  // a contact that just opened
+          spring[p] = 0;
+          out[p] = PairOutput{};
+          normal[p] = 0;
+        }
+        continue;
+      }
+      const double dist = std::sqrt(d2), inv = 1 / dist;
+      const double nx = dx * inv, ny = dy * inv, tx = -ny, ty = nx;
+      const double overlap = rsum - dist;
+      const double ai = ri - 0.5 * overlap, aj = pr[j] - 0.5 * overlap;
+      const double dvx = vxi - pvx[j], dvy = vyi - pvy[j];
+      PairMotion motion;
+      motion.overlap = overlap;
+      motion.vn = dvx * nx + dvy * ny;
+      motion.vt = dvx * tx + dvy * ty + wi * ai + pw[j] * aj;
+      motion.gamma_n = gamma[p];
+      motion.gamma_t = gamma[p] * tangential_ratio;
+      const double affine_t = -(ex * dx * tx + ey * dy * ty);
+      double xi_p = spring[p];
+      const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
+      spring[p] = xi_p;
+      const double fxi = -f.fn * nx + f.ft * tx, fyi = -f.fn * ny + f.ft * ty;
+      const double ti = ai * f.ft, tj = aj * f.ft;
+      out[p] = PairOutput{fxi, fyi, ti, tj};
+      normal[p] = f.fn;
+      Fx += fxi;
+      Fy += fyi;
+      T += ti;
+      if (j < end) {  // j > i (or i itself for an image): its row comes later
+        force_x[j] -= fxi;
+        force_y[j] -= fyi;
+        force_t[j] += tj;
+      }  // else j is in a later block, which takes the pair from pout
+      t.sxx -= dx * fxi;
+      t.syy -= dy * fyi;
+      t.sxy -= dx * fyi;
+      t.syx -= dy * fxi;
+      t.elastic += 0.5 * (law.kn * overlap * overlap + law.kt * xi_p * xi_p);
+      ++t.contacts;
+      t.max_overlap = std::max(t.max_overlap, overlap);
+    }
+    Fx += force_x[i];
+    Fy += force_y[i];
+    T += force_t[i];
+    if (col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin) {
+      // Second member of a pair of an earlier block: finished after the barrier.
+      force_x[i] = Fx;
+      force_y[i] = Fy;
+      force_t[i] = T;
+      part.deferred.push_back(static_cast<std::int32_t>(i));
+      continue;
+    }
+    t.kinetic += finish_disc(i, Fx, Fy, T, pass.kick);
+  }
+  part.totals = t;
+}
+
+void Engine::deferred_block(std::size_t b, const ForcePass& pass) {
+  BlockPart& part = parts_[b];
+  const std::int64_t own_pairs_begin = row[block_begin_[b]];
+  for (const std::size_t j : part.deferred) {
+    double Fx = fx[j], Fy = fy[j], T = torque[j];
+    for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
+      const PairOutput& o = pout[col_pair[q]];
+      Fx -= o.fx;
+      Fy -= o.fy;
+      T += o.tj;
+    }
+    part.totals.kinetic += finish_disc(j, Fx, Fy, T, pass.kick);
+  }
+}
+
+void Engine::sum_totals() {
   Totals sum;
-  for (const auto& t : block) {
+  for (const auto& part : parts_) {
+    const Totals& t = part.totals;
     sum.sxx += t.sxx;
     sum.syy += t.syy;
     sum.sxy += t.sxy;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -136,17 +137,48 @@ TEST(Compression, SameSeedGivesTheSameStateBitForBit) {
   EXPECT_NE(a.engine().x, c.engine().x);
 }
 
-TEST(Compression, ThreadCountDoesNotChangeTheResult) {
-  // Large enough for the parallel loops to run.
+TEST(Compression, SameThreadCountGivesTheSameStateBitForBit) {
+  // Large enough for the parallel region to run with two blocks.
   Params p = small(Protocol::iso, 0.5, 3000, 5);
   p.max_steps = 300;
-  omp_set_num_threads(1);
-  const Compression one = run_to_end(p);
   omp_set_num_threads(2);
   const Compression two = run_to_end(p), again = run_to_end(p);
   omp_set_num_threads(1);
-  expect_same_state(one.engine(), two.engine());
   expect_same_state(two.engine(), again.engine());
+}
+
+TEST(Compression, OneAndTwoThreadsAgreeToRounding) {
+  // One force evaluation of the same loaded state: the pair forces are the
+  // same bits, the per-disc sums differ only in the order of the terms.
+  Params p = small(Protocol::iso, 0.5, 3000, 5);
+  p.max_steps = 300;
+  omp_set_num_threads(1);
+  const Engine state = run_to_end(p).engine();
+  Engine one = state, two = state;
+  one.compute_forces(1, 1, 0.5 * one.settings.dt);
+  omp_set_num_threads(2);
+  two.compute_forces(1, 1, 0.5 * two.settings.dt);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one.pxi, two.pxi);
+  EXPECT_EQ(one.pfn, two.pfn);
+  double force_scale = 0, speed_scale = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    force_scale = std::max({force_scale, std::fabs(one.fx[i]), std::fabs(one.fy[i])});
+    speed_scale = std::max({speed_scale, std::fabs(one.vx[i]), std::fabs(one.vy[i])});
+  }
+  ASSERT_GT(one.totals.contacts, 2000);
+  ASSERT_GT(force_scale, 0);
+  long differing = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_NEAR(one.fx[i], two.fx[i], 1e-12 * force_scale);
+    EXPECT_NEAR(one.fy[i], two.fy[i], 1e-12 * force_scale);
+    EXPECT_NEAR(one.vx[i], two.vx[i], 1e-12 * speed_scale);
+    differing += one.fx[i] != two.fx[i] || one.fy[i] != two.fy[i];
+  }
+  EXPECT_EQ(one.totals.contacts, two.totals.contacts);
+  EXPECT_NEAR(one.totals.sxx, two.totals.sxx, 1e-12 * std::fabs(one.totals.sxx));
+  EXPECT_NEAR(one.totals.kinetic, two.totals.kinetic, 1e-12 * one.totals.kinetic);
+  std::printf("discs whose force differs in the last bits between 1 and 2 threads: %ld\n", differing);
 }
 
 TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {

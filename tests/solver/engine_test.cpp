@@ -87,7 +87,7 @@ TEST(ContactLaw, TangentialLoadBelowCoulombLimitSticksAboveItSlides) {
   law.kt = 2e6;
   law.mu = 0.5;
   const double overlap = 1e-4, fn = law.kn * overlap;  // 1000
-  PairMotion m{overlap, 0.0, 0.0, 1.0};
+  PairMotion m{overlap, 0.0, 0.0, law.normal_dashpot(1.0), law.normal_dashpot(1.0) * law.tangential_dashpot_ratio()};
   // Tangential displacement giving kt * xi = 0.8 mu fn: sticks, elastic force.
   double xi = 0;
   const double stick = 0.8 * law.mu * fn / law.kt;

@@ -18,7 +18,8 @@ struct PairMotion {
   double overlap;  // delta = ri + rj - |d| > 0
   double vn;       // approach speed along n (n points from i to j), > 0 when closing
   double vt;       // tangential slip speed of i's contact point relative to j's, along t
-  double m_eff;    // mi mj / (mi + mj)
+  double gamma_n;  // normal dashpot coefficient of the pair (normal_dashpot)
+  double gamma_t;  // tangential dashpot coefficient (gamma_n * tangential_dashpot_ratio)
 };
 
 struct PairForce {
@@ -56,15 +57,20 @@ struct LinearCoulombLaw {
     return 0.5 * (lo + hi);
   }
 
+  // Normal dashpot coefficient 2 zeta sqrt(m_eff kn) of a pair of reduced
+  // mass m_eff = mi mj / (mi + mj); it depends on the pair only through the
+  // masses, so the engine computes it once per pair and neighbour list.
+  double normal_dashpot(double m_eff) const { return 2 * zeta * std::sqrt(m_eff * kn); }
+  // gamma_t / gamma_n = sqrt(kt / kn): the same damping ratio for both springs.
+  double tangential_dashpot_ratio() const { return kn > 0 ? std::sqrt(kt / kn) : 0.0; }
+
   // xi: tangential spring elongation of the pair, updated in place.
   // dt: timestep; affine_t: tangential relative displacement of i from the
   // box deformation during this step (not seen in the velocities).
   PairForce evaluate(const PairMotion& m, double& xi, double dt, double affine_t) const {
-    const double sqrt_m = std::sqrt(m.m_eff);
-    const double gamma_n = 2 * zeta * sqrt_m * std::sqrt(kn);
-    const double gamma_t = 2 * zeta * sqrt_m * std::sqrt(kt);
+    const double gamma_t = m.gamma_t;
     PairForce f;
-    f.fn = kn * m.overlap + gamma_n * m.vn;
+    f.fn = kn * m.overlap + m.gamma_n * m.vn;
     if (f.fn <= 0) {
       // Separating faster than the spring pushes: no attraction, no friction.
       f.fn = f.ft = 0;

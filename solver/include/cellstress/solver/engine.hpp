@@ -11,11 +11,17 @@
 //   displacements plus the affine change of pair distances could have
 //   consumed the skin.
 // - Velocity Verlet. step(fx, fy) multiplies the box lengths by (fx, fy) after
-//   the drift and rescales every centre affinely.
-// - Forces: the pair loop stores each pair's force; every disc then sums its
-//   pairs in a fixed order. Sums over discs go through fixed-size blocks.
-//   Together: the same state gives the same result bit for bit, whatever
-//   the number of threads.
+//   the drift and rescales every centre affinely. One OpenMP parallel region
+//   per step (drift, barrier, forces and kick).
+// - Forces: the discs are cut into one contiguous block per thread, balanced
+//   by pairs. The pair loop of a block runs over its rows in order, stores
+//   each pair's force (pout), adds it to disc i and subtracts it from disc j
+//   (Newton's third law) when j is in the same block; a disc is kicked as
+//   soon as its row is done (its partners j > i come later). Discs that are
+//   second members of pairs of an earlier block take those pairs from pout
+//   after a barrier, in pair order. Sums over discs go block by block.
+//   Together: the same state and the same number of threads give the same
+//   result bit for bit; other thread counts agree to rounding.
 
 #include <cstdint>
 #include <vector>
@@ -90,6 +96,7 @@ class Engine {
   // Forces and totals for the current positions and velocities; the box
   // lengths were just multiplied by (scale_x, scale_y) (1 when not). Then
   // velocities are kicked by F kick / m (the second half of a step; 0 in init).
+  // Call it after changing positions or velocities from outside.
   void compute_forces(double scale_x, double scale_y, double kick);
 
   std::size_t size() const { return x.size(); }
@@ -107,18 +114,49 @@ class Engine {
   void rebuild();
 
   // Recomputes what follows from the stored arrays (column index, largest
-  // radius): after they were loaded from a checkpoint.
+  // radius, per-pair constants): after they were loaded from a checkpoint.
   void restore_derived();
 
  private:
+  // What one block of discs leaves after a step: its sums, its largest
+  // squared non-affine displacement, the discs whose force waits for pairs
+  // of earlier blocks. Own cache lines: each thread writes its own.
+  struct alignas(64) BlockPart {
+    Totals totals;
+    double max_d2 = 0;
+    std::vector<std::int32_t> deferred;
+  };
+  // Constants of one force evaluation.
+  struct ForcePass {
+    double ex, ey;  // affine relative displacement per unit branch component
+    double kick;    // velocity kick F kick / m after the forces
+  };
+
   void build_pairs();
   void rebuild_columns();
+  void derive_constants();  // inverse masses, pair dashpots; blocks invalid
+  // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
+  void prepare_blocks(int blocks);
   // Whether displacements (largest squared non-affine one: max_d2) and the
   // box change since the rebuild could have brought an unlisted pair into contact.
   bool skin_used_up(double max_d2) const;
+  // Pieces of a step for block b, run by one thread inside a parallel region.
+  void drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay);
+  void pair_block(std::size_t b, const ForcePass& pass);
+  void deferred_block(std::size_t b, const ForcePass& pass);
+  // Damping, stored force and kick of disc i with contact force (Fx, Fy, T);
+  // returns its kinetic energy after the kick.
+  double finish_disc(std::size_t i, double Fx, double Fy, double T, double kick);
+  // Forces of all blocks: call from every thread of a parallel region.
+  void force_team(const ForcePass& pass);
+  void sum_totals();
 
-  double r_max_ = 0;                  // largest radius (radii never change)
-  std::vector<Totals> block_totals_;  // per-block sums of the last evaluation
+  double r_max_ = 0;                              // largest radius (radii never change)
+  std::vector<double> inv_mass_, inv_inertia_;    // 1 / mass, 1 / inertia
+  std::vector<double> pair_gamma_;                // normal dashpot of each pair
+  std::vector<std::size_t> block_begin_;          // blocks: [block_begin_[b], block_begin_[b + 1])
+  bool blocks_valid_ = false;
+  std::vector<BlockPart> parts_;                  // one per block
 };
 
 // Smallest binary-collision time pi sqrt(m_eff / kn) for discs of radius
