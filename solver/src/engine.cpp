@@ -17,6 +17,14 @@ constexpr std::size_t parallel_threshold = 2048;
 // Threads of the parallel regions (one block of discs each).
 int team_size(std::size_t n) { return n >= parallel_threshold ? omp_get_max_threads() : 1; }
 
+using Vec2 = double __attribute__((vector_size(16)));
+double dot(Vec2 a, Vec2 b) {
+  const Vec2 p = a * b;
+  return p[0] + p[1];
+}
+// The tangent t = (-ny, nx) of a normal n.
+Vec2 perpendicular(Vec2 n) { return Vec2{-n[1], n[0]}; }
+
 // Wraps v into [0, l) and returns the number of box lengths removed.
 int wrap(double& v, double l) {
   const double k = std::floor(v / l);
@@ -93,13 +101,21 @@ void Engine::derive_constants() {
     inv_mass_[i] = 1 / mass[i];
     inv_inertia_[i] = 1 / inertia[i];
   }
-  pair_gamma_.resize(pair_count());
+  pair_key_.resize(pair_count());
   for (std::size_t i = 0; i < n; ++i)
     for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
       const double mj = mass[pj[p]];
-      pair_gamma_[p] = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
+      const double gamma_n = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
+      pair_key_[p] = PairKey{gamma_n, {static_cast<float>(psx[p]), static_cast<float>(psy[p])}, pj[p]};
     }
+  disc_view_.resize(n);
+  disc_sum_.resize(n);
+  mirror_discs(0, n);
   blocks_valid_ = false;
+}
+
+void Engine::mirror_discs(std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) disc_view_[i] = DiscView{{x[i], y[i]}, {vx[i], vy[i]}, omega[i], r[i]};
 }
 
 void Engine::prepare_blocks(int blocks) {
@@ -338,6 +354,7 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   const int threads = team_size(size());
   prepare_blocks(threads);
   const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick};
+  mirror_discs(0, size());  // positions or velocities may have been set from outside
 #pragma omp parallel num_threads(threads) if (threads > 1)
   force_team(pass);
   sum_totals();
@@ -350,22 +367,23 @@ void Engine::force_team(const ForcePass& pass) {
   for (std::size_t b = first; b < parts_.size(); b += stride) deferred_block(b, pass);
 }
 
-void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
+__attribute__((target_clones("avx2", "default"))) void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
   const double dt = settings.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
   for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
-    vx[i] += fx[i] * half * inv_mass_[i];
-    vy[i] += fy[i] * half * inv_mass_[i];
-    omega[i] += torque[i] * half * inv_inertia_[i];
-    x[i] = (x[i] + vx[i] * dt) * scale_x;
-    y[i] = (y[i] + vy[i] * dt) * scale_y;
-    const double dx = x[i] - x_ref[i] * ax, dy = y[i] - y_ref[i] * ay;
+    const double wx = vx[i] += fx[i] * half * inv_mass_[i];
+    const double wy = vy[i] += fy[i] * half * inv_mass_[i];
+    const double w = omega[i] += torque[i] * half * inv_inertia_[i];
+    const double px = x[i] = (x[i] + wx * dt) * scale_x;
+    const double py = y[i] = (y[i] + wy * dt) * scale_y;
+    disc_view_[i] = DiscView{{px, py}, {wx, wy}, w, r[i]};
+    const double dx = px - x_ref[i] * ax, dy = py - y_ref[i] * ay;
     max_d2 = std::max(max_d2, dx * dx + dy * dy);
   }
   parts_[b].max_d2 = max_d2;
 }
 
-double Engine::finish_disc(std::size_t i, double Fx, double Fy, double T, double kick) {
+[[gnu::always_inline]] inline double Engine::finish_disc(std::size_t i, double Fx, double Fy, double T, double kick) {
   const double drag = settings.drag_rate, alpha = settings.local_damping;
   if (drag > 0) {
     Fx -= drag * mass[i] * vx[i];
@@ -387,44 +405,37 @@ double Engine::finish_disc(std::size_t i, double Fx, double Fy, double T, double
   return 0.5 * (mass[i] * (wx * wx + wy * wy) + inertia[i] * w * w);
 }
 
-void Engine::pair_block(std::size_t b, const ForcePass& pass) {
+__attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
-  double* force_x = fx.data();
-  double* force_y = fy.data();
-  double* force_t = torque.data();
+  const DiscView* disc = disc_view_.data();
+  const PairKey* key = pair_key_.data();
+  DiscSum* gathered = disc_sum_.data();
   double* spring = pxi.data();
   double* normal = pfn.data();
   PairOutput* out = pout.data();
-  const double* px = x.data();
-  const double* py = y.data();
-  const double* pr = r.data();
-  const double* pvx = vx.data();
-  const double* pvy = vy.data();
-  const double* pw = omega.data();
-  const double* gamma = pair_gamma_.data();
-  const std::int32_t* partner = pj.data();
-  const std::int8_t* shift_x = psx.data();
-  const std::int8_t* shift_y = psy.data();
   const LinearCoulombLaw law = settings.law;
   const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
-  const double box_x = lx, box_y = ly, ex = pass.ex, ey = pass.ey;
+  const Vec2 box{lx, ly}, affine{pass.ex, pass.ey};
   // Pairs before this one belong to earlier blocks.
   const std::int64_t own_pairs_begin = row[begin];
 
-  std::fill(force_x + begin, force_x + end, 0.0);
-  std::fill(force_y + begin, force_y + end, 0.0);
-  std::fill(force_t + begin, force_t + end, 0.0);
-  Totals t;
+  for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
+  // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), energy, count, largest overlap.
+  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0};
+  double elastic = 0, max_overlap = 0, kinetic = 0;
+  long contacts = 0;
   BlockPart& part = parts_[b];
   part.deferred.clear();
   for (std::size_t i = begin; i < end; ++i) {
-    const double xi_ = px[i], yi = py[i], ri = pr[i], vxi = pvx[i], vyi = pvy[i], wi = pw[i];
-    double Fx = 0, Fy = 0, T = 0;
+    const DiscView di = disc[i];
+    Vec2 F{0, 0};
+    double T = 0;
     for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-      const std::size_t j = partner[p];
-      const double dx = px[j] + shift_x[p] * box_x - xi_, dy = py[j] + shift_y[p] * box_y - yi;
-      const double rsum = ri + pr[j];
-      const double d2 = dx * dx + dy * dy;
+      const PairKey k = key[p];
+      const DiscView& dj = disc[k.j];
+      const Vec2 d = dj.position + __builtin_convertvector(k.shift, Vec2) * box - di.position;
+      const double rsum = di.r + dj.r;
+      const double d2 = dot(d, d);
       if (d2 >= rsum * rsum) {
         if (normal[p] != 0 || spring[p] != 0) {  // a contact that just opened
           spring[p] = 0;
@@ -433,62 +444,63 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
         }
         continue;
       }
-      const double dist = std::sqrt(d2), inv = 1 / dist;
-      const double nx = dx * inv, ny = dy * inv, tx = -ny, ty = nx;
+      const double dist = std::sqrt(d2);
+      const Vec2 n = d * (1 / dist), t = perpendicular(n);
       const double overlap = rsum - dist;
-      const double ai = ri - 0.5 * overlap, aj = pr[j] - 0.5 * overlap;
-      const double dvx = vxi - pvx[j], dvy = vyi - pvy[j];
+      const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
+      const Vec2 dv = di.velocity - dj.velocity;
       PairMotion motion;
       motion.overlap = overlap;
-      motion.vn = dvx * nx + dvy * ny;
-      motion.vt = dvx * tx + dvy * ty + wi * ai + pw[j] * aj;
-      motion.gamma_n = gamma[p];
-      motion.gamma_t = gamma[p] * tangential_ratio;
-      const double affine_t = -(ex * dx * tx + ey * dy * ty);
+      motion.vn = dot(dv, n);
+      motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
+      motion.gamma_n = k.gamma_n;
+      motion.gamma_t = k.gamma_n * tangential_ratio;
+      const double affine_t = -dot(affine * d, t);
       double xi_p = spring[p];
       const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
       spring[p] = xi_p;
-      const double fxi = -f.fn * nx + f.ft * tx, fyi = -f.fn * ny + f.ft * ty;
+      const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
       const double ti = ai * f.ft, tj = aj * f.ft;
-      out[p] = PairOutput{fxi, fyi, ti, tj};
+      out[p] = PairOutput{fi[0], fi[1], ti, tj};
       normal[p] = f.fn;
-      Fx += fxi;
-      Fy += fyi;
+      F += fi;
       T += ti;
-      if (j < end) {  // j > i (or i itself for an image): its row comes later
-        force_x[j] -= fxi;
-        force_y[j] -= fyi;
-        force_t[j] += tj;
+      if (static_cast<std::size_t>(k.j) < end) {  // j > i (or i itself for an image): its row comes later
+        gathered[k.j].force -= fi;
+        gathered[k.j].torque += tj;
       }  // else j is in a later block, which takes the pair from pout
-      t.sxx -= dx * fxi;
-      t.syy -= dy * fyi;
-      t.sxy -= dx * fyi;
-      t.syx -= dy * fxi;
-      t.elastic += 0.5 * (law.kn * overlap * overlap + law.kt * xi_p * xi_p);
-      ++t.contacts;
-      t.max_overlap = std::max(t.max_overlap, overlap);
+      stress_diagonal -= d * fi;
+      stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
+      elastic += 0.5 * (law.kn * overlap * overlap + law.kt * xi_p * xi_p);
+      ++contacts;
+      max_overlap = std::max(max_overlap, overlap);
     }
-    Fx += force_x[i];
-    Fy += force_y[i];
-    T += force_t[i];
+    F += gathered[i].force;
+    T += gathered[i].torque;
     if (col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin) {
       // Second member of a pair of an earlier block: finished after the barrier.
-      force_x[i] = Fx;
-      force_y[i] = Fy;
-      force_t[i] = T;
+      gathered[i] = DiscSum{F, T, 0};
       part.deferred.push_back(static_cast<std::int32_t>(i));
       continue;
     }
-    t.kinetic += finish_disc(i, Fx, Fy, T, pass.kick);
+    kinetic += finish_disc(i, F[0], F[1], T, pass.kick);
   }
-  part.totals = t;
+  Totals& t = part.totals;
+  t.sxx = stress_diagonal[0];
+  t.syy = stress_diagonal[1];
+  t.sxy = stress_off_diagonal[0];
+  t.syx = stress_off_diagonal[1];
+  t.kinetic = kinetic;
+  t.elastic = elastic;
+  t.contacts = contacts;
+  t.max_overlap = max_overlap;
 }
 
 void Engine::deferred_block(std::size_t b, const ForcePass& pass) {
   BlockPart& part = parts_[b];
   const std::int64_t own_pairs_begin = row[block_begin_[b]];
   for (const std::size_t j : part.deferred) {
-    double Fx = fx[j], Fy = fy[j], T = torque[j];
+    double Fx = disc_sum_[j].force[0], Fy = disc_sum_[j].force[1], T = disc_sum_[j].torque;
     for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
       const PairOutput& o = pout[col_pair[q]];
       Fx -= o.fx;

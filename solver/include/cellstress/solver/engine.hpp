@@ -126,6 +126,26 @@ class Engine {
     double max_d2 = 0;
     std::vector<std::int32_t> deferred;
   };
+  // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
+  using Vec2 = double __attribute__((vector_size(16)));
+  using Float2 = float __attribute__((vector_size(8)));
+  // What the pair loop reads of a disc, in one place: a copy of the public
+  // arrays taken at the drift (mirror_discs after other changes).
+  struct DiscView {
+    Vec2 position, velocity;
+    double omega, r;
+  };
+  // What the pair loop reads of a pair besides its history.
+  struct PairKey {
+    double gamma_n;  // normal dashpot
+    Float2 shift;    // image shift of j (psx, psy)
+    std::int32_t j;  // partner (pj)
+  };
+  // Force and torque gathered on a disc from the rows before its own.
+  struct DiscSum {
+    Vec2 force;
+    double torque, unused;
+  };
   // Constants of one force evaluation.
   struct ForcePass {
     double ex, ey;  // affine relative displacement per unit branch component
@@ -134,7 +154,8 @@ class Engine {
 
   void build_pairs();
   void rebuild_columns();
-  void derive_constants();  // inverse masses, pair dashpots; blocks invalid
+  void derive_constants();  // inverse masses, pair keys; blocks invalid
+  void mirror_discs(std::size_t begin, std::size_t end);
   // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
   void prepare_blocks(int blocks);
   // Whether displacements (largest squared non-affine one: max_d2) and the
@@ -153,7 +174,9 @@ class Engine {
 
   double r_max_ = 0;                              // largest radius (radii never change)
   std::vector<double> inv_mass_, inv_inertia_;    // 1 / mass, 1 / inertia
-  std::vector<double> pair_gamma_;                // normal dashpot of each pair
+  std::vector<DiscView> disc_view_;
+  std::vector<PairKey> pair_key_;
+  std::vector<DiscSum> disc_sum_;
   std::vector<std::size_t> block_begin_;          // blocks: [block_begin_[b], block_begin_[b + 1])
   bool blocks_valid_ = false;
   std::vector<BlockPart> parts_;                  // one per block
