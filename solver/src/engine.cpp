@@ -95,18 +95,14 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
 
 void Engine::derive_constants() {
   const std::size_t n = size();
-  inv_mass_.resize(n);
-  inv_inertia_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    inv_mass_[i] = 1 / mass[i];
-    inv_inertia_[i] = 1 / inertia[i];
-  }
+  disc_constants_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) disc_constants_[i] = {mass[i], inertia[i], 1 / mass[i], 1 / inertia[i]};
   pair_key_.resize(pair_count());
   for (std::size_t i = 0; i < n; ++i)
     for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
       const double mj = mass[pj[p]];
       const double gamma_n = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
-      pair_key_[p] = PairKey{gamma_n, {static_cast<float>(psx[p]), static_cast<float>(psy[p])}, pj[p]};
+      pair_key_[p] = PairKey{{static_cast<double>(psx[p]), static_cast<double>(psy[p])}, gamma_n, pj[p]};
     }
   disc_view_.resize(n);
   disc_sum_.resize(n);
@@ -137,13 +133,19 @@ void Engine::prepare_blocks(int blocks) {
     }
     block_begin_[b] = lo;
   }
+  deferred_disc_.assign(n, 0);
+  for (int b = 1; b < blocks; ++b) {
+    const std::int64_t own_pairs_begin = row[block_begin_[b]];
+    for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i)
+      deferred_disc_[i] = col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin;
+  }
   parts_.resize(blocks);
   blocks_valid_ = true;
 }
 
-bool Engine::skin_used_up(double max_d2) const {
-  const double s_min = std::min({lx / lx_ref, ly / ly_ref, 1.0});
-  const double s_max = std::max({lx / lx_ref, ly / ly_ref, 1.0});
+bool Engine::skin_used_up(double max_d2, double box_x, double box_y) const {
+  const double s_min = std::min({box_x / lx_ref, box_y / ly_ref, 1.0});
+  const double s_max = std::max({box_x / lx_ref, box_y / ly_ref, 1.0});
   const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max_ + settings.skin);
   return 2 * std::sqrt(max_d2) + affine >= settings.skin;
 }
@@ -323,57 +325,54 @@ void Engine::rebuild_columns() {
 }
 
 void Engine::step(double scale_x, double scale_y) {
-  const double half = 0.5 * settings.dt;
   const int threads = team_size(size());
   prepare_blocks(threads);
   // Affine image of the reference positions after this step's box change.
   const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
-  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, half};
+  const double box_x = lx * scale_x, box_y = ly * scale_y;
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, 0.5 * settings.dt, box_x, box_y};
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads())
       drift_block(b, scale_x, scale_y, ax, ay);
 #pragma omp barrier
+    // Every thread reads the same displacements and takes the same branch.
+    double max_d2 = 0;
+    for (const auto& part : parts_) max_d2 = std::max(max_d2, part.max_d2);
+    if (skin_used_up(max_d2, box_x, box_y)) {
 #pragma omp single
-    {
-      lx *= scale_x;
-      ly *= scale_y;
-      double max_d2 = 0;
-      for (const auto& part : parts_) max_d2 = std::max(max_d2, part.max_d2);
-      if (skin_used_up(max_d2)) {
+      {
+        lx = box_x;
+        ly = box_y;
         rebuild();
         prepare_blocks(threads);
       }
     }
-    force_team(pass);
+    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) pair_block(b, pass);
   }
-  sum_totals();
+  lx = box_x;
+  ly = box_y;
+  finish_deferred(pass);
 }
 
 void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   const int threads = team_size(size());
   prepare_blocks(threads);
-  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick};
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick, lx, ly};
   mirror_discs(0, size());  // positions or velocities may have been set from outside
 #pragma omp parallel num_threads(threads) if (threads > 1)
-  force_team(pass);
-  sum_totals();
-}
-
-void Engine::force_team(const ForcePass& pass) {
-  const std::size_t first = omp_get_thread_num(), stride = omp_get_num_threads();
-  for (std::size_t b = first; b < parts_.size(); b += stride) pair_block(b, pass);
-#pragma omp barrier
-  for (std::size_t b = first; b < parts_.size(); b += stride) deferred_block(b, pass);
+  for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) pair_block(b, pass);
+  finish_deferred(pass);
 }
 
 __attribute__((target_clones("avx2", "default"))) void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
   const double dt = settings.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
   for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
-    const double wx = vx[i] += fx[i] * half * inv_mass_[i];
-    const double wy = vy[i] += fy[i] * half * inv_mass_[i];
-    const double w = omega[i] += torque[i] * half * inv_inertia_[i];
+    const DiscConstants& c = disc_constants_[i];
+    const double wx = vx[i] += fx[i] * half * c.inv_mass;
+    const double wy = vy[i] += fy[i] * half * c.inv_mass;
+    const double w = omega[i] += torque[i] * half * c.inv_inertia;
     const double px = x[i] = (x[i] + wx * dt) * scale_x;
     const double py = y[i] = (y[i] + wy * dt) * scale_y;
     disc_view_[i] = DiscView{{px, py}, {wx, wy}, w, r[i]};
@@ -383,26 +382,29 @@ __attribute__((target_clones("avx2", "default"))) void Engine::drift_block(std::
   parts_[b].max_d2 = max_d2;
 }
 
-[[gnu::always_inline]] inline double Engine::finish_disc(std::size_t i, double Fx, double Fy, double T, double kick) {
+[[gnu::always_inline]] inline double Engine::finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T,
+                                                         double kick) {
+  const DiscConstants& c = disc_constants_[i];
   const double drag = settings.drag_rate, alpha = settings.local_damping;
   if (drag > 0) {
-    Fx -= drag * mass[i] * vx[i];
-    Fy -= drag * mass[i] * vy[i];
-    T -= drag * inertia[i] * omega[i];
+    F -= drag * c.mass * di.velocity;
+    T -= drag * c.inertia * di.omega;
   }
   if (alpha > 0) {
     auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
-    Fx -= alpha * std::fabs(Fx) * sign(vx[i]);
-    Fy -= alpha * std::fabs(Fy) * sign(vy[i]);
-    T -= alpha * std::fabs(T) * sign(omega[i]);
+    F[0] -= alpha * std::fabs(F[0]) * sign(di.velocity[0]);
+    F[1] -= alpha * std::fabs(F[1]) * sign(di.velocity[1]);
+    T -= alpha * std::fabs(T) * sign(di.omega);
   }
-  fx[i] = Fx;
-  fy[i] = Fy;
+  fx[i] = F[0];
+  fy[i] = F[1];
   torque[i] = T;
-  const double wx = vx[i] += Fx * kick * inv_mass_[i];
-  const double wy = vy[i] += Fy * kick * inv_mass_[i];
-  const double w = omega[i] += T * kick * inv_inertia_[i];
-  return 0.5 * (mass[i] * (wx * wx + wy * wy) + inertia[i] * w * w);
+  const Vec2 v = di.velocity + F * kick * c.inv_mass;
+  const double w = di.omega + T * kick * c.inv_inertia;
+  vx[i] = v[0];
+  vy[i] = v[1];
+  omega[i] = w;
+  return 0.5 * (c.mass * dot(v, v) + c.inertia * w * w);
 }
 
 __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::size_t b, const ForcePass& pass) {
@@ -415,14 +417,12 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   PairOutput* out = pout.data();
   const LinearCoulombLaw law = settings.law;
   const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
-  const Vec2 box{lx, ly}, affine{pass.ex, pass.ey};
-  // Pairs before this one belong to earlier blocks.
-  const std::int64_t own_pairs_begin = row[begin];
+  const Vec2 box{pass.box_x, pass.box_y}, affine{pass.ex, pass.ey};
 
   for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
   // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), energy, count, largest overlap.
-  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0};
-  double elastic = 0, max_overlap = 0, kinetic = 0;
+  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};  // squares: overlap^2, xi^2
+  double max_overlap = 0, kinetic = 0;
   long contacts = 0;
   BlockPart& part = parts_[b];
   part.deferred.clear();
@@ -433,7 +433,7 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
     for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
       const PairKey k = key[p];
       const DiscView& dj = disc[k.j];
-      const Vec2 d = dj.position + __builtin_convertvector(k.shift, Vec2) * box - di.position;
+      const Vec2 d = dj.position + k.shift * box - di.position;
       const double rsum = di.r + dj.r;
       const double d2 = dot(d, d);
       if (d2 >= rsum * rsum) {
@@ -471,19 +471,18 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
       }  // else j is in a later block, which takes the pair from pout
       stress_diagonal -= d * fi;
       stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
-      elastic += 0.5 * (law.kn * overlap * overlap + law.kt * xi_p * xi_p);
+      squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
       ++contacts;
       max_overlap = std::max(max_overlap, overlap);
     }
     F += gathered[i].force;
     T += gathered[i].torque;
-    if (col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin) {
-      // Second member of a pair of an earlier block: finished after the barrier.
+    if (deferred_disc_[i]) {  // finished after all blocks
       gathered[i] = DiscSum{F, T, 0};
       part.deferred.push_back(static_cast<std::int32_t>(i));
       continue;
     }
-    kinetic += finish_disc(i, F[0], F[1], T, pass.kick);
+    kinetic += finish_disc(i, di, F, T, pass.kick);
   }
   Totals& t = part.totals;
   t.sxx = stress_diagonal[0];
@@ -491,24 +490,29 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   t.sxy = stress_off_diagonal[0];
   t.syx = stress_off_diagonal[1];
   t.kinetic = kinetic;
-  t.elastic = elastic;
+  t.elastic = 0.5 * (law.kn * squares[0] + law.kt * squares[1]);
   t.contacts = contacts;
   t.max_overlap = max_overlap;
 }
 
-void Engine::deferred_block(std::size_t b, const ForcePass& pass) {
-  BlockPart& part = parts_[b];
-  const std::int64_t own_pairs_begin = row[block_begin_[b]];
-  for (const std::size_t j : part.deferred) {
-    double Fx = disc_sum_[j].force[0], Fy = disc_sum_[j].force[1], T = disc_sum_[j].torque;
-    for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
-      const PairOutput& o = pout[col_pair[q]];
-      Fx -= o.fx;
-      Fy -= o.fy;
-      T += o.tj;
+void Engine::finish_deferred(const ForcePass& pass) {
+  // One thread, after every pair loop: few discs (a band at each block
+  // boundary), not worth a barrier.
+  for (std::size_t b = 0; b < parts_.size(); ++b) {
+    BlockPart& part = parts_[b];
+    const std::int64_t own_pairs_begin = row[block_begin_[b]];
+    for (const std::size_t j : part.deferred) {
+      Vec2 F = disc_sum_[j].force;
+      double T = disc_sum_[j].torque;
+      for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
+        const PairOutput& o = pout[col_pair[q]];
+        F -= Vec2{o.fx, o.fy};
+        T += o.tj;
+      }
+      part.totals.kinetic += finish_disc(j, disc_view_[j], F, T, pass.kick);
     }
-    part.totals.kinetic += finish_disc(j, Fx, Fy, T, pass.kick);
   }
+  sum_totals();
 }
 
 void Engine::sum_totals() {

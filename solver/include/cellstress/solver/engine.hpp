@@ -128,7 +128,6 @@ class Engine {
   };
   // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
   using Vec2 = double __attribute__((vector_size(16)));
-  using Float2 = float __attribute__((vector_size(8)));
   // What the pair loop reads of a disc, in one place: a copy of the public
   // arrays taken at the drift (mirror_discs after other changes).
   struct DiscView {
@@ -137,9 +136,12 @@ class Engine {
   };
   // What the pair loop reads of a pair besides its history.
   struct PairKey {
+    Vec2 shift;      // image shift of j (psx, psy)
     double gamma_n;  // normal dashpot
-    Float2 shift;    // image shift of j (psx, psy)
     std::int32_t j;  // partner (pj)
+  };
+  struct DiscConstants {
+    double mass, inertia, inv_mass, inv_inertia;
   };
   // Force and torque gathered on a disc from the rows before its own.
   struct DiscSum {
@@ -150,6 +152,7 @@ class Engine {
   struct ForcePass {
     double ex, ey;  // affine relative displacement per unit branch component
     double kick;    // velocity kick F kick / m after the forces
+    double box_x, box_y;  // box lengths of this evaluation
   };
 
   void build_pairs();
@@ -159,21 +162,22 @@ class Engine {
   // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
   void prepare_blocks(int blocks);
   // Whether displacements (largest squared non-affine one: max_d2) and the
-  // box change since the rebuild could have brought an unlisted pair into contact.
-  bool skin_used_up(double max_d2) const;
+  // box change since the rebuild (box now box_x, box_y) could have brought an
+  // unlisted pair into contact.
+  bool skin_used_up(double max_d2, double box_x, double box_y) const;
   // Pieces of a step for block b, run by one thread inside a parallel region.
   void drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay);
   void pair_block(std::size_t b, const ForcePass& pass);
-  void deferred_block(std::size_t b, const ForcePass& pass);
-  // Damping, stored force and kick of disc i with contact force (Fx, Fy, T);
-  // returns its kinetic energy after the kick.
-  double finish_disc(std::size_t i, double Fx, double Fy, double T, double kick);
-  // Forces of all blocks: call from every thread of a parallel region.
-  void force_team(const ForcePass& pass);
+  // The discs deferred by the pair loops, then the totals.
+  void finish_deferred(const ForcePass& pass);
+  // Damping, stored force and kick of disc i (view di, before the kick) with
+  // contact force F and torque T; returns its kinetic energy after the kick.
+  double finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T, double kick);
   void sum_totals();
 
   double r_max_ = 0;                              // largest radius (radii never change)
-  std::vector<double> inv_mass_, inv_inertia_;    // 1 / mass, 1 / inertia
+  std::vector<DiscConstants> disc_constants_;
+  std::vector<std::uint8_t> deferred_disc_;       // second member of a pair of an earlier block
   std::vector<DiscView> disc_view_;
   std::vector<PairKey> pair_key_;
   std::vector<DiscSum> disc_sum_;
