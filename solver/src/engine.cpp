@@ -102,7 +102,8 @@ void Engine::derive_constants() {
     for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
       const double mj = mass[pj[p]];
       const double gamma_n = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
-      pair_key_[p] = PairKey{{static_cast<double>(psx[p]), static_cast<double>(psy[p])}, gamma_n, pj[p]};
+      pair_key_[p] = PairKey{{static_cast<double>(psx[p]), static_cast<double>(psy[p])}, gamma_n,
+                             static_cast<std::int32_t>(i), pj[p]};
     }
   disc_view_.resize(n);
   disc_sum_.resize(n);
@@ -140,6 +141,8 @@ void Engine::prepare_blocks(int blocks) {
       deferred_disc_[i] = col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin;
   }
   parts_.resize(blocks);
+  for (int b = 0; b < blocks; ++b)
+    parts_[b].contacts.resize(static_cast<std::size_t>(row[block_begin_[b + 1]] - row[block_begin_[b]]) + 1);
   blocks_valid_ = true;
 }
 
@@ -415,74 +418,81 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   double* spring = pxi.data();
   double* normal = pfn.data();
   PairOutput* out = pout.data();
+  BlockPart& part = parts_[b];
+  Contact* contact = part.contacts.data();
   const LinearCoulombLaw law = settings.law;
   const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
   const Vec2 box{pass.box_x, pass.box_y}, affine{pass.ex, pass.ey};
 
+  // First pass, without branches (whether a pair touches is a coin toss for
+  // the branch predictor): every pair is cleared, the touching ones keep
+  // their spring and are listed.
+  std::size_t touching = 0;
+  for (std::int64_t p = row[begin]; p < row[end]; ++p) {
+    const PairKey k = key[p];
+    const DiscView& di = disc[k.i];
+    const DiscView& dj = disc[k.j];
+    const Vec2 d = dj.position + k.shift * box - di.position;
+    const double rsum = di.r + dj.r, d2 = dot(d, d);
+    const bool touches = d2 < rsum * rsum;
+    contact[touching] = Contact{d, d2, rsum, p};
+    touching += touches;
+    out[p] = PairOutput{};
+    normal[p] = 0;
+    spring[p] = touches ? spring[p] : 0.0;
+  }
+
+  // Second pass, over the contacts in pair order: forces, both discs' sums.
   for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
-  // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), energy, count, largest overlap.
-  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};  // squares: overlap^2, xi^2
-  double max_overlap = 0, kinetic = 0;
-  long contacts = 0;
-  BlockPart& part = parts_[b];
+  // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), (overlap^2, xi^2), largest overlap.
+  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};
+  double max_overlap = 0;
+  for (std::size_t c = 0; c < touching; ++c) {
+    const Contact& q = contact[c];
+    const std::int64_t p = q.p;
+    const PairKey k = key[p];
+    const DiscView& di = disc[k.i];
+    const DiscView& dj = disc[k.j];
+    const double dist = std::sqrt(q.d2);
+    const Vec2 n = q.d * (1 / dist), t = perpendicular(n);
+    const double overlap = q.rsum - dist;
+    const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
+    const Vec2 dv = di.velocity - dj.velocity;
+    PairMotion motion;
+    motion.overlap = overlap;
+    motion.vn = dot(dv, n);
+    motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
+    motion.gamma_n = k.gamma_n;
+    motion.gamma_t = k.gamma_n * tangential_ratio;
+    const double affine_t = -dot(affine * q.d, t);
+    double xi_p = spring[p];
+    const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
+    spring[p] = xi_p;
+    const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
+    const double ti = ai * f.ft, tj = aj * f.ft;
+    out[p] = PairOutput{fi[0], fi[1], ti, tj};
+    normal[p] = f.fn;
+    gathered[k.i].force += fi;
+    gathered[k.i].torque += ti;
+    if (static_cast<std::size_t>(k.j) < end) {
+      gathered[k.j].force -= fi;
+      gathered[k.j].torque += tj;
+    }  // else j is in a later block, which takes the pair from pout
+    stress_diagonal -= q.d * fi;
+    stress_off_diagonal -= q.d * Vec2{fi[1], fi[0]};
+    squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
+    max_overlap = std::max(max_overlap, overlap);
+  }
+
+  // Third pass: damping and kick of every disc whose sum is complete.
   part.deferred.clear();
+  double kinetic = 0;
   for (std::size_t i = begin; i < end; ++i) {
-    const DiscView di = disc[i];
-    Vec2 F{0, 0};
-    double T = 0;
-    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-      const PairKey k = key[p];
-      const DiscView& dj = disc[k.j];
-      const Vec2 d = dj.position + k.shift * box - di.position;
-      const double rsum = di.r + dj.r;
-      const double d2 = dot(d, d);
-      if (d2 >= rsum * rsum) {
-        if (normal[p] != 0 || spring[p] != 0) {  // a contact that just opened
-          spring[p] = 0;
-          out[p] = PairOutput{};
-          normal[p] = 0;
-        }
-        continue;
-      }
-      const double dist = std::sqrt(d2);
-      const Vec2 n = d * (1 / dist), t = perpendicular(n);
-      const double overlap = rsum - dist;
-      const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
-      const Vec2 dv = di.velocity - dj.velocity;
-      PairMotion motion;
-      motion.overlap = overlap;
-      motion.vn = dot(dv, n);
-      motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
-      motion.gamma_n = k.gamma_n;
-      motion.gamma_t = k.gamma_n * tangential_ratio;
-      const double affine_t = -dot(affine * d, t);
-      double xi_p = spring[p];
-      const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
-      spring[p] = xi_p;
-      const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
-      const double ti = ai * f.ft, tj = aj * f.ft;
-      out[p] = PairOutput{fi[0], fi[1], ti, tj};
-      normal[p] = f.fn;
-      F += fi;
-      T += ti;
-      if (static_cast<std::size_t>(k.j) < end) {  // j > i (or i itself for an image): its row comes later
-        gathered[k.j].force -= fi;
-        gathered[k.j].torque += tj;
-      }  // else j is in a later block, which takes the pair from pout
-      stress_diagonal -= d * fi;
-      stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
-      squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
-      ++contacts;
-      max_overlap = std::max(max_overlap, overlap);
-    }
-    F += gathered[i].force;
-    T += gathered[i].torque;
     if (deferred_disc_[i]) {  // finished after all blocks
-      gathered[i] = DiscSum{F, T, 0};
       part.deferred.push_back(static_cast<std::int32_t>(i));
       continue;
     }
-    kinetic += finish_disc(i, di, F, T, pass.kick);
+    kinetic += finish_disc(i, disc[i], gathered[i].force, gathered[i].torque, pass.kick);
   }
   Totals& t = part.totals;
   t.sxx = stress_diagonal[0];
@@ -491,7 +501,7 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   t.syx = stress_off_diagonal[1];
   t.kinetic = kinetic;
   t.elastic = 0.5 * (law.kn * squares[0] + law.kt * squares[1]);
-  t.contacts = contacts;
+  t.contacts = static_cast<long>(touching);
   t.max_overlap = max_overlap;
 }
 

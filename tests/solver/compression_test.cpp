@@ -275,7 +275,11 @@ TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
   if (c.check_anisotropy) {
     EXPECT_LT(t.sxx / t.syy, 1.0);
   }
-  if (c.protocol == Protocol::iso) {
+  // Isotropic stress under iso compression, where one packing of 160 discs
+  // can show it: at mu = 10, Sxx/Syy of single packings spreads over
+  // 0.8-1.7 between seeds (measured, seeds 1-8), as wide as the gap to the
+  // aniso packings (0.7-0.9).
+  if (c.protocol == Protocol::iso && c.mu < 1) {
     EXPECT_NEAR(t.sxx / t.syy, 1.0, 0.3);
   }
   std::printf("mu %g %s: phi %.4f z %.3f Sxx/Syy %.3f steps %ld\n", c.mu, to_string(c.protocol).c_str(), run.phi(),

@@ -118,14 +118,6 @@ class Engine {
   void restore_derived();
 
  private:
-  // What one block of discs leaves after a step: its sums, its largest
-  // squared non-affine displacement, the discs whose force waits for pairs
-  // of earlier blocks. Own cache lines: each thread writes its own.
-  struct alignas(64) BlockPart {
-    Totals totals;
-    double max_d2 = 0;
-    std::vector<std::int32_t> deferred;
-  };
   // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
   using Vec2 = double __attribute__((vector_size(16)));
   // What the pair loop reads of a disc, in one place: a copy of the public
@@ -136,17 +128,32 @@ class Engine {
   };
   // What the pair loop reads of a pair besides its history.
   struct PairKey {
-    Vec2 shift;      // image shift of j (psx, psy)
-    double gamma_n;  // normal dashpot
-    std::int32_t j;  // partner (pj)
+    Vec2 shift;         // image shift of j (psx, psy)
+    double gamma_n;     // normal dashpot
+    std::int32_t i, j;  // first member (its row), partner (pj)
+  };
+  // A pair found in contact by the first pass of the pair loop.
+  struct Contact {
+    Vec2 d;  // branch vector from i to the image of j
+    double d2, rsum;
+    std::int64_t p;
   };
   struct DiscConstants {
     double mass, inertia, inv_mass, inv_inertia;
   };
-  // Force and torque gathered on a disc from the rows before its own.
+  // Force and torque gathered on a disc by the pair loop.
   struct DiscSum {
     Vec2 force;
     double torque, unused;
+  };
+  // What one block of discs leaves after a step: its sums, its largest
+  // squared non-affine displacement, the discs whose force waits for pairs
+  // of earlier blocks. Own cache lines: each thread writes its own.
+  struct alignas(64) BlockPart {
+    Totals totals;
+    double max_d2 = 0;
+    std::vector<std::int32_t> deferred;
+    std::vector<Contact> contacts;  // scratch of the pair loop
   };
   // Constants of one force evaluation.
   struct ForcePass {
