@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 
@@ -24,6 +25,15 @@ double dot(Vec2 a, Vec2 b) {
 }
 // The tangent t = (-ny, nx) of a normal n.
 Vec2 perpendicular(Vec2 n) { return Vec2{-n[1], n[0]}; }
+
+// v if keep, else +0, without a branch.
+double kept_or_zero(double v, bool keep) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits &= -static_cast<std::uint64_t>(keep);
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
 
 // Wraps v into [0, l) and returns the number of box lengths removed.
 int wrap(double& v, double l) {
@@ -419,7 +429,7 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   double* normal = pfn.data();
   PairOutput* out = pout.data();
   BlockPart& part = parts_[b];
-  Contact* contact = part.contacts.data();
+  std::int64_t* contact = part.contacts.data();
   const LinearCoulombLaw law = settings.law;
   const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
   const Vec2 box{pass.box_x, pass.box_y}, affine{pass.ex, pass.ey};
@@ -435,11 +445,11 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
     const Vec2 d = dj.position + k.shift * box - di.position;
     const double rsum = di.r + dj.r, d2 = dot(d, d);
     const bool touches = d2 < rsum * rsum;
-    contact[touching] = Contact{d, d2, rsum, p};
+    contact[touching] = p;
     touching += touches;
     out[p] = PairOutput{};
     normal[p] = 0;
-    spring[p] = touches ? spring[p] : 0.0;
+    spring[p] = kept_or_zero(spring[p], touches);
   }
 
   // Second pass, over the contacts in pair order: forces, both discs' sums.
@@ -448,14 +458,14 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};
   double max_overlap = 0;
   for (std::size_t c = 0; c < touching; ++c) {
-    const Contact& q = contact[c];
-    const std::int64_t p = q.p;
+    const std::int64_t p = contact[c];
     const PairKey k = key[p];
     const DiscView& di = disc[k.i];
     const DiscView& dj = disc[k.j];
-    const double dist = std::sqrt(q.d2);
-    const Vec2 n = q.d * (1 / dist), t = perpendicular(n);
-    const double overlap = q.rsum - dist;
+    const Vec2 d = dj.position + k.shift * box - di.position;
+    const double dist = std::sqrt(dot(d, d));
+    const Vec2 n = d * (1 / dist), t = perpendicular(n);
+    const double overlap = di.r + dj.r - dist;
     const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
     const Vec2 dv = di.velocity - dj.velocity;
     PairMotion motion;
@@ -464,7 +474,7 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
     motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
     motion.gamma_n = k.gamma_n;
     motion.gamma_t = k.gamma_n * tangential_ratio;
-    const double affine_t = -dot(affine * q.d, t);
+    const double affine_t = -dot(affine * d, t);
     double xi_p = spring[p];
     const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
     spring[p] = xi_p;
@@ -478,8 +488,8 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
       gathered[k.j].force -= fi;
       gathered[k.j].torque += tj;
     }  // else j is in a later block, which takes the pair from pout
-    stress_diagonal -= q.d * fi;
-    stress_off_diagonal -= q.d * Vec2{fi[1], fi[0]};
+    stress_diagonal -= d * fi;
+    stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
     squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
     max_overlap = std::max(max_overlap, overlap);
   }

@@ -120,9 +120,9 @@ class Engine {
  private:
   // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
   using Vec2 = double __attribute__((vector_size(16)));
-  // What the pair loop reads of a disc, in one place: a copy of the public
-  // arrays taken at the drift (mirror_discs after other changes).
-  struct DiscView {
+  // What the pair loop reads of a disc, in one cache line: a copy of the
+  // public arrays taken at the drift (mirror_discs after other changes).
+  struct alignas(64) DiscView {
     Vec2 position, velocity;
     double omega, r;
   };
@@ -131,12 +131,6 @@ class Engine {
     Vec2 shift;         // image shift of j (psx, psy)
     double gamma_n;     // normal dashpot
     std::int32_t i, j;  // first member (its row), partner (pj)
-  };
-  // A pair found in contact by the first pass of the pair loop.
-  struct Contact {
-    Vec2 d;  // branch vector from i to the image of j
-    double d2, rsum;
-    std::int64_t p;
   };
   struct DiscConstants {
     double mass, inertia, inv_mass, inv_inertia;
@@ -153,7 +147,7 @@ class Engine {
     Totals totals;
     double max_d2 = 0;
     std::vector<std::int32_t> deferred;
-    std::vector<Contact> contacts;  // scratch of the pair loop
+    std::vector<std::int64_t> contacts;  // scratch of the pair loop: the pairs in contact
   };
   // Constants of one force evaluation.
   struct ForcePass {
