@@ -516,8 +516,8 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
 }
 
 void Engine::finish_deferred(const ForcePass& pass) {
-  // One thread, after every pair loop: few discs (a band at each block
-  // boundary), not worth a barrier.
+  // One thread, after every pair loop: few discs (bands along the block
+  // boundaries and along the periodic boundary in y), not worth a barrier.
   for (std::size_t b = 0; b < parts_.size(); ++b) {
     BlockPart& part = parts_[b];
     const std::int64_t own_pairs_begin = row[block_begin_[b]];

@@ -12,16 +12,21 @@
 //   consumed the skin.
 // - Velocity Verlet. step(fx, fy) multiplies the box lengths by (fx, fy) after
 //   the drift and rescales every centre affinely. One OpenMP parallel region
-//   per step (drift, barrier, forces and kick).
+//   per step: drift, barrier, forces and kick.
 // - Forces: the discs are cut into one contiguous block per thread, balanced
-//   by pairs. The pair loop of a block runs over its rows in order, stores
-//   each pair's force (pout), adds it to disc i and subtracts it from disc j
-//   (Newton's third law) when j is in the same block; a disc is kicked as
-//   soon as its row is done (its partners j > i come later). Discs that are
-//   second members of pairs of an earlier block take those pairs from pout
-//   after a barrier, in pair order. Sums over discs go block by block.
+//   by pairs plus discs (half list: a pair's partner j >= i, so a block's
+//   pairs reach only its own and later blocks). The pair loop of a block
+//   makes three passes: every pair tested for contact without a branch (the
+//   outcome is random for a branch predictor) and the touching ones listed;
+//   their forces, stored per pair (pout) and added to disc i and, with the
+//   opposite sign, to disc j when j is in the block (Newton's third law);
+//   then damping and kick of each disc. Discs that are second members of
+//   pairs of an earlier block take those from pout after the parallel
+//   region, in pair order. Sums over discs go block by block, in order.
 //   Together: the same state and the same number of threads give the same
 //   result bit for bit; other thread counts agree to rounding.
+// - Hot loops are compiled twice (plain x86-64 and AVX2, chosen at run
+//   time); no FMA, so both give the same bits.
 
 #include <cstdint>
 #include <vector>
@@ -138,7 +143,7 @@ class Engine {
   // Force and torque gathered on a disc by the pair loop.
   struct DiscSum {
     Vec2 force;
-    double torque, unused;
+    double torque;
   };
   // What one block of discs leaves after a step: its sums, its largest
   // squared non-affine displacement, the discs whose force waits for pairs
@@ -151,15 +156,15 @@ class Engine {
   };
   // Constants of one force evaluation.
   struct ForcePass {
-    double ex, ey;  // affine relative displacement per unit branch component
-    double kick;    // velocity kick F kick / m after the forces
+    double ex, ey;        // affine relative displacement per unit branch component
+    double kick;          // velocity kick F kick / m after the forces
     double box_x, box_y;  // box lengths of this evaluation
   };
 
   void build_pairs();
   void rebuild_columns();
-  void derive_constants();  // inverse masses, pair keys; blocks invalid
-  void mirror_discs(std::size_t begin, std::size_t end);
+  void derive_constants();  // disc constants, pair keys, disc views; blocks invalid
+  void mirror_discs(std::size_t begin, std::size_t end);  // disc views from the public arrays
   // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
   void prepare_blocks(int blocks);
   // Whether displacements (largest squared non-affine one: max_d2) and the
@@ -176,15 +181,15 @@ class Engine {
   double finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T, double kick);
   void sum_totals();
 
-  double r_max_ = 0;                              // largest radius (radii never change)
+  double r_max_ = 0;  // largest radius (radii never change)
   std::vector<DiscConstants> disc_constants_;
-  std::vector<std::uint8_t> deferred_disc_;       // second member of a pair of an earlier block
   std::vector<DiscView> disc_view_;
   std::vector<PairKey> pair_key_;
   std::vector<DiscSum> disc_sum_;
-  std::vector<std::size_t> block_begin_;          // blocks: [block_begin_[b], block_begin_[b + 1])
+  std::vector<std::size_t> block_begin_;     // blocks: [block_begin_[b], block_begin_[b + 1])
+  std::vector<std::uint8_t> deferred_disc_;  // second member of a pair of an earlier block
   bool blocks_valid_ = false;
-  std::vector<BlockPart> parts_;                  // one per block
+  std::vector<BlockPart> parts_;  // one per block
 };
 
 // Smallest binary-collision time pi sqrt(m_eff / kn) for discs of radius
