@@ -396,9 +396,9 @@ __attribute__((target_clones("avx2", "default"))) void Engine::drift_block(std::
 }
 
 [[gnu::always_inline]] inline double Engine::finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T,
-                                                         double kick) {
+                                                         const Damping& damping) {
   const DiscConstants& c = disc_constants_[i];
-  const double drag = settings.drag_rate, alpha = settings.local_damping;
+  const double drag = damping.drag, alpha = damping.alpha, kick = damping.kick;
   if (drag > 0) {
     F -= drag * c.mass * di.velocity;
     T -= drag * c.inertia * di.omega;
@@ -497,12 +497,13 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
   // Third pass: damping and kick of every disc whose sum is complete.
   part.deferred.clear();
   double kinetic = 0;
+  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
   for (std::size_t i = begin; i < end; ++i) {
     if (deferred_disc_[i]) {  // finished after all blocks
       part.deferred.push_back(static_cast<std::int32_t>(i));
       continue;
     }
-    kinetic += finish_disc(i, disc[i], gathered[i].force, gathered[i].torque, pass.kick);
+    kinetic += finish_disc(i, disc[i], gathered[i].force, gathered[i].torque, damping);
   }
   Totals& t = part.totals;
   t.sxx = stress_diagonal[0];
@@ -518,6 +519,7 @@ __attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::s
 void Engine::finish_deferred(const ForcePass& pass) {
   // One thread, after every pair loop: few discs (bands along the block
   // boundaries and along the periodic boundary in y), not worth a barrier.
+  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
   for (std::size_t b = 0; b < parts_.size(); ++b) {
     BlockPart& part = parts_[b];
     const std::int64_t own_pairs_begin = row[block_begin_[b]];
@@ -529,7 +531,7 @@ void Engine::finish_deferred(const ForcePass& pass) {
         F -= Vec2{o.fx, o.fy};
         T += o.tj;
       }
-      part.totals.kinetic += finish_disc(j, disc_view_[j], F, T, pass.kick);
+      part.totals.kinetic += finish_disc(j, disc_view_[j], F, T, damping);
     }
   }
   sum_totals();

@@ -176,9 +176,14 @@ class Engine {
   void pair_block(std::size_t b, const ForcePass& pass);
   // The discs deferred by the pair loops, then the totals.
   void finish_deferred(const ForcePass& pass);
+  // Drag and local damping rates (settings) and the velocity kick, as
+  // values: the loops store doubles, which could alias the settings.
+  struct Damping {
+    double drag, alpha, kick;
+  };
   // Damping, stored force and kick of disc i (view di, before the kick) with
   // contact force F and torque T; returns its kinetic energy after the kick.
-  double finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T, double kick);
+  double finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T, const Damping& damping);
   void sum_totals();
 
   double r_max_ = 0;  // largest radius (radii never change)
