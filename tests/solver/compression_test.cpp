@@ -199,6 +199,26 @@ TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
   std::remove(path.c_str());
 }
 
+TEST(Checkpoint, ResumedTwoThreadRunEqualsUninterruptedRun) {
+  // Two blocks of discs: the per-block state (blocks, deferred discs) is
+  // derived again after loading and gives the same bits.
+  Params p = small(Protocol::iso, 0.5, 3000, 4);
+  p.max_steps = 1200;
+  omp_set_num_threads(2);
+  const Compression whole = run_to_end(p);
+  Compression first(p);
+  for (int k = 0; k < 500; ++k) first.advance();
+  const std::string path = ::testing::TempDir() + "resume_two_threads_test.ckpt";
+  save_checkpoint(first, path);
+  Compression resumed = load_checkpoint(path);
+  while (resumed.advance()) {
+  }
+  omp_set_num_threads(1);
+  EXPECT_EQ(resumed.state().step, 1200);
+  expect_same_state(whole.engine(), resumed.engine());
+  std::remove(path.c_str());
+}
+
 TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
   Params p = small(Protocol::iso, 0.5, 50, 3);
   Compression run(p);
