@@ -5,7 +5,8 @@
 //   solver_bench START.packing STEPS ERATE THREADS [iso|aniso]
 //       runs STEPS steps at true strain rate ERATE from the packing (compress's
 //       default parameters, mu from the packing's metadata or 0.5) and prints
-//       "disc-steps/s R" and the final phi.
+//       "disc-steps/s R", the final phi, the neighbour-list rebuilds and the
+//       listed pairs and contacts per disc.
 //   solver_bench --lammps-data START.packing OUT.data
 //       writes the packing as a LAMMPS data file (atom_style sphere, 2d).
 
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
     std::printf("disc-steps/s %.4g wall %.3f steps %ld N %zu threads %d phi %.5f rebuilds %ld pairs/disc %.2f "
                 "contacts/disc %.2f\n",
                 steps * n / wall, wall, steps, engine.size(), omp_get_max_threads(), area / (engine.lx * engine.ly),
-                engine.rebuilds, static_cast<double>(engine.pair_count()) / n, static_cast<double>(engine.totals.contacts) / n);
+                engine.rebuilds, static_cast<double>(engine.pair_count()) / n,
+                static_cast<double>(engine.totals.contacts) / n);
     return 0;
   } catch (const std::exception& error) {
     std::cerr << "solver_bench: " << error.what() << "\n";

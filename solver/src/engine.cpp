@@ -378,7 +378,8 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   finish_deferred(pass);
 }
 
-__attribute__((target_clones("avx2", "default"))) void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
+__attribute__((target_clones("avx2", "default")))
+void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
   const double dt = settings.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
   for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
@@ -420,7 +421,8 @@ __attribute__((target_clones("avx2", "default"))) void Engine::drift_block(std::
   return 0.5 * (c.mass * dot(v, v) + c.inertia * w * w);
 }
 
-__attribute__((target_clones("avx2", "default"))) void Engine::pair_block(std::size_t b, const ForcePass& pass) {
+__attribute__((target_clones("avx2", "default")))
+void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
   const DiscView* disc = disc_view_.data();
   const PairKey* key = pair_key_.data();
