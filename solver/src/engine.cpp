@@ -5,16 +5,35 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 
 namespace cellstress::solver {
 namespace {
 
-// Discs per block of the fixed-order sums (independent of the thread count).
-constexpr std::size_t block_size = 256;
 // Below this many discs a parallel region costs more than it saves.
 constexpr std::size_t parallel_threshold = 2048;
+
+// Threads of the parallel regions (one block of discs each).
+int team_size(std::size_t n) { return n >= parallel_threshold ? omp_get_max_threads() : 1; }
+
+using Vec2 = double __attribute__((vector_size(16)));
+double dot(Vec2 a, Vec2 b) {
+  const Vec2 p = a * b;
+  return p[0] + p[1];
+}
+// The tangent t = (-ny, nx) of a normal n.
+Vec2 perpendicular(Vec2 n) { return Vec2{-n[1], n[0]}; }
+
+// v if keep, else +0, without a branch.
+double kept_or_zero(double v, bool keep) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits &= -static_cast<std::uint64_t>(keep);
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
 
 // Wraps v into [0, l) and returns the number of box lengths removed.
 int wrap(double& v, double l) {
@@ -84,9 +103,62 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
   compute_forces(1, 1, 0);
 }
 
-bool Engine::skin_used_up(double max_d2) const {
-  const double s_min = std::min({lx / lx_ref, ly / ly_ref, 1.0});
-  const double s_max = std::max({lx / lx_ref, ly / ly_ref, 1.0});
+void Engine::derive_constants() {
+  const std::size_t n = size();
+  disc_constants_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) disc_constants_[i] = {mass[i], inertia[i], 1 / mass[i], 1 / inertia[i]};
+  pair_key_.resize(pair_count());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
+      const double mj = mass[pj[p]];
+      const double gamma_n = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
+      pair_key_[p] = PairKey{{static_cast<double>(psx[p]), static_cast<double>(psy[p])}, gamma_n,
+                             static_cast<std::int32_t>(i), pj[p]};
+    }
+  disc_view_.resize(n);
+  disc_sum_.resize(n);
+  mirror_discs(0, n);
+  blocks_valid_ = false;
+}
+
+void Engine::mirror_discs(std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) disc_view_[i] = DiscView{{x[i], y[i]}, {vx[i], vy[i]}, omega[i], r[i]};
+}
+
+void Engine::prepare_blocks(int blocks) {
+  if (blocks_valid_ && parts_.size() == static_cast<std::size_t>(blocks)) return;
+  const std::size_t n = size();
+  // Work of the discs before i: their pairs plus one unit per disc (drift and kick).
+  auto work_before = [&](std::size_t i) { return static_cast<double>(row[i]) + static_cast<double>(i); };
+  block_begin_.assign(blocks + 1, n);
+  block_begin_[0] = 0;
+  for (int b = 1; b < blocks; ++b) {
+    const double goal = work_before(n) * b / blocks;
+    std::size_t lo = block_begin_[b - 1], hi = n;  // first i with work_before(i) >= goal
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (work_before(mid) < goal)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    block_begin_[b] = lo;
+  }
+  deferred_disc_.assign(n, 0);
+  for (int b = 1; b < blocks; ++b) {
+    const std::int64_t own_pairs_begin = row[block_begin_[b]];
+    for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i)
+      deferred_disc_[i] = col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin;
+  }
+  parts_.resize(blocks);
+  for (int b = 0; b < blocks; ++b)
+    parts_[b].contacts.resize(static_cast<std::size_t>(row[block_begin_[b + 1]] - row[block_begin_[b]]) + 1);
+  blocks_valid_ = true;
+}
+
+bool Engine::skin_used_up(double max_d2, double box_x, double box_y) const {
+  const double s_min = std::min({box_x / lx_ref, box_y / ly_ref, 1.0});
+  const double s_max = std::max({box_x / lx_ref, box_y / ly_ref, 1.0});
   const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max_ + settings.skin);
   return 2 * std::sqrt(max_d2) + affine >= settings.skin;
 }
@@ -158,6 +230,7 @@ void Engine::rebuild() {
   pout.assign(np, PairOutput{});
   pfn.assign(np, 0);
   rebuild_columns();
+  derive_constants();
   x_ref = x;
   y_ref = y;
   lx_ref = lx;
@@ -251,6 +324,7 @@ void Engine::build_pairs() {
 void Engine::restore_derived() {
   r_max_ = size() ? *std::max_element(r.begin(), r.end()) : 0;
   rebuild_columns();
+  derive_constants();
 }
 
 void Engine::rebuild_columns() {
@@ -264,127 +338,211 @@ void Engine::rebuild_columns() {
 }
 
 void Engine::step(double scale_x, double scale_y) {
-  const double dt = settings.dt, half = 0.5 * dt;
-  const std::size_t n = size();
+  const int threads = team_size(size());
+  prepare_blocks(threads);
   // Affine image of the reference positions after this step's box change.
   const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
-  double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double inv_m = 1 / mass[i];
-    vx[i] += fx[i] * half * inv_m;
-    vy[i] += fy[i] * half * inv_m;
-    omega[i] += torque[i] * half / inertia[i];
-    x[i] = (x[i] + vx[i] * dt) * scale_x;
-    y[i] = (y[i] + vy[i] * dt) * scale_y;
-    const double dx = x[i] - x_ref[i] * ax, dy = y[i] - y_ref[i] * ay;
-    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  const double box_x = lx * scale_x, box_y = ly * scale_y;
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, 0.5 * settings.dt, box_x, box_y};
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads())
+      drift_block(b, scale_x, scale_y, ax, ay);
+#pragma omp barrier
+    // Every thread reads the same displacements and takes the same branch.
+    double max_d2 = 0;
+    for (const auto& part : parts_) max_d2 = std::max(max_d2, part.max_d2);
+    if (skin_used_up(max_d2, box_x, box_y)) {
+#pragma omp single
+      {
+        lx = box_x;
+        ly = box_y;
+        rebuild();
+        prepare_blocks(threads);
+      }
+    }
+    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) pair_block(b, pass);
   }
-  lx *= scale_x;
-  ly *= scale_y;
-  if (skin_used_up(max_d2)) rebuild();
-  compute_forces(scale_x, scale_y, half);
+  lx = box_x;
+  ly = box_y;
+  finish_deferred(pass);
 }
 
 void Engine::compute_forces(double scale_x, double scale_y, double kick) {
-  const std::size_t n = size();
-  const std::size_t nblocks = (n + block_size - 1) / block_size;
-  std::vector<Totals>& block = block_totals_;
-  block.assign(nblocks, Totals{});
-  const LinearCoulombLaw law = settings.law;
-  const double dt = settings.dt;
-  // Relative displacement of i from the affine rescaling of this step, per
-  // unit of the current branch component: d_old = d / scale.
-  const double ex = (scale_x - 1) / scale_x, ey = (scale_y - 1) / scale_y;
-  const double box_x = lx, box_y = ly;
+  const int threads = team_size(size());
+  prepare_blocks(threads);
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick, lx, ly};
+  mirror_discs(0, size());  // positions or velocities may have been set from outside
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) pair_block(b, pass);
+  finish_deferred(pass);
+}
 
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    Totals t;
-    const std::size_t i_end = std::min(n, (b + 1) * block_size);
-    for (std::size_t i = b * block_size; i < i_end; ++i) {
-      const double xi_ = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = omega[i], mi = mass[i];
-      for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-        const std::size_t j = pj[p];
-        const double dx = x[j] + psx[p] * box_x - xi_, dy = y[j] + psy[p] * box_y - yi;
-        const double rsum = ri + r[j];
-        const double d2 = dx * dx + dy * dy;
-        if (d2 >= rsum * rsum) {
-          pxi[p] = 0;
-          pout[p] = PairOutput{};
-          pfn[p] = 0;
-          continue;
-        }
-        const double dist = std::sqrt(d2), inv = 1 / dist;
-        const double nx = dx * inv, ny = dy * inv, tx = -ny, ty = nx;
-        const double overlap = rsum - dist;
-        const double ai = ri - 0.5 * overlap, aj = r[j] - 0.5 * overlap;
-        const double dvx = vxi - vx[j], dvy = vyi - vy[j];
-        PairMotion motion;
-        motion.overlap = overlap;
-        motion.vn = dvx * nx + dvy * ny;
-        motion.vt = dvx * tx + dvy * ty + wi * ai + omega[j] * aj;
-        motion.m_eff = mi * mass[j] / (mi + mass[j]);
-        const double affine_t = -(ex * dx * tx + ey * dy * ty);
-        const PairForce f = law.evaluate(motion, pxi[p], dt, affine_t);
-        const double fxi = -f.fn * nx + f.ft * tx, fyi = -f.fn * ny + f.ft * ty;
-        pout[p] = PairOutput{fxi, fyi, ai * f.ft, aj * f.ft};
-        pfn[p] = f.fn;
-        t.sxx -= dx * fxi;
-        t.syy -= dy * fyi;
-        t.sxy -= dx * fyi;
-        t.syx -= dy * fxi;
-        t.elastic += 0.5 * (law.kn * overlap * overlap + law.kt * pxi[p] * pxi[p]);
-        ++t.contacts;
-        t.max_overlap = std::max(t.max_overlap, overlap);
-      }
-    }
-    block[b] = t;
+__attribute__((target_clones("avx2", "default")))
+void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
+  const double dt = settings.dt, half = 0.5 * dt;
+  double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
+  for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
+    const DiscConstants& c = disc_constants_[i];
+    const double wx = vx[i] += fx[i] * half * c.inv_mass;
+    const double wy = vy[i] += fy[i] * half * c.inv_mass;
+    const double w = omega[i] += torque[i] * half * c.inv_inertia;
+    const double px = x[i] = (x[i] + wx * dt) * scale_x;
+    const double py = y[i] = (y[i] + wy * dt) * scale_y;
+    disc_view_[i] = DiscView{{px, py}, {wx, wy}, w, r[i]};
+    const double dx = px - x_ref[i] * ax, dy = py - y_ref[i] * ay;
+    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  }
+  parts_[b].max_d2 = max_d2;
+}
+
+[[gnu::always_inline]] inline double Engine::finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T,
+                                                         const Damping& damping) {
+  const DiscConstants& c = disc_constants_[i];
+  const double drag = damping.drag, alpha = damping.alpha, kick = damping.kick;
+  if (drag > 0) {
+    F -= drag * c.mass * di.velocity;
+    T -= drag * c.inertia * di.omega;
+  }
+  if (alpha > 0) {
+    auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
+    F[0] -= alpha * std::fabs(F[0]) * sign(di.velocity[0]);
+    F[1] -= alpha * std::fabs(F[1]) * sign(di.velocity[1]);
+    T -= alpha * std::fabs(T) * sign(di.omega);
+  }
+  fx[i] = F[0];
+  fy[i] = F[1];
+  torque[i] = T;
+  const Vec2 v = di.velocity + F * kick * c.inv_mass;
+  const double w = di.omega + T * kick * c.inv_inertia;
+  vx[i] = v[0];
+  vy[i] = v[1];
+  omega[i] = w;
+  return 0.5 * (c.mass * dot(v, v) + c.inertia * w * w);
+}
+
+__attribute__((target_clones("avx2", "default")))
+void Engine::pair_block(std::size_t b, const ForcePass& pass) {
+  const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
+  const DiscView* disc = disc_view_.data();
+  const PairKey* key = pair_key_.data();
+  DiscSum* gathered = disc_sum_.data();
+  double* spring = pxi.data();
+  double* normal = pfn.data();
+  PairOutput* out = pout.data();
+  BlockPart& part = parts_[b];
+  std::int64_t* contact = part.contacts.data();
+  const LinearCoulombLaw law = settings.law;
+  const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
+  const Vec2 box{pass.box_x, pass.box_y}, affine{pass.ex, pass.ey};
+
+  // First pass, without branches (whether a pair touches is a coin toss for
+  // the branch predictor): every pair is cleared, the touching ones keep
+  // their spring and are listed.
+  std::size_t touching = 0;
+  for (std::int64_t p = row[begin]; p < row[end]; ++p) {
+    const PairKey k = key[p];
+    const DiscView& di = disc[k.i];
+    const DiscView& dj = disc[k.j];
+    const Vec2 d = dj.position + k.shift * box - di.position;
+    const double rsum = di.r + dj.r, d2 = dot(d, d);
+    const bool touches = d2 < rsum * rsum;
+    contact[touching] = p;
+    touching += touches;
+    out[p] = PairOutput{};
+    normal[p] = 0;
+    spring[p] = kept_or_zero(spring[p], touches);
   }
 
-  const double drag = settings.drag_rate, alpha = settings.local_damping;
-  auto sign = [](double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); };
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    double kinetic = 0;
-    const std::size_t i_end = std::min(n, (b + 1) * block_size);
-    for (std::size_t i = b * block_size; i < i_end; ++i) {
-      double Fx = 0, Fy = 0, T = 0;
-      for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-        Fx += pout[p].fx;
-        Fy += pout[p].fy;
-        T += pout[p].ti;
-      }
-      for (std::int64_t q = col[i]; q < col[i + 1]; ++q) {
+  // Second pass, over the contacts in pair order: forces, both discs' sums.
+  for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
+  // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), (overlap^2, xi^2), largest overlap.
+  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};
+  double max_overlap = 0;
+  for (std::size_t c = 0; c < touching; ++c) {
+    const std::int64_t p = contact[c];
+    const PairKey k = key[p];
+    const DiscView& di = disc[k.i];
+    const DiscView& dj = disc[k.j];
+    const Vec2 d = dj.position + k.shift * box - di.position;
+    const double dist = std::sqrt(dot(d, d));
+    const Vec2 n = d * (1 / dist), t = perpendicular(n);
+    const double overlap = di.r + dj.r - dist;
+    const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
+    const Vec2 dv = di.velocity - dj.velocity;
+    PairMotion motion;
+    motion.overlap = overlap;
+    motion.vn = dot(dv, n);
+    motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
+    motion.gamma_n = k.gamma_n;
+    motion.gamma_t = k.gamma_n * tangential_ratio;
+    const double affine_t = -dot(affine * d, t);
+    double xi_p = spring[p];
+    const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
+    spring[p] = xi_p;
+    const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
+    const double ti = ai * f.ft, tj = aj * f.ft;
+    out[p] = PairOutput{fi[0], fi[1], ti, tj};
+    normal[p] = f.fn;
+    gathered[k.i].force += fi;
+    gathered[k.i].torque += ti;
+    if (static_cast<std::size_t>(k.j) < end) {
+      gathered[k.j].force -= fi;
+      gathered[k.j].torque += tj;
+    }  // else j is in a later block, which takes the pair from pout
+    stress_diagonal -= d * fi;
+    stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
+    squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
+    max_overlap = std::max(max_overlap, overlap);
+  }
+
+  // Third pass: damping and kick of every disc whose sum is complete.
+  part.deferred.clear();
+  double kinetic = 0;
+  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
+  for (std::size_t i = begin; i < end; ++i) {
+    if (deferred_disc_[i]) {  // finished after all blocks
+      part.deferred.push_back(static_cast<std::int32_t>(i));
+      continue;
+    }
+    kinetic += finish_disc(i, disc[i], gathered[i].force, gathered[i].torque, damping);
+  }
+  Totals& t = part.totals;
+  t.sxx = stress_diagonal[0];
+  t.syy = stress_diagonal[1];
+  t.sxy = stress_off_diagonal[0];
+  t.syx = stress_off_diagonal[1];
+  t.kinetic = kinetic;
+  t.elastic = 0.5 * (law.kn * squares[0] + law.kt * squares[1]);
+  t.contacts = static_cast<long>(touching);
+  t.max_overlap = max_overlap;
+}
+
+void Engine::finish_deferred(const ForcePass& pass) {
+  // One thread, after every pair loop: few discs (bands along the block
+  // boundaries and along the periodic boundary in y), not worth a barrier.
+  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
+  for (std::size_t b = 0; b < parts_.size(); ++b) {
+    BlockPart& part = parts_[b];
+    const std::int64_t own_pairs_begin = row[block_begin_[b]];
+    for (const std::size_t j : part.deferred) {
+      Vec2 F = disc_sum_[j].force;
+      double T = disc_sum_[j].torque;
+      for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
         const PairOutput& o = pout[col_pair[q]];
-        Fx -= o.fx;
-        Fy -= o.fy;
+        F -= Vec2{o.fx, o.fy};
         T += o.tj;
       }
-      if (drag > 0) {
-        Fx -= drag * mass[i] * vx[i];
-        Fy -= drag * mass[i] * vy[i];
-        T -= drag * inertia[i] * omega[i];
-      }
-      if (alpha > 0) {
-        Fx -= alpha * std::fabs(Fx) * sign(vx[i]);
-        Fy -= alpha * std::fabs(Fy) * sign(vy[i]);
-        T -= alpha * std::fabs(T) * sign(omega[i]);
-      }
-      fx[i] = Fx;
-      fy[i] = Fy;
-      torque[i] = T;
-      const double inv_m = 1 / mass[i];
-      vx[i] += Fx * kick * inv_m;
-      vy[i] += Fy * kick * inv_m;
-      omega[i] += T * kick / inertia[i];
-      kinetic += 0.5 * (mass[i] * (vx[i] * vx[i] + vy[i] * vy[i]) + inertia[i] * omega[i] * omega[i]);
+      part.totals.kinetic += finish_disc(j, disc_view_[j], F, T, damping);
     }
-    block[b].kinetic = kinetic;
   }
+  sum_totals();
+}
 
+void Engine::sum_totals() {
   Totals sum;
-  for (const auto& t : block) {
+  for (const auto& part : parts_) {
+    const Totals& t = part.totals;
     sum.sxx += t.sxx;
     sum.syy += t.syy;
     sum.sxy += t.sxy;

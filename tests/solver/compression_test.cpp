@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -136,17 +137,48 @@ TEST(Compression, SameSeedGivesTheSameStateBitForBit) {
   EXPECT_NE(a.engine().x, c.engine().x);
 }
 
-TEST(Compression, ThreadCountDoesNotChangeTheResult) {
-  // Large enough for the parallel loops to run.
+TEST(Compression, SameThreadCountGivesTheSameStateBitForBit) {
+  // Large enough for the parallel region to run with two blocks.
   Params p = small(Protocol::iso, 0.5, 3000, 5);
   p.max_steps = 300;
-  omp_set_num_threads(1);
-  const Compression one = run_to_end(p);
   omp_set_num_threads(2);
   const Compression two = run_to_end(p), again = run_to_end(p);
   omp_set_num_threads(1);
-  expect_same_state(one.engine(), two.engine());
   expect_same_state(two.engine(), again.engine());
+}
+
+TEST(Compression, OneAndTwoThreadsAgreeToRounding) {
+  // One force evaluation of the same loaded state: the pair forces are the
+  // same bits, the per-disc sums differ only in the order of the terms.
+  Params p = small(Protocol::iso, 0.5, 3000, 5);
+  p.max_steps = 300;
+  omp_set_num_threads(1);
+  const Engine state = run_to_end(p).engine();
+  Engine one = state, two = state;
+  one.compute_forces(1, 1, 0.5 * one.settings.dt);
+  omp_set_num_threads(2);
+  two.compute_forces(1, 1, 0.5 * two.settings.dt);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one.pxi, two.pxi);
+  EXPECT_EQ(one.pfn, two.pfn);
+  double force_scale = 0, speed_scale = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    force_scale = std::max({force_scale, std::fabs(one.fx[i]), std::fabs(one.fy[i])});
+    speed_scale = std::max({speed_scale, std::fabs(one.vx[i]), std::fabs(one.vy[i])});
+  }
+  ASSERT_GT(one.totals.contacts, 2000);
+  ASSERT_GT(force_scale, 0);
+  long differing = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_NEAR(one.fx[i], two.fx[i], 1e-12 * force_scale);
+    EXPECT_NEAR(one.fy[i], two.fy[i], 1e-12 * force_scale);
+    EXPECT_NEAR(one.vx[i], two.vx[i], 1e-12 * speed_scale);
+    differing += one.fx[i] != two.fx[i] || one.fy[i] != two.fy[i];
+  }
+  EXPECT_EQ(one.totals.contacts, two.totals.contacts);
+  EXPECT_NEAR(one.totals.sxx, two.totals.sxx, 1e-12 * std::fabs(one.totals.sxx));
+  EXPECT_NEAR(one.totals.kinetic, two.totals.kinetic, 1e-12 * one.totals.kinetic);
+  std::printf("discs whose force differs in the last bits between 1 and 2 threads: %ld\n", differing);
 }
 
 TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
@@ -163,6 +195,26 @@ TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
   while (resumed.advance()) {
   }
   EXPECT_EQ(resumed.state().step, 6000);
+  expect_same_state(whole.engine(), resumed.engine());
+  std::remove(path.c_str());
+}
+
+TEST(Checkpoint, ResumedTwoThreadRunEqualsUninterruptedRun) {
+  // Two blocks of discs: the per-block state (blocks, deferred discs) is
+  // derived again after loading and gives the same bits.
+  Params p = small(Protocol::iso, 0.5, 3000, 4);
+  p.max_steps = 1200;
+  omp_set_num_threads(2);
+  const Compression whole = run_to_end(p);
+  Compression first(p);
+  for (int k = 0; k < 500; ++k) first.advance();
+  const std::string path = ::testing::TempDir() + "resume_two_threads_test.ckpt";
+  save_checkpoint(first, path);
+  Compression resumed = load_checkpoint(path);
+  while (resumed.advance()) {
+  }
+  omp_set_num_threads(1);
+  EXPECT_EQ(resumed.state().step, 1200);
   expect_same_state(whole.engine(), resumed.engine());
   std::remove(path.c_str());
 }
@@ -243,7 +295,11 @@ TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
   if (c.check_anisotropy) {
     EXPECT_LT(t.sxx / t.syy, 1.0);
   }
-  if (c.protocol == Protocol::iso) {
+  // Isotropic stress under iso compression, where one packing of 160 discs
+  // can show it: at mu = 10, Sxx/Syy of single packings spreads over
+  // 0.8-1.7 between seeds (measured, seeds 1-8), as wide as the gap to the
+  // aniso packings (0.7-0.9).
+  if (c.protocol == Protocol::iso && c.mu < 1) {
     EXPECT_NEAR(t.sxx / t.syy, 1.0, 0.3);
   }
   std::printf("mu %g %s: phi %.4f z %.3f Sxx/Syy %.3f steps %ld\n", c.mu, to_string(c.protocol).c_str(), run.phi(),

@@ -11,11 +11,22 @@
 //   displacements plus the affine change of pair distances could have
 //   consumed the skin.
 // - Velocity Verlet. step(fx, fy) multiplies the box lengths by (fx, fy) after
-//   the drift and rescales every centre affinely.
-// - Forces: the pair loop stores each pair's force; every disc then sums its
-//   pairs in a fixed order. Sums over discs go through fixed-size blocks.
-//   Together: the same state gives the same result bit for bit, whatever
-//   the number of threads.
+//   the drift and rescales every centre affinely. One OpenMP parallel region
+//   per step: drift, barrier, forces and kick.
+// - Forces: the discs are cut into one contiguous block per thread, balanced
+//   by pairs plus discs (half list: a pair's partner j >= i, so a block's
+//   pairs reach only its own and later blocks). The pair loop of a block
+//   makes three passes: every pair tested for contact without a branch (the
+//   outcome is random for a branch predictor) and the touching ones listed;
+//   their forces, stored per pair (pout) and added to disc i and, with the
+//   opposite sign, to disc j when j is in the block (Newton's third law);
+//   then damping and kick of each disc. Discs that are second members of
+//   pairs of an earlier block take those from pout after the parallel
+//   region, in pair order. Sums over discs go block by block, in order.
+//   Together: the same state and the same number of threads give the same
+//   result bit for bit; other thread counts agree to rounding.
+// - Hot loops are compiled twice (plain x86-64 and AVX2, chosen at run
+//   time); no FMA, so both give the same bits.
 
 #include <cstdint>
 #include <vector>
@@ -90,6 +101,7 @@ class Engine {
   // Forces and totals for the current positions and velocities; the box
   // lengths were just multiplied by (scale_x, scale_y) (1 when not). Then
   // velocities are kicked by F kick / m (the second half of a step; 0 in init).
+  // Call it after changing positions or velocities from outside.
   void compute_forces(double scale_x, double scale_y, double kick);
 
   std::size_t size() const { return x.size(); }
@@ -107,18 +119,82 @@ class Engine {
   void rebuild();
 
   // Recomputes what follows from the stored arrays (column index, largest
-  // radius): after they were loaded from a checkpoint.
+  // radius, per-pair constants): after they were loaded from a checkpoint.
   void restore_derived();
 
  private:
+  // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
+  using Vec2 = double __attribute__((vector_size(16)));
+  // What the pair loop reads of a disc, in one cache line: a copy of the
+  // public arrays taken at the drift (mirror_discs after other changes).
+  struct alignas(64) DiscView {
+    Vec2 position, velocity;
+    double omega, r;
+  };
+  // What the pair loop reads of a pair besides its history.
+  struct PairKey {
+    Vec2 shift;         // image shift of j (psx, psy)
+    double gamma_n;     // normal dashpot
+    std::int32_t i, j;  // first member (its row), partner (pj)
+  };
+  struct DiscConstants {
+    double mass, inertia, inv_mass, inv_inertia;
+  };
+  // Force and torque gathered on a disc by the pair loop.
+  struct DiscSum {
+    Vec2 force;
+    double torque;
+  };
+  // What one block of discs leaves after a step: its sums, its largest
+  // squared non-affine displacement, the discs whose force waits for pairs
+  // of earlier blocks. Own cache lines: each thread writes its own.
+  struct alignas(64) BlockPart {
+    Totals totals;
+    double max_d2 = 0;
+    std::vector<std::int32_t> deferred;
+    std::vector<std::int64_t> contacts;  // scratch of the pair loop: the pairs in contact
+  };
+  // Constants of one force evaluation.
+  struct ForcePass {
+    double ex, ey;        // affine relative displacement per unit branch component
+    double kick;          // velocity kick F kick / m after the forces
+    double box_x, box_y;  // box lengths of this evaluation
+  };
+
   void build_pairs();
   void rebuild_columns();
+  void derive_constants();  // disc constants, pair keys, disc views; blocks invalid
+  void mirror_discs(std::size_t begin, std::size_t end);  // disc views from the public arrays
+  // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
+  void prepare_blocks(int blocks);
   // Whether displacements (largest squared non-affine one: max_d2) and the
-  // box change since the rebuild could have brought an unlisted pair into contact.
-  bool skin_used_up(double max_d2) const;
+  // box change since the rebuild (box now box_x, box_y) could have brought an
+  // unlisted pair into contact.
+  bool skin_used_up(double max_d2, double box_x, double box_y) const;
+  // Pieces of a step for block b, run by one thread inside a parallel region.
+  void drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay);
+  void pair_block(std::size_t b, const ForcePass& pass);
+  // The discs deferred by the pair loops, then the totals.
+  void finish_deferred(const ForcePass& pass);
+  // Drag and local damping rates (settings) and the velocity kick, as
+  // values: the loops store doubles, which could alias the settings.
+  struct Damping {
+    double drag, alpha, kick;
+  };
+  // Damping, stored force and kick of disc i (view di, before the kick) with
+  // contact force F and torque T; returns its kinetic energy after the kick.
+  double finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T, const Damping& damping);
+  void sum_totals();
 
-  double r_max_ = 0;                  // largest radius (radii never change)
-  std::vector<Totals> block_totals_;  // per-block sums of the last evaluation
+  double r_max_ = 0;  // largest radius (radii never change)
+  std::vector<DiscConstants> disc_constants_;
+  std::vector<DiscView> disc_view_;
+  std::vector<PairKey> pair_key_;
+  std::vector<DiscSum> disc_sum_;
+  std::vector<std::size_t> block_begin_;     // blocks: [block_begin_[b], block_begin_[b + 1])
+  std::vector<std::uint8_t> deferred_disc_;  // second member of a pair of an earlier block
+  bool blocks_valid_ = false;
+  std::vector<BlockPart> parts_;  // one per block
 };
 
 // Smallest binary-collision time pi sqrt(m_eff / kn) for discs of radius
