@@ -21,5 +21,5 @@ add_library(cellstress_geometry
 target_include_directories(cellstress_geometry PUBLIC include)
 target_link_libraries(cellstress_geometry
   PUBLIC cellstress::io Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE cellstress_geometry_exact Boost::boost cellstress_version)
+  PRIVATE cellstress_geometry_exact Boost::boost cellstress_version OpenMP::OpenMP_CXX)
 add_library(cellstress::geometry ALIAS cellstress_geometry)

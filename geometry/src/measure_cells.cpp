@@ -6,26 +6,37 @@
 namespace cellstress::geometry {
 namespace {
 
-// Per half-edge quantities seen from its source disc.
+// Per half-edge quantities seen from its source disc, computed where they
+// are needed rather than stored (storing them costs more in memory traffic
+// than recomputing).
 struct HalfEdgeView {
-  Eigen::Vector2d arm;    // from the source centre to the contact point
-  Eigen::Vector2d force;  // on the source disc
+  Eigen::Vector2d branch;  // from the source centre to the target image centre
+  Eigen::Vector2d arm;     // from the source centre to the contact point
+  Eigen::Vector2d force;   // on the source disc
 };
 
 HalfEdgeView view(const io::Packing& p, const ContactNetwork& net, const Embedding& em, std::size_t h) {
-  const ContactEdge& e = net.edges[em.edge_ids[h / 2]];
-  const bool at_j = (h & 1u) != 0;
-  const Eigen::Vector2d unit = em.branch[h] / em.branch[h].norm();
-  return {contact_arm(p, e, at_j) * unit, at_j ? Eigen::Vector2d(-e.force) : e.force};
+  const ContactEdge& e = em.edge(net.edges, h);
+  const bool at_j = Embedding::reversed(h);
+  const Eigen::Vector2d branch = at_j ? Eigen::Vector2d(-e.branch) : e.branch;
+  const Eigen::Vector2d unit = branch / branch.norm();
+  return {branch, contact_arm(p, e, at_j) * unit, at_j ? Eigen::Vector2d(-e.force) : e.force};
 }
 
 Eigen::Vector2d position(const io::Packing& p, std::size_t disc, Image image) {
   return {p.discs[disc].x + image.x * p.lx, p.discs[disc].y + image.y * p.ly};
 }
 
-double wrap(double x, double length) {
-  double w = x - length * std::floor(x / length);
-  return w >= length ? 0.0 : w;
+// x wrapped into [0, length), and the number of lengths taken off.
+double wrap(double x, double length, int& lengths) {
+  const double turns = std::floor(x / length);
+  double w = x - length * turns;
+  lengths = static_cast<int>(turns);
+  if (w >= length) {
+    w = 0.0;
+    ++lengths;
+  }
+  return w;
 }
 
 // -(sum over contacts of branch (x) force), the moment whose ratio to the
@@ -40,116 +51,140 @@ Eigen::Matrix2d contact_moment(const ContactNetwork& net, const std::vector<std:
   return w;
 }
 
+using Index = std::ptrdiff_t;  // OpenMP loop counters are signed
+
 }  // namespace
+
+ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options) {
+  ChosenMeasures out;
+  out.shape = options.cell_shape == CellShape::centres ? cell.shape_centres : cell.shape_contacts;
+  out.stress = principal_stress(options.cell_stress == CellStress::discs ? cell.stress_discs : cell.stress_boundary);
+  out.dtheta = wrap_axial_difference(out.stress.theta - out.shape.theta);
+  out.tau_over_p = out.stress.h * std::sin(2 * out.dtheta);
+  return out;
+}
 
 Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Backbone& backbone,
                        const Embedding& em, const Faces& faces, const Options& options) {
   Measures out;
   const std::size_t n_faces = faces.n_faces();
-  const std::size_t n_half = em.n_half_edges();
-  std::vector<HalfEdgeView> views(n_half);
-  for (std::size_t h = 0; h < n_half; ++h) views[h] = view(p, net, em, h);
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);
-  // The walk centres again, compact: the disc loop below reads them in
-  // random order.
+  // The walk centres, compact: the disc loop below reads them in random
+  // order.
   std::vector<Eigen::Vector2d> walk_centre(n_faces);
-  std::vector<Eigen::Vector2d> centres_polygon, contacts_polygon;
-  for (std::size_t f = 0; f < n_faces; ++f) {
-    CellMeasures& cell = out.cells[f];
-    centres_polygon.clear();
-    contacts_polygon.clear();
-    Eigen::Matrix2d boundary_moment = Eigen::Matrix2d::Zero();
-    for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
-      const std::size_t h = faces.walk[w];
-      const Eigen::Vector2d at = position(p, em.source[h], faces.walk_image[w]);
-      centres_polygon.push_back(at);
-      contacts_polygon.push_back(at + views[h].arm);
-      boundary_moment -= em.branch[h] * views[h].force.transpose();
+#pragma omp parallel
+  {
+    std::vector<Eigen::Vector2d> centres_polygon, contacts_polygon;
+#pragma omp for schedule(static)
+    for (Index fi = 0; fi < static_cast<Index>(n_faces); ++fi) {
+      const auto f = static_cast<std::size_t>(fi);
+      CellMeasures& cell = out.cells[f];
+      centres_polygon.clear();
+      contacts_polygon.clear();
+      Eigen::Matrix2d boundary_moment = Eigen::Matrix2d::Zero();
+      for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
+        const std::size_t h = faces.walk[w];
+        const HalfEdgeView v = view(p, net, em, h);
+        const Eigen::Vector2d at = position(p, em.source[h], faces.source_image[h]);
+        centres_polygon.push_back(at);
+        contacts_polygon.push_back(at + v.arm);
+        boundary_moment -= v.branch * v.force.transpose();
+      }
+      cell.order = static_cast<std::uint32_t>(centres_polygon.size());
+      Eigen::Vector2d sum{0, 0};
+      for (const Eigen::Vector2d& c : contacts_polygon) sum += c;
+      walk_centre[f] = sum / static_cast<double>(cell.order);
+      cell.centre = {wrap(walk_centre[f].x(), p.lx, cell.walk_frame.x), wrap(walk_centre[f].y(), p.ly, cell.walk_frame.y)};
+      cell.area = signed_area(centres_polygon);
+      // A topological disc: the walk closes on the torus and goes around the
+      // face counterclockwise. The walk around the outside of a backbone that
+      // does not wrap the box closes too, but clockwise (or with zero area).
+      cell.contractible = faces.net_image[f] == Image{} && cell.area > 0;
+      cell.shape_centres = second_moment_ellipse(centres_polygon);
+      cell.shape_contacts = second_moment_ellipse(contacts_polygon);
+      cell.stress_boundary = symmetric_part(boundary_moment / cell.area);
     }
-    cell.order = centres_polygon.size();
-    Eigen::Vector2d sum{0, 0};
-    for (const Eigen::Vector2d& c : contacts_polygon) sum += c;
-    cell.walk_centre = sum / static_cast<double>(cell.order);
-    walk_centre[f] = cell.walk_centre;
-    cell.centre = {wrap(cell.walk_centre.x(), p.lx), wrap(cell.walk_centre.y(), p.ly)};
-    cell.area = signed_area(centres_polygon);
-    // A topological disc: the walk closes on the torus and goes around the
-    // face counterclockwise. The walk around the outside of a backbone that
-    // does not wrap the box closes too, but clockwise (or with zero area).
-    cell.contractible = faces.net_image[f] == Image{} && cell.area > 0;
-    cell.shape_centres = second_moment_ellipse(centres_polygon);
-    cell.shape_contacts = second_moment_ellipse(contacts_polygon);
-    cell.stress_boundary = principal_stress(boundary_moment / cell.area);
   }
 
   // Disc areas and stresses.
   out.discs.resize(p.discs.size());
-  std::vector<Eigen::Vector2d> disc_polygon;
-  double area_sum = 0, max_net_force = 0;
-  for (std::size_t g = 0; g < p.discs.size(); ++g) {
-    DiscMeasures& disc = out.discs[g];
-    disc.z = backbone.z[g];
-    disc.rattler = !backbone.in_backbone[g];
-    if (disc.rattler) continue;
-    disc_polygon.clear();
-    Eigen::Vector2d net_force{0, 0};
-    double torque = 0, torque_scale = 0;
-    for (std::size_t r = em.ring_start[g]; r < em.ring_start[g + 1]; ++r) {
-      const std::size_t h = em.ring[r];
-      const std::size_t w = faces.walk_index[h];
-      // The cell to the left of h lies between h and the next contact
-      // counterclockwise.
-      disc_polygon.push_back(views[h].arm);
-      disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, g, faces.walk_image[w]));
-      disc.moment -= views[h].arm * views[h].force.transpose();
-      net_force += views[h].force;
-      torque += views[h].arm.x() * views[h].force.y() - views[h].arm.y() * views[h].force.x();
-      torque_scale += views[h].arm.norm() * views[h].force.norm();
+#pragma omp parallel
+  {
+    std::vector<Eigen::Vector2d> disc_polygon;
+#pragma omp for schedule(static)
+    for (Index gi = 0; gi < static_cast<Index>(p.discs.size()); ++gi) {
+      const auto g = static_cast<std::size_t>(gi);
+      DiscMeasures& disc = out.discs[g];
+      disc.z = backbone.z[g];
+      disc.rattler = !backbone.in_backbone[g];
+      if (disc.rattler) continue;
+      disc_polygon.clear();
+      Eigen::Vector2d net_force{0, 0};
+      double torque = 0, torque_scale = 0;
+      for (std::size_t r = em.ring_start[g]; r < em.ring_start[g + 1]; ++r) {
+        const std::size_t h = em.ring[r];
+        const HalfEdgeView v = view(p, net, em, h);
+        // The cell to the left of h lies between h and the next contact
+        // counterclockwise.
+        disc_polygon.push_back(v.arm);
+        disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, g, faces.source_image[h]));
+        disc.moment -= v.arm * v.force.transpose();
+        net_force += v.force;
+        torque += v.arm.x() * v.force.y() - v.arm.y() * v.force.x();
+        torque_scale += v.arm.norm() * v.force.norm();
+      }
+      disc.area = signed_area(disc_polygon);
+      disc.torque_residual = torque_scale > 0 ? std::abs(torque) / torque_scale : NAN;
+      disc.net_force = net_force.norm();
     }
-    disc.area = signed_area(disc_polygon);
-    // A disc with one contact has a degenerate polygon: no area, no stress.
-    if (disc.area != 0) disc.stress = disc.moment / disc.area;
-    disc.torque_residual = torque_scale > 0 ? std::abs(torque) / torque_scale : NAN;
-    disc.net_force = net_force.norm();
+  }
+  double area_sum = 0, max_net_force = 0;
+  for (const DiscMeasures& disc : out.discs) {
+    if (disc.rattler) continue;
     area_sum += disc.area;
     max_net_force = std::max(max_net_force, disc.net_force);
     if (disc.torque_residual > out.invariants.max_torque_residual)
       out.invariants.max_torque_residual = disc.torque_residual;
   }
 
-  // Cell stress from the discs around each cell; the chosen measures.
-  std::vector<std::size_t> around;
-  for (std::size_t f = 0; f < n_faces; ++f) {
-    CellMeasures& cell = out.cells[f];
-    around.clear();
-    for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w)
-      around.push_back(em.source[faces.walk[w]]);
-    std::sort(around.begin(), around.end());
-    const auto distinct_end = std::unique(around.begin(), around.end());
-    cell.simple = distinct_end == around.end();
-    if (options.disc_weighting == DiscWeighting::per_occurrence) {
+  // Cell stress from the discs around each cell.
+  std::size_t n_p_nonpositive = 0;
+#pragma omp parallel reduction(+ : n_p_nonpositive)
+  {
+    std::vector<std::size_t> around;
+#pragma omp for schedule(static)
+    for (Index fi = 0; fi < static_cast<Index>(n_faces); ++fi) {
+      const auto f = static_cast<std::size_t>(fi);
+      CellMeasures& cell = out.cells[f];
       around.clear();
       for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w)
         around.push_back(em.source[faces.walk[w]]);
-    } else {
-      around.erase(distinct_end, around.end());
+      std::sort(around.begin(), around.end());
+      const auto distinct_end = std::unique(around.begin(), around.end());
+      cell.simple = distinct_end == around.end();
+      if (options.disc_weighting == DiscWeighting::per_occurrence) {
+        around.clear();
+        for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w)
+          around.push_back(em.source[faces.walk[w]]);
+      } else {
+        around.erase(distinct_end, around.end());
+      }
+      Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
+      double weight = 0;
+      for (std::size_t g : around) {
+        moment += out.discs[g].moment;
+        weight += out.discs[g].area;
+      }
+      cell.stress_discs = symmetric_part(moment / weight);
+      if (!(chosen_measures(cell, options).stress.p > 0)) ++n_p_nonpositive;
     }
-    Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
-    double weight = 0;
-    for (std::size_t g : around) {
-      moment += out.discs[g].moment;
-      weight += out.discs[g].area;
-    }
-    cell.stress_discs = principal_stress(moment / weight);
-    cell.shape = options.cell_shape == CellShape::centres ? cell.shape_centres : cell.shape_contacts;
-    cell.stress = options.cell_stress == CellStress::discs ? cell.stress_discs : cell.stress_boundary;
-    cell.dtheta = wrap_axial_difference(cell.stress.theta - cell.shape.theta);
-    cell.tau_over_p = cell.stress.h * std::sin(2 * cell.dtheta);
+  }
+  out.n_cells_p_nonpositive = n_p_nonpositive;
+  for (const CellMeasures& cell : out.cells) {
     ++out.order_histogram[cell.order];
     if (!cell.simple) ++out.n_nonsimple_cells;
-    if (!(cell.stress.p > 0)) ++out.n_cells_p_nonpositive;
     if (!cell.contractible) ++out.invariants.n_noncontractible_faces;
   }
 

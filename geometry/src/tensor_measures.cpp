@@ -39,11 +39,17 @@ double wrap_axial_difference(double angle) {
 
 bool is_isotropic(double l1, double l2) { return (l1 - l2) <= 1e-9 * (std::abs(l1) + std::abs(l2)); }
 
-PrincipalStress principal_stress(const Eigen::Matrix2d& tensor) {
+SymmetricTensor symmetric_part(const Eigen::Matrix2d& tensor) {
+  return {tensor(0, 0), 0.5 * (tensor(0, 1) + tensor(1, 0)), tensor(1, 1)};
+}
+
+PrincipalStress principal_stress(const Eigen::Matrix2d& tensor) { return principal_stress(symmetric_part(tensor)); }
+
+PrincipalStress principal_stress(const SymmetricTensor& t) {
   PrincipalStress out;
-  out.tensor = 0.5 * (tensor + tensor.transpose());
+  out.tensor << t.xx, t.xy, t.xy, t.yy;
   if (!out.tensor.allFinite()) return out;
-  const SymmetricEigen eigen = symmetric_eigen(out.tensor(0, 0), out.tensor(0, 1), out.tensor(1, 1));
+  const SymmetricEigen eigen = symmetric_eigen(t.xx, t.xy, t.yy);
   out.s1 = eigen.l1;
   out.s2 = eigen.l2;
   out.p = (out.s1 + out.s2) / 2;

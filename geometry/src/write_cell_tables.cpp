@@ -1,10 +1,13 @@
 #include "cellstress/geometry/write_cell_tables.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <ostream>
+#include <exception>
+#include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,15 +17,12 @@
 namespace cellstress::geometry {
 namespace {
 
-// CSV rows assembled in a fixed buffer, flushed to the stream when it fills.
+// Text assembled in a growing buffer that is reused from block to block.
 // Numbers take std::to_chars's shortest round-trip form: exact like %.17g,
 // but shorter and several times faster than printf for the millions of
 // numbers of a large packing.
 class Row {
  public:
-  explicit Row(std::ostream& out) : out_(out), buffer_(capacity) {}
-  ~Row() { flush(); }
-
   Row& number(double x) {
     char* at = field(32);
     if (std::isnan(x)) {
@@ -39,67 +39,96 @@ class Row {
     return *this;
   }
   Row& flag(bool b) { return integer(b ? 1 : 0); }
-  Row& text(const std::string& s) {
-    if (s.size() + 2 > capacity - size_) {
-      flush();
-      if (!first_) out_.put(',');
-      first_ = false;
-      out_.write(s.data(), static_cast<std::streamsize>(s.size()));
-      return *this;
-    }
-    char* at = field(s.size());
-    std::memcpy(at, s.data(), s.size());
-    size_ += s.size();
+  // Space-separated integers in one field.
+  Row& begin_list() {
+    field(0);
+    first_in_list_ = true;
+    return *this;
+  }
+  Row& list_item(long long x) {
+    reserve(25);
+    if (!first_in_list_) buffer_[size_++] = ' ';
+    first_in_list_ = false;
+    size_ = static_cast<std::size_t>(std::to_chars(buffer_.data() + size_, buffer_.data() + size_ + 24, x).ptr -
+                                     buffer_.data());
     return *this;
   }
   void end() {
-    if (size_ + 1 > capacity) flush();
+    reserve(1);
     buffer_[size_++] = '\n';
     first_ = true;
   }
-  void flush() {
-    out_.write(buffer_.data(), static_cast<std::streamsize>(size_));
-    size_ = 0;
-  }
+  void clear() { size_ = 0; }
+  std::string_view text() const { return {buffer_.data(), size_}; }
 
  private:
-  static constexpr std::size_t capacity = 1u << 16;
+  void reserve(std::size_t width) {
+    if (size_ + width > buffer_.size()) buffer_.resize(std::max(2 * buffer_.size(), size_ + width));
+  }
   // Room for a separator and `width` characters; returns where they go.
   char* field(std::size_t width) {
-    if (size_ + width + 1 > capacity) flush();
+    reserve(width + 1);
     if (!first_) buffer_[size_++] = ',';
     first_ = false;
     return buffer_.data() + size_;
   }
-  std::ostream& out_;
-  std::vector<char> buffer_;
+  std::vector<char> buffer_ = std::vector<char>(1u << 16);
   std::size_t size_ = 0;
-  bool first_ = true;
+  bool first_ = true, first_in_list_ = true;
 };
 
-void write_cells(std::ostream& out, const io::Packing& p, const CellDecomposition& d) {
-  out << "cell,order,cx,cy,area,aspect,theta_c,sxx,sxy,syy,s1,s2,p,q,h,theta_s,dtheta,tau_over_p,simple,"
-         "contractible,theta_c_centres,aspect_centres,theta_c_contacts,aspect_contacts,theta_s_discs,h_discs,"
-         "theta_s_boundary,h_boundary,discs\n";
-  Row row(out);
-  std::string ids;
-  char buffer[24];
-  for (std::size_t c = 0; c < d.measures.cells.size(); ++c) {
-    const CellMeasures& cell = d.measures.cells[c];
-    const PrincipalStress& s = cell.stress;
-    ids.clear();
-    for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w) {
-      if (!ids.empty()) ids += ' ';
-      const auto result = std::to_chars(buffer, buffer + sizeof buffer, p.discs[d.embedding.source[d.faces.walk[w]]].id);
-      ids.append(buffer, result.ptr);
+// Writes a table atomically: the header, then the rows [0, n_rows), which
+// format_rows(row, first, last) appends to a Row. Blocks of rows are
+// formatted in parallel and written in order, so the file is the same for
+// any number of threads.
+template <typename FormatRows>
+void write_table(const std::string& path, std::string_view header, std::size_t n_rows, const FormatRows& format_rows) {
+  constexpr std::size_t rows_per_block = 2048;
+  io::AtomicFile file(path);
+  file.write(header);
+  const auto n_blocks = static_cast<std::ptrdiff_t>((n_rows + rows_per_block - 1) / rows_per_block);
+  std::exception_ptr failure;
+#pragma omp parallel if (n_blocks > 1)
+  {
+    Row row;
+#pragma omp for ordered schedule(static, 1)
+    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
+      const std::size_t first = static_cast<std::size_t>(b) * rows_per_block;
+      row.clear();
+      format_rows(row, first, std::min(n_rows, first + rows_per_block));
+#pragma omp ordered
+      if (!failure) {
+        try {
+          file.write(row.text());
+        } catch (...) {
+          failure = std::current_exception();
+        }
+      }
     }
+  }
+  if (failure) std::rethrow_exception(failure);
+  file.commit();
+}
+
+constexpr std::string_view cells_header =
+    "cell,order,cx,cy,area,aspect,theta_c,sxx,sxy,syy,s1,s2,p,q,h,theta_s,dtheta,tau_over_p,simple,"
+    "contractible,theta_c_centres,aspect_centres,theta_c_contacts,aspect_contacts,theta_s_discs,h_discs,"
+    "theta_s_boundary,h_boundary,discs\n";
+
+void format_cells(Row& row, const io::Packing& p, const CellDecomposition& d, std::size_t first, std::size_t last) {
+  for (std::size_t c = first; c < last; ++c) {
+    const CellMeasures& cell = d.measures.cells[c];
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
+    const PrincipalStress& s = chosen.stress;
+    const PrincipalStress discs = principal_stress(cell.stress_discs);
+    const PrincipalStress boundary = principal_stress(cell.stress_boundary);
     row.integer(static_cast<long long>(c))
         .integer(static_cast<long long>(cell.order))
         .number(cell.centre.x())
         .number(cell.centre.y())
         .number(cell.area)
-        .number(cell.shape.aspect)
-        .number(cell.shape.theta)
+        .number(chosen.shape.aspect)
+        .number(chosen.shape.theta)
         .number(s.tensor(0, 0))
         .number(s.tensor(0, 1))
         .number(s.tensor(1, 1))
@@ -109,29 +138,32 @@ void write_cells(std::ostream& out, const io::Packing& p, const CellDecompositio
         .number(s.q)
         .number(s.h)
         .number(s.theta)
-        .number(cell.dtheta)
-        .number(cell.tau_over_p)
+        .number(chosen.dtheta)
+        .number(chosen.tau_over_p)
         .flag(cell.simple)
         .flag(cell.contractible)
         .number(cell.shape_centres.theta)
         .number(cell.shape_centres.aspect)
         .number(cell.shape_contacts.theta)
         .number(cell.shape_contacts.aspect)
-        .number(cell.stress_discs.theta)
-        .number(cell.stress_discs.h)
-        .number(cell.stress_boundary.theta)
-        .number(cell.stress_boundary.h)
-        .text(ids)
-        .end();
+        .number(discs.theta)
+        .number(discs.h)
+        .number(boundary.theta)
+        .number(boundary.h)
+        .begin_list();
+    for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w)
+      row.list_item(p.discs[d.embedding.source[d.faces.walk[w]]].id);
+    row.end();
   }
 }
 
-void write_discs(std::ostream& out, const io::Packing& p, const CellDecomposition& d) {
-  out << "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy\n";
-  Row row(out);
-  for (std::size_t g = 0; g < p.discs.size(); ++g) {
+constexpr std::string_view discs_header = "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy\n";
+
+void format_discs(Row& row, const io::Packing& p, const CellDecomposition& d, std::size_t first, std::size_t last) {
+  for (std::size_t g = first; g < last; ++g) {
     const io::Disc& disc = p.discs[g];
     const DiscMeasures& m = d.measures.discs[g];
+    const Eigen::Matrix2d stress = m.stress();
     row.integer(disc.id)
         .number(disc.x)
         .number(disc.y)
@@ -139,19 +171,19 @@ void write_discs(std::ostream& out, const io::Packing& p, const CellDecompositio
         .integer(m.z)
         .flag(m.rattler)
         .number(m.area)
-        .number(m.stress(0, 0))
-        .number(m.stress(0, 1))
-        .number(m.stress(1, 0))
-        .number(m.stress(1, 1))
+        .number(stress(0, 0))
+        .number(stress(0, 1))
+        .number(stress(1, 0))
+        .number(stress(1, 1))
         .end();
   }
 }
 
-void write_neighbours(std::ostream& out, const CellDecomposition& d) {
-  out << "cell_a,cell_b\n";
-  Row row(out);
-  for (const auto& [a, b] : d.measures.cell_neighbours)
+void format_neighbours(Row& row, const CellDecomposition& d, std::size_t first, std::size_t last) {
+  for (std::size_t k = first; k < last; ++k) {
+    const auto& [a, b] = d.measures.cell_neighbours[k];
     row.integer(static_cast<long long>(a)).integer(static_cast<long long>(b)).end();
+  }
 }
 
 nlohmann::ordered_json stress_json(const Eigen::Matrix2d& s) {
@@ -230,12 +262,15 @@ void write_cell_tables(const io::Packing& packing, const CellDecomposition& d, c
   std::filesystem::create_directories(folder, error);
   if (error) throw std::runtime_error(folder + ": cannot create the output folder: " + error.message());
   const std::filesystem::path dir(folder);
-  io::write_file_atomically((dir / "cells.csv").string(), [&](std::ostream& out) { write_cells(out, packing, d); });
-  io::write_file_atomically((dir / "discs.csv").string(), [&](std::ostream& out) { write_discs(out, packing, d); });
-  io::write_file_atomically((dir / "cell_neighbours.csv").string(),
-                            [&](std::ostream& out) { write_neighbours(out, d); });
-  const std::string summary = cell_summary(packing, d).dump(2) + "\n";
-  io::write_file_atomically((dir / "summary.json").string(), [&](std::ostream& out) { out << summary; });
+  write_table((dir / "cells.csv").string(), cells_header, d.measures.cells.size(),
+              [&](Row& row, std::size_t first, std::size_t last) { format_cells(row, packing, d, first, last); });
+  write_table((dir / "discs.csv").string(), discs_header, packing.discs.size(),
+              [&](Row& row, std::size_t first, std::size_t last) { format_discs(row, packing, d, first, last); });
+  write_table((dir / "cell_neighbours.csv").string(), "cell_a,cell_b\n", d.measures.cell_neighbours.size(),
+              [&](Row& row, std::size_t first, std::size_t last) { format_neighbours(row, d, first, last); });
+  io::AtomicFile summary((dir / "summary.json").string());
+  summary.write(cell_summary(packing, d).dump(2) + "\n");
+  summary.commit();
 }
 
 }  // namespace cellstress::geometry

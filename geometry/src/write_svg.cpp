@@ -78,17 +78,17 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
     const CellMeasures& cell = d.measures.cells[c];
     if (!cell.contractible) continue;
     polygon.clear();
-    const Eigen::Vector2d to_box = cell.centre - cell.walk_centre;
+    const Eigen::Vector2d to_box(-cell.walk_frame.x * p.lx, -cell.walk_frame.y * p.ly);
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
     for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w) {
       const std::size_t g = d.embedding.source[d.faces.walk[w]];
-      const Image im = d.faces.walk_image[w];
+      const Image im = d.faces.source_image[d.faces.walk[w]];
       const Eigen::Vector2d v = Eigen::Vector2d(p.discs[g].x + im.x * p.lx, p.discs[g].y + im.y * p.ly) + to_box;
       polygon.push_back(v);
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-    const std::string colour = fill == SvgFill::order ? order_colour(cell.order) : h_colour(cell.stress.h);
+    const std::string colour = fill == SvgFill::order ? order_colour(cell.order) : h_colour(chosen_measures(cell, d.options).stress.h);
     for (const Eigen::Vector2d& shift : images_in_box(p, lo, hi)) {
       out << "<polygon fill=\"" << colour << "\" points=\"";
       for (const Eigen::Vector2d& v : polygon) out << v.x() + shift.x() << ',' << v.y() + shift.y() << ' ';

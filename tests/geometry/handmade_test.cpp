@@ -75,23 +75,24 @@ TEST(HandmadeLoadedLattice, DiscAndCellStressesMatchTheHandDerivation) {
   const double sxx = 2.5 * scale, syy = 1.5 * scale;
   for (const DiscMeasures& disc : d.measures.discs) {
     EXPECT_NEAR(disc.area, std::sqrt(3.0) / 2 * a * a, 1e-12);
-    EXPECT_NEAR(disc.stress(0, 0), sxx, 1e-12);
-    EXPECT_NEAR(disc.stress(1, 1), syy, 1e-12);
-    EXPECT_NEAR(disc.stress(0, 1), 0, 1e-12);
-    EXPECT_NEAR(disc.stress(1, 0), 0, 1e-12);
+    EXPECT_NEAR(disc.stress()(0, 0), sxx, 1e-12);
+    EXPECT_NEAR(disc.stress()(1, 1), syy, 1e-12);
+    EXPECT_NEAR(disc.stress()(0, 1), 0, 1e-12);
+    EXPECT_NEAR(disc.stress()(1, 0), 0, 1e-12);
     EXPECT_LT(disc.torque_residual, 1e-12);
   }
   for (const CellMeasures& cell : d.measures.cells) {
-    EXPECT_NEAR(cell.stress.s1, sxx, 1e-12);
-    EXPECT_NEAR(cell.stress.s2, syy, 1e-12);
-    EXPECT_NEAR(cell.stress.p, 2 * scale, 1e-12);
-    EXPECT_NEAR(cell.stress.h, 0.25, 1e-12);
-    EXPECT_NEAR(std::sin(2 * cell.stress.theta), 0, 1e-12);
-    EXPECT_NEAR(std::cos(2 * cell.stress.theta), 1, 1e-12);
-    EXPECT_TRUE(std::isnan(cell.shape.theta));  // equilateral
-    EXPECT_TRUE(std::isnan(cell.dtheta));
-    EXPECT_NEAR(cell.stress_boundary.s1, 2 * sxx, 1e-12);
-    EXPECT_NEAR(cell.stress_boundary.h, 0.25, 1e-12);
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
+    EXPECT_NEAR(chosen.stress.s1, sxx, 1e-12);
+    EXPECT_NEAR(chosen.stress.s2, syy, 1e-12);
+    EXPECT_NEAR(chosen.stress.p, 2 * scale, 1e-12);
+    EXPECT_NEAR(chosen.stress.h, 0.25, 1e-12);
+    EXPECT_NEAR(std::sin(2 * chosen.stress.theta), 0, 1e-12);
+    EXPECT_NEAR(std::cos(2 * chosen.stress.theta), 1, 1e-12);
+    EXPECT_TRUE(std::isnan(chosen.shape.theta));  // equilateral
+    EXPECT_TRUE(std::isnan(chosen.dtheta));
+    EXPECT_NEAR(principal_stress(cell.stress_boundary).s1, 2 * sxx, 1e-12);
+    EXPECT_NEAR(principal_stress(cell.stress_boundary).h, 0.25, 1e-12);
   }
   EXPECT_NEAR(d.measures.system_stress(0, 0), sxx, 1e-12);
   EXPECT_NEAR(d.measures.system_stress(1, 1), syy, 1e-12);

@@ -51,7 +51,7 @@ TEST_P(RandomPacking, InvariantsHold) {
   // Each contact borders two cell walks, so the boundary stresses add up to
   // twice the system stress.
   Eigen::Matrix2d boundary_sum = Eigen::Matrix2d::Zero();
-  for (const CellMeasures& cell : m.cells) boundary_sum += cell.area * cell.stress_boundary.tensor;
+  for (const CellMeasures& cell : m.cells) boundary_sum += cell.area * principal_stress(cell.stress_boundary).tensor;
   const Eigen::Matrix2d bb = m.system_stress_backbone * p.lx * p.ly;
   EXPECT_LT((boundary_sum - (bb + bb.transpose())).norm(), 1e-12 * bb.norm());
   // z statistics over backbone discs only.
@@ -67,11 +67,12 @@ TEST_P(RandomPacking, InvariantsHold) {
   // check must see it.
   EXPECT_GT(inv.max_net_force_ratio, 0.1);
   for (const CellMeasures& cell : m.cells) {
-    if (!std::isnan(cell.dtheta)) {
-      EXPECT_GE(cell.dtheta, -M_PI / 2);
-      EXPECT_LT(cell.dtheta, M_PI / 2);
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
+    if (!std::isnan(chosen.dtheta)) {
+      EXPECT_GE(chosen.dtheta, -M_PI / 2);
+      EXPECT_LT(chosen.dtheta, M_PI / 2);
     }
-    for (double angle : {cell.shape.theta, cell.stress.theta})
+    for (double angle : {chosen.shape.theta, chosen.stress.theta})
       if (!std::isnan(angle)) {
         EXPECT_GE(angle, 0);
         EXPECT_LT(angle, M_PI);
@@ -129,7 +130,7 @@ TEST(ListedForces, IdentitiesHoldAndTheImbalanceShows) {
   for (const DiscMeasures& disc : d.measures.discs) {
     if (disc.rattler || disc.torque_residual < 1e-3) continue;
     // The antisymmetric part of sigma^g is the net torque over 2 A^g.
-    EXPECT_GT(std::abs(disc.stress(0, 1) - disc.stress(1, 0)), 1e-12);
+    EXPECT_GT(std::abs(disc.stress()(0, 1) - disc.stress()(1, 0)), 1e-12);
   }
 }
 
@@ -176,7 +177,7 @@ TEST(Reordering, ShufflingTheDiscsChangesNothing) {
     EXPECT_EQ(x.rattler, y.rattler);
     EXPECT_NEAR(x.area, y.area, 1e-12);
     if (!x.rattler) {
-      EXPECT_LT((x.stress - y.stress).norm(), 1e-12 * x.stress.norm());
+      EXPECT_LT((x.stress() - y.stress()).norm(), 1e-12 * x.stress().norm());
     }
   }
   // Cells by their boundary discs.
@@ -188,14 +189,15 @@ TEST(Reordering, ShufflingTheDiscsChangesNothing) {
     ASSERT_NE(found, cells.end());
     const CellMeasures& x = a.measures.cells[c];
     const CellMeasures& y = *found->second;
+    const ChosenMeasures chosen_x = chosen_measures(x, a.options), chosen_y = chosen_measures(y, b.options);
     SCOPED_TRACE("cell " + std::to_string(c) + " of order " + std::to_string(x.order));
     EXPECT_EQ(x.order, y.order);
     EXPECT_NEAR(x.area, y.area, 1e-12);
     EXPECT_NEAR((x.centre - y.centre).norm(), 0, 1e-9);
-    expect_same(x.stress.h, y.stress.h, 1e-9);
-    expect_same(x.stress.theta, y.stress.theta, 1e-9);
-    expect_same(x.shape.aspect, y.shape.aspect, 1e-9);
-    expect_same(x.shape.theta, y.shape.theta, 1e-9);
+    expect_same(chosen_x.stress.h, chosen_y.stress.h, 1e-9);
+    expect_same(chosen_x.stress.theta, chosen_y.stress.theta, 1e-9);
+    expect_same(chosen_x.shape.aspect, chosen_y.shape.aspect, 1e-9);
+    expect_same(chosen_x.shape.theta, chosen_y.shape.theta, 1e-9);
   }
 }
 

@@ -54,22 +54,23 @@ TEST(HexagonalLattice, AllCellsAreTrianglesAndEveryDiscHasSixContacts) {
     EXPECT_EQ(disc.z, 6);
     EXPECT_FALSE(disc.rattler);
     EXPECT_NEAR(disc.area, disc_area, kTight);
-    expect_isotropic(disc.stress, disc_stress, kTight);
+    expect_isotropic(disc.stress(), disc_stress, kTight);
     EXPECT_LT(disc.torque_residual, kTight);
     EXPECT_LT(disc.net_force, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells) {
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
     EXPECT_EQ(cell.order, 3u);
     EXPECT_TRUE(cell.simple);
     EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
-    EXPECT_NEAR(cell.shape.aspect, 1, 1e-9);
-    EXPECT_TRUE(std::isnan(cell.shape.theta));  // equilateral: no axis
-    expect_isotropic(cell.stress_discs.tensor, disc_stress, kTight);
+    EXPECT_NEAR(chosen.shape.aspect, 1, 1e-9);
+    EXPECT_TRUE(std::isnan(chosen.shape.theta));  // equilateral: no axis
+    expect_isotropic(principal_stress(cell.stress_discs).tensor, disc_stress, kTight);
     // The boundary stress counts each contact in both cells it borders.
-    expect_isotropic(cell.stress_boundary.tensor, 2 * disc_stress, kTight);
-    EXPECT_TRUE(std::isnan(cell.stress.theta));
-    EXPECT_NEAR(cell.stress.h, 0, kTight);
-    EXPECT_TRUE(std::isnan(cell.dtheta));
+    expect_isotropic(principal_stress(cell.stress_boundary).tensor, 2 * disc_stress, kTight);
+    EXPECT_TRUE(std::isnan(chosen.stress.theta));
+    EXPECT_NEAR(chosen.stress.h, 0, kTight);
+    EXPECT_TRUE(std::isnan(chosen.dtheta));
   }
   expect_isotropic(d.measures.system_stress, disc_stress, kTight);
   expect_isotropic(d.measures.system_stress_backbone, disc_stress, kTight);
@@ -96,14 +97,14 @@ TEST(SquareLattice, CoCircularCentresGiveSquareCells) {
   for (const DiscMeasures& disc : d.measures.discs) {
     EXPECT_EQ(disc.z, 4);
     EXPECT_NEAR(disc.area, a * a, kTight);
-    expect_isotropic(disc.stress, fn / a, kTight);
+    expect_isotropic(disc.stress(), fn / a, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells) {
     EXPECT_EQ(cell.order, 4u);
     EXPECT_NEAR(cell.area, a * a, kTight);
     EXPECT_TRUE(std::isnan(cell.shape_centres.theta));
     EXPECT_TRUE(std::isnan(cell.shape_contacts.theta));
-    expect_isotropic(cell.stress_boundary.tensor, 2 * fn / a, kTight);
+    expect_isotropic(principal_stress(cell.stress_boundary).tensor, 2 * fn / a, kTight);
   }
 }
 
@@ -171,7 +172,7 @@ TEST(SquareTriangleTiling, StripsOfSquaresAndTriangles) {
     EXPECT_NEAR(disc.area, area, kTight);
     // Two contacts along x, one along y, two at 60 and 120 degrees: the
     // fabric sum n (x) n is 5/2 I, so the disc stress is isotropic.
-    expect_isotropic(disc.stress, 1.25 * a * fn / area, kTight);
+    expect_isotropic(disc.stress(), 1.25 * a * fn / area, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells)
     EXPECT_NEAR(cell.area, cell.order == 4 ? a * a : std::sqrt(3.0) / 4 * a * a, kTight);
@@ -192,13 +193,14 @@ TEST(CentredRectangularLattice, LoadedLatticeMatchesTheHandDerivation) {
   const double h = (syy - sxx) / (syy + sxx);
   for (const DiscMeasures& disc : d.measures.discs) {
     EXPECT_NEAR(disc.area, b * c, kTight);
-    EXPECT_NEAR(disc.stress(0, 0), sxx, kTight);
-    EXPECT_NEAR(disc.stress(1, 1), syy, kTight);
-    EXPECT_NEAR(disc.stress(0, 1), 0, kTight);
-    EXPECT_NEAR(disc.stress(1, 0), 0, kTight);
+    EXPECT_NEAR(disc.stress()(0, 0), sxx, kTight);
+    EXPECT_NEAR(disc.stress()(1, 1), syy, kTight);
+    EXPECT_NEAR(disc.stress()(0, 1), 0, kTight);
+    EXPECT_NEAR(disc.stress()(1, 0), 0, kTight);
   }
   const double aspect = b / c * std::sqrt(3.0) / 2;  // sqrt((b^2/24) / (c^2/18))
   for (const CellMeasures& cell : d.measures.cells) {
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
     EXPECT_NEAR(cell.area, b * c / 2, kTight);
     EXPECT_NEAR(cell.shape_centres.aspect, aspect, 1e-12);
     expect_axial_near(cell.shape_centres.theta, 0, 1e-12);
@@ -206,16 +208,16 @@ TEST(CentredRectangularLattice, LoadedLatticeMatchesTheHandDerivation) {
     // similar to the centre triangle, with the same axis.
     EXPECT_NEAR(cell.shape_contacts.aspect, aspect, 1e-12);
     expect_axial_near(cell.shape_contacts.theta, 0, 1e-12);
-    EXPECT_NEAR(cell.stress.s1, syy, kTight);
-    EXPECT_NEAR(cell.stress.s2, sxx, kTight);
-    EXPECT_NEAR(cell.stress.h, h, 1e-12);
-    expect_axial_near(cell.stress.theta, M_PI / 2, 1e-12);
-    EXPECT_NEAR(std::abs(cell.dtheta), M_PI / 2, 1e-9);
-    EXPECT_GE(cell.dtheta, -M_PI / 2);
-    EXPECT_LT(cell.dtheta, M_PI / 2);
-    EXPECT_NEAR(cell.tau_over_p, 0, 1e-9);
-    EXPECT_NEAR(cell.stress_boundary.tensor(0, 0), 2 * sxx, kTight);
-    EXPECT_NEAR(cell.stress_boundary.tensor(1, 1), 2 * syy, kTight);
+    EXPECT_NEAR(chosen.stress.s1, syy, kTight);
+    EXPECT_NEAR(chosen.stress.s2, sxx, kTight);
+    EXPECT_NEAR(chosen.stress.h, h, 1e-12);
+    expect_axial_near(chosen.stress.theta, M_PI / 2, 1e-12);
+    EXPECT_NEAR(std::abs(chosen.dtheta), M_PI / 2, 1e-9);
+    EXPECT_GE(chosen.dtheta, -M_PI / 2);
+    EXPECT_LT(chosen.dtheta, M_PI / 2);
+    EXPECT_NEAR(chosen.tau_over_p, 0, 1e-9);
+    EXPECT_NEAR(principal_stress(cell.stress_boundary).tensor(0, 0), 2 * sxx, kTight);
+    EXPECT_NEAR(principal_stress(cell.stress_boundary).tensor(1, 1), 2 * syy, kTight);
   }
   EXPECT_NEAR(d.measures.system_stress(0, 0), sxx, kTight);
   EXPECT_NEAR(d.measures.system_stress(1, 1), syy, kTight);
@@ -234,7 +236,7 @@ TEST(ShiftedLattice, DiscsStraddlingTheBoundaryChangeNothing) {
   EXPECT_EQ(d.measures.order_histogram, base.measures.order_histogram);
   for (std::size_t g = 0; g < shifted.discs.size(); ++g) {
     EXPECT_NEAR(d.measures.discs[g].area, base.measures.discs[g].area, kTight);
-    EXPECT_NEAR((d.measures.discs[g].stress - base.measures.discs[g].stress).norm(), 0, kTight);
+    EXPECT_NEAR((d.measures.discs[g].stress() - base.measures.discs[g].stress()).norm(), 0, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells) {
     EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
@@ -273,7 +275,7 @@ TEST(SelfContact, OneDiscTouchingItsFourImagesIsOneSquareCell) {
   EXPECT_NEAR(cell.centre.x(), l / 3 + l / 2, kTight);
   EXPECT_NEAR(cell.centre.y(), l / 4 + l / 2, kTight);
   EXPECT_NEAR(d.measures.discs[0].area, l * l, kTight);
-  expect_isotropic(d.measures.discs[0].stress, 2 * arm * fn / (l * l), kTight);
+  expect_isotropic(d.measures.discs[0].stress(), 2 * arm * fn / (l * l), kTight);
   EXPECT_EQ(d.measures.n_nonsimple_cells, 1u);
   ASSERT_EQ(d.measures.cell_neighbours.size(), 2u);
   EXPECT_EQ(d.measures.cell_neighbours[0], std::make_pair(std::size_t{0}, std::size_t{0}));
@@ -328,7 +330,7 @@ TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
   EXPECT_EQ(d.measures.discs[dangler].z, 1);
   EXPECT_FALSE(d.measures.discs[dangler].rattler);
   EXPECT_EQ(d.measures.discs[dangler].area, 0);  // one contact point and one cell centre
-  EXPECT_TRUE(std::isnan(d.measures.discs[dangler].stress(0, 0)));
+  EXPECT_TRUE(std::isnan(d.measures.discs[dangler].stress()(0, 0)));
   EXPECT_EQ(d.measures.invariants.euler, 0);
   EXPECT_LT(d.measures.invariants.area_sum_residual, kTight);
   ASSERT_EQ(d.measures.order_histogram.at(8), 1u);  // 6 discs + the dangling edge walked both ways
@@ -355,9 +357,9 @@ TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
       const Eigen::Matrix2d s = moment / area;
       return Eigen::Matrix2d(0.5 * (s + s.transpose()));
     };
-    EXPECT_LT((cell.stress_discs.tensor - weighted_mean(unique)).norm(), kTight);
-    EXPECT_LT((o.measures.cells[c].stress_discs.tensor - weighted_mean(walk)).norm(), kTight);
-    EXPECT_GT((cell.stress_discs.tensor - o.measures.cells[c].stress_discs.tensor).norm(), 1e-6);
+    EXPECT_LT((principal_stress(cell.stress_discs).tensor - weighted_mean(unique)).norm(), kTight);
+    EXPECT_LT((principal_stress(o.measures.cells[c].stress_discs).tensor - weighted_mean(walk)).norm(), kTight);
+    EXPECT_GT((principal_stress(cell.stress_discs).tensor - principal_stress(o.measures.cells[c].stress_discs).tensor).norm(), 1e-6);
   }
 }
 

@@ -57,3 +57,45 @@ TEST(AtomicFile, UnwritableDirectoryIsAnErrorNamingThePath) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_dir_cellstress/x.txt"), std::string::npos);
   }
 }
+
+TEST(AtomicFile, ClassWritesInPiecesAndAppearsOnlyOnCommit) {
+  auto dir = fresh_dir("class");
+  const fs::path path = dir / "b.txt";
+  cellstress::io::AtomicFile file(path.string());
+  file.write("one,");
+  file.write("two\n");
+  EXPECT_FALSE(fs::exists(path));
+  file.commit();
+  EXPECT_EQ(slurp(path), "one,two\n");
+  EXPECT_THROW(file.write("more"), std::logic_error);
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFile, ClassWithoutCommitKeepsTheOldFileAndLeavesNoTemporary) {
+  auto dir = fresh_dir("class_abandoned");
+  const auto path = (dir / "c.txt").string();
+  write_file_atomically(path, [](std::ostream& out) { out << "old\n"; });
+  {
+    cellstress::io::AtomicFile file(path);
+    file.write("new, unfinished");
+  }
+  EXPECT_EQ(slurp(path), "old\n");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFile, LargeContentThroughTheStreamArrivesWhole) {
+  auto dir = fresh_dir("large");
+  const auto path = (dir / "d.txt").string();
+  std::string expected;
+  for (int k = 0; k < 100000; ++k) expected += std::to_string(k) + (k % 7 ? "," : "\n");
+  expected += std::string(200000, 'x');  // one piece larger than the stream's block
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << expected.substr(0, 1000);
+    out.write(expected.data() + 1000, static_cast<std::streamsize>(expected.size() - 1000));
+  });
+  EXPECT_EQ(slurp(path), expected);
+}

@@ -5,11 +5,13 @@
 // build_embedding: inputs are the number of discs, the contact edges and the
 // ids of the edges to embed (the backbone). The k-th embedded edge gives
 // half-edge 2k (i -> j) and 2k+1 (j -> i). Each disc's outgoing half-edges
-// are sorted counterclockwise by the direction of their branch vectors with
-// exact CGAL Direction_2 comparisons (the reverse half-edge carries exactly
-// the negated vector, so the rotation system is consistent). Throws
-// std::invalid_argument when two half-edges leave a disc in the same
-// direction (check_planarity reports that case first, with disc names).
+// are sorted counterclockwise by the direction of their branch vectors
+// (the reverse half-edge carries exactly the negated vector, so the rotation
+// system is consistent). The order is decided exactly: a floating-point
+// filter with a proven error bound decides almost every comparison, CGAL's
+// exact Direction_2 comparison the rest. Throws std::invalid_argument when
+// two half-edges leave a disc in the same direction (check_planarity
+// reports that case first, with disc names).
 //
 // trace_faces: the faces of the rotation system. The successor of half-edge
 // u -> v is the half-edge that precedes its twin v -> u in v's
@@ -37,21 +39,28 @@ struct Image {
 
 struct Embedding {
   std::size_t n_discs = 0;
-  std::vector<std::size_t> edge_ids;     // network edge of half-edges 2k and 2k+1
-  std::vector<std::size_t> source;       // per half-edge
-  std::vector<std::size_t> target;       // per half-edge
-  std::vector<Image> shift;              // per half-edge: target's image relative to source
-  std::vector<Eigen::Vector2d> branch;   // per half-edge: source centre to target image centre
+  std::vector<std::size_t> edge_ids;  // network edge of half-edges 2k and 2k+1
+  std::vector<std::size_t> source;    // per half-edge
+  std::vector<Image> shift;           // per half-edge: target's image relative to source
   // Rotation system, compressed by disc: the outgoing half-edges of disc g
   // are ring[ring_start[g] .. ring_start[g+1]), counterclockwise.
   std::vector<std::size_t> ring_start;
   std::vector<std::size_t> ring;
-  std::vector<std::size_t> ring_position;  // per half-edge: index into ring
+  std::vector<std::size_t> ccw_prev_of;  // per half-edge: ccw_prev
 
   std::size_t n_half_edges() const { return source.size(); }
   static std::size_t twin(std::size_t h) { return h ^ 1u; }
+  std::size_t target(std::size_t h) const { return source[twin(h)]; }
   // The half-edge before h in the counterclockwise order around its source.
-  std::size_t ccw_prev(std::size_t h) const;
+  std::size_t ccw_prev(std::size_t h) const { return ccw_prev_of[h]; }
+  // The contact edge of half-edge h, and whether h runs from its j to its i.
+  const ContactEdge& edge(const std::vector<ContactEdge>& edges, std::size_t h) const { return edges[edge_ids[h / 2]]; }
+  static bool reversed(std::size_t h) { return (h & 1u) != 0; }
+  // From the source centre to the target image centre.
+  Eigen::Vector2d branch(const std::vector<ContactEdge>& edges, std::size_t h) const {
+    const Eigen::Vector2d& b = edge(edges, h).branch;
+    return reversed(h) ? Eigen::Vector2d(-b) : b;
+  }
 };
 
 Embedding build_embedding(std::size_t n_discs, const std::vector<ContactEdge>& edges,
@@ -61,10 +70,11 @@ struct Faces {
   // Face f's boundary walk is walk[face_start[f] .. face_start[f+1]).
   std::vector<std::size_t> face_start;
   std::vector<std::size_t> walk;          // half-edges, face on the left
-  std::vector<Image> walk_image;          // image of each walk half-edge's source disc
   std::vector<Image> net_image;           // per face: accumulated offset, {0,0} if contractible
   std::vector<std::size_t> face_of;       // per half-edge
-  std::vector<std::size_t> walk_index;    // per half-edge: its index into walk
+  // Per half-edge: the image of its source disc in the frame of its face's
+  // walk (the walk starts at image {0,0}).
+  std::vector<Image> source_image;
 
   std::size_t n_faces() const { return net_image.size(); }
 };

@@ -5,20 +5,23 @@
 // Inputs: the packing, its contact network, backbone, embedding and faces,
 // and the options (cell stress and shape choices).
 // Outputs (Measures):
-// - per cell (face): boundary walk of (disc, image), order, simple and
-//   contractible flags, centre (mean of the boundary contact points, wrapped
-//   into the box; the unwrapped one in the walk's frame too), area V^c of the polygon through the unwrapped disc
-//   centres, both shape fits, both cell stresses and the chosen ones with
-//   dtheta and tau/p;
+// - per cell (face): order, simple and contractible flags, centre (mean of
+//   the boundary contact points, wrapped into the box), area V^c of the
+//   polygon through the unwrapped disc centres, both shape fits, both cell
+//   stresses; chosen_measures() gives the ones Options choose, with dtheta
+//   and tau/p;
 // - per disc: z, rattler flag, area A^g (signed polygon of its contact points
-//   and the centres of the cells between them), full disc stress
-//   sigma^g = -(1/A^g) sum l (x) f, torque residual;
+//   and the centres of the cells between them), A^g sigma^g = -sum l (x) f,
+//   torque residual;
 // - cell neighbours: one pair of faces per backbone contact edge;
 // - system stresses over all and over backbone contacts, z statistics, the
 //   order histogram and the invariants.
+// Cells and discs are measured in parallel (OpenMP); every sum runs in a
+// fixed order, so the results do not depend on the number of threads.
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -37,29 +40,37 @@ namespace cellstress::geometry {
 
 // Cell c is face c of Faces; its boundary walk (discs and images) is there.
 struct CellMeasures {
-  std::size_t order = 0;           // number of boundary edges
+  std::uint32_t order = 0;         // number of boundary edges
   bool simple = true;              // no disc met twice
   bool contractible = true;        // a topological disc: net image offset zero and area > 0
+  Image walk_frame;                // the centre in the walk's frame is centre + walk_frame (lx, ly), up to rounding
   Eigen::Vector2d centre{0, 0};    // wrapped into the box
-  Eigen::Vector2d walk_centre{0, 0};  // the same point in the frame of the boundary walk
   double area = 0;                 // V^c, signed
   ShapeFit shape_centres, shape_contacts;
-  PrincipalStress stress_discs, stress_boundary;
-  // The choices of Options::cell_shape and Options::cell_stress:
+  SymmetricTensor stress_discs, stress_boundary;
+};
+
+// The shape and stress that Options::cell_shape and Options::cell_stress
+// choose, analysed, with their angle difference.
+struct ChosenMeasures {
   ShapeFit shape;
   PrincipalStress stress;
   double dtheta = NAN;      // stress.theta - shape.theta in [-pi/2, pi/2)
   double tau_over_p = NAN;  // stress.h * sin(2 dtheta)
 };
+ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options);
 
 struct DiscMeasures {
   int z = 0;             // Backbone::z
   bool rattler = true;
   double area = 0;       // A^g; 0 for rattlers
   Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();  // -sum l (x) f = A^g sigma^g; 0 for rattlers
-  Eigen::Matrix2d stress = Eigen::Matrix2d::Constant(NAN);  // full sigma^g; NaN for rattlers and A^g = 0
   double torque_residual = NAN;  // |sum l x f| / sum |l||f|; NaN for rattlers or no force
   double net_force = NAN;        // |sum f|
+  // Full sigma^g = moment / A^g; NaN for rattlers and A^g = 0.
+  Eigen::Matrix2d stress() const {
+    return rattler || area == 0 ? Eigen::Matrix2d::Constant(NAN) : Eigen::Matrix2d(moment / area);
+  }
 };
 
 struct Invariants {

@@ -28,8 +28,15 @@ struct PrincipalStress {
   double h = NAN;             // q/p; NaN when p <= 0
   double theta = NAN;         // direction of s1 in [0, pi); NaN when isotropic
 };
+// The symmetric part of a 2x2 tensor, as stored for every cell.
+struct SymmetricTensor {
+  double xx = NAN, xy = NAN, yy = NAN;
+};
+SymmetricTensor symmetric_part(const Eigen::Matrix2d& tensor);
+
 // Input: any 2x2 tensor; its symmetric part is analysed (closed form).
 PrincipalStress principal_stress(const Eigen::Matrix2d& tensor);
+PrincipalStress principal_stress(const SymmetricTensor& tensor);
 
 // Signed (shoelace) area of a closed polygon; counterclockwise is positive.
 double signed_area(const std::vector<Eigen::Vector2d>& polygon);

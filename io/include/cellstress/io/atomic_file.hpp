@@ -1,16 +1,38 @@
 #pragma once
-// write_file_atomically(path, fill): fill() writes the whole content to a
-// stream; it lands in a temporary file beside path, which is flushed to disk
-// and renamed over path. A reader (or a resumed run) sees either the old file
-// or the complete new one, never a torn one. On any error (including an
-// exception from fill) the temporary file is removed, path is untouched, and
-// std::runtime_error names the path.
+// Files that appear complete or not at all.
+//
+// AtomicFile(path): the bytes given to write() land in a temporary file
+// beside path; commit() flushes it to disk (fsync) and renames it over path.
+// A reader (or a resumed run) sees either the old file or the complete new
+// one, never a torn one. An AtomicFile destroyed before commit() (an error
+// on the way) removes its temporary file and leaves path untouched. Errors
+// are std::runtime_error naming the path.
+//
+// write_file_atomically(path, fill): the same for content that fill()
+// writes to a stream.
 
 #include <functional>
 #include <ostream>
 #include <string>
+#include <string_view>
 
 namespace cellstress::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void write(std::string_view bytes);
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, temporary_;
+  int fd_ = -1;
+};
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& fill);
 
