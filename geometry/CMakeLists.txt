@@ -6,7 +6,7 @@ add_library(cellstress_geometry_exact OBJECT
   src/check_planarity.cpp
 )
 target_include_directories(cellstress_geometry_exact PUBLIC include)
-target_link_libraries(cellstress_geometry_exact PUBLIC cellstress::io Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_link_libraries(cellstress_geometry_exact PUBLIC cellstress::io Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
 add_library(cellstress_geometry
   src/analyse_packing.cpp

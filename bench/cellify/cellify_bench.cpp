@@ -1,8 +1,9 @@
 // cellify_bench [N ...] [--runs R] [--kn] [--dir DIR] [--keep]: times each stage of
 // cellify on generated packings of N discs and prints a Markdown table of
 // the medians over R runs (default N = 1e4 5e4 1e5 1e6, R = 5). Stage times
-// are CPU seconds of the process (the machine is shared: CPU time is far
-// less noisy than wall time); the last columns give the wall-clock total.
+// are wall-clock seconds (the stages run on OMP_NUM_THREADS threads); the
+// last column gives the CPU seconds of the whole run (all threads), which on
+// one thread is the steadier figure on a shared machine.
 //
 // The packing: a triangular lattice of spacing 1 in a near-square box, each
 // centre jittered uniformly by up to 0.06 and each radius drawn in
@@ -81,10 +82,14 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 double seconds_of(const std::function<void()>& work) {
-  const double start = cpu_seconds();
+  const double start = wall_seconds();
   work();
-  return cpu_seconds() - start;
+  return wall_seconds() - start;
 }
 
 double median(std::vector<double> v) {
@@ -125,7 +130,7 @@ int main(int argc, char** argv) {
 
   std::printf("| N | contacts | cells | file MB |");
   for (const std::string& s : stages) std::printf(" %s |", s.c_str());
-  std::printf(" total | total / read | wall total |\n|---|---|---|---|");
+  std::printf(" total | total / read | CPU total |\n|---|---|---|---|");
   for (std::size_t k = 0; k <= stages.size() + 2; ++k) std::printf("---|");
   std::printf("\n");
   for (std::size_t n : sizes) {
@@ -136,14 +141,14 @@ int main(int argc, char** argv) {
     geometry::Options options;
     options.contacts_from_overlaps = from_overlaps;
     std::map<std::string, std::vector<double>> times;
-    std::vector<double> totals, walls;
+    std::vector<double> totals, cpus;
     std::size_t n_contacts = 0, n_cells = 0;
     for (int run = 0; run < runs; ++run) {
       io::Packing p;
       geometry::CellDecomposition d;
       d.options = options;
       std::map<std::string, double> t;
-      const auto wall_start = std::chrono::steady_clock::now();
+      const double cpu_start = cpu_seconds();
       t["read"] = seconds_of([&] { p = io::read_packing_file(file, io::ReadOptions{}); });
       t["contacts"] = seconds_of([&] { d.network = geometry::build_contact_network(p, options); });
       t["rattlers"] = seconds_of([&] {
@@ -157,7 +162,7 @@ int main(int argc, char** argv) {
       t["measures"] = seconds_of(
           [&] { d.measures = geometry::measure_cells(p, d.network, d.backbone, d.embedding, d.faces, options); });
       t["write"] = seconds_of([&] { geometry::write_cell_tables(p, d, (dir / "out").string()); });
-      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+      cpus.push_back(cpu_seconds() - cpu_start);
       double total = 0;
       for (const std::string& s : stages) {
         times[s].push_back(t[s]);
@@ -174,7 +179,7 @@ int main(int argc, char** argv) {
     std::printf("| %zu | %zu | %zu | %.1f |", generated.discs.size(), n_contacts, n_cells,
                 static_cast<double>(std::filesystem::file_size(file)) / 1e6);
     for (const std::string& s : stages) std::printf(" %.4f |", median(times[s]));
-    std::printf(" %.4f | %.2f | %.4f |\n", median(totals), median(totals) / median(times["read"]), median(walls));
+    std::printf(" %.4f | %.2f | %.4f |\n", median(totals), median(totals) / median(times["read"]), median(cpus));
     std::fflush(stdout);
     if (!keep) std::filesystem::remove(file);
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <string>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -89,17 +90,48 @@ class PlanarityCheck {
       std::vector<std::size_t> fill(start.begin(), start.end() - 1);
       for (std::size_t b = 0; b < boxes_.size(); ++b) members[fill[cell_of[b]]++] = b;
     }
-    for (std::size_t b = 0; b < boxes_.size(); ++b) {
-      const long cx = static_cast<long>(cell_of[b]) % count[0], cy = static_cast<long>(cell_of[b]) / count[0];
-      for (long y = std::max(0L, cy - 1); y <= std::min(count[1] - 1, cy + 1); ++y)
-        for (long x = std::max(0L, cx - 1); x <= std::min(count[0] - 1, cx + 1); ++x) {
-          const std::size_t c = static_cast<std::size_t>(y * count[0] + x);
-          for (std::size_t m = start[c]; m < start[c + 1]; ++m) {
-            const std::size_t other = members[m];
-            if (other > b && boxes_[b].overlaps(boxes_[other])) check_pair(copies_[b], copies_[other]);
-          }
+    // The boxes are checked in parallel; of the failures, the one the
+    // sequential order meets first is reported, so the message does not
+    // depend on the number of threads.
+    const auto n_boxes = static_cast<std::ptrdiff_t>(boxes_.size());
+    std::ptrdiff_t first_failure = n_boxes;
+    std::exception_ptr failure;
+#pragma omp parallel if (n_boxes >= 4096)
+    {
+      std::ptrdiff_t my_failure = n_boxes;
+      std::exception_ptr my_error;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t bi = 0; bi < n_boxes; ++bi) {
+        if (my_failure < n_boxes) continue;
+        const auto b = static_cast<std::size_t>(bi);
+        const long cx = static_cast<long>(cell_of[b]) % count[0], cy = static_cast<long>(cell_of[b]) / count[0];
+        try {
+          for (long y = std::max(0L, cy - 1); y <= std::min(count[1] - 1, cy + 1); ++y)
+            for (long x = std::max(0L, cx - 1); x <= std::min(count[0] - 1, cx + 1); ++x) {
+              const std::size_t c = static_cast<std::size_t>(y * count[0] + x);
+              for (std::size_t m = start[c]; m < start[c + 1]; ++m) {
+                const std::size_t other = members[m];
+                if (other > b && boxes_[b].overlaps(boxes_[other])) check_pair(copies_[b], copies_[other]);
+              }
+            }
+        } catch (...) {
+          my_failure = bi;
+          my_error = std::current_exception();
         }
+      }
+#pragma omp critical(planarity_failure)
+      if (my_failure < first_failure) {
+        first_failure = my_failure;
+        failure = my_error;
+      }
     }
+    if (failure) std::rethrow_exception(failure);
+  }
+
+  void reserve(std::size_t n_segments) {
+    // Most segments have one copy; those that cross the box's edges more.
+    boxes_.reserve(n_segments + n_segments / 8);
+    copies_.reserve(n_segments + n_segments / 8);
   }
 
  private:
@@ -161,6 +193,7 @@ class PlanarityCheck {
 void check_planarity(const io::Packing& packing, const std::vector<ContactEdge>& edges,
                      const std::vector<std::size_t>& edge_ids) {
   PlanarityCheck check(packing, edges);
+  check.reserve(edge_ids.size());
   for (std::size_t k : edge_ids) check.add_copies(k);
   check.run();
 }

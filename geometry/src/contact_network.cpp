@@ -23,35 +23,38 @@ ContactNetwork listed_contacts(const io::Packing& p, double gap_tolerance) {
   ContactNetwork net;
   net.gap_tolerance = gap_tolerance;
   const std::string& file = contacts_file(p);
+  // The canonical key of a contact: (i, j, s) with i < j, or with s > 0 for
+  // a self-contact.
   using Key = std::tuple<std::size_t, std::size_t, int, int>;
-  std::vector<std::pair<Key, std::size_t>> keys;  // canonical key, index into p.contacts
-  keys.reserve(p.contacts.size());
-  for (std::size_t c = 0; c < p.contacts.size(); ++c) {
+  const auto key_of = [&](std::size_t c) {
     const io::Contact& k = p.contacts[c];
+    const bool flip = k.i > k.j || (k.i == k.j && std::make_pair(k.sx, k.sy) < std::make_pair(0, 0));
+    return flip ? Key{k.j, k.i, -k.sx, -k.sy} : Key{k.i, k.j, k.sx, k.sy};
+  };
+  for (const io::Contact& k : p.contacts) {
     if (k.i >= p.discs.size() || k.j >= p.discs.size())
       throw io::InputError(file, k.line, "contact names a disc that does not exist");
     if (k.i == k.j && k.sx == 0 && k.sy == 0)
       throw io::InputError(file, k.line, "contact of disc " + disc_name(p, k.i) + " with itself at the same image");
-    const bool flip = k.i > k.j || (k.i == k.j && std::make_pair(k.sx, k.sy) < std::make_pair(0, 0));
-    keys.push_back({flip ? Key{k.j, k.i, -k.sx, -k.sy} : Key{k.i, k.j, k.sx, k.sy}, c});
   }
-  // Duplicates: bucket the keys by their first disc (counting sort, linear),
-  // then sort each bucket's few entries.
+  // Duplicates: bucket the contacts by the first disc of their key
+  // (counting sort, linear), then sort each bucket's few entries by key.
   std::vector<std::size_t> start(p.discs.size() + 1, 0);
-  for (const auto& key : keys) ++start[std::get<0>(key.first) + 1];
+  for (const io::Contact& k : p.contacts) ++start[std::min(k.i, k.j) + 1];
   for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
-  std::vector<std::pair<Key, std::size_t>> bucketed(keys.size());
+  std::vector<std::size_t> bucketed(p.contacts.size());
   {
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (const auto& key : keys) bucketed[fill[std::get<0>(key.first)]++] = key;
+    for (std::size_t c = 0; c < p.contacts.size(); ++c) bucketed[fill[std::min(p.contacts[c].i, p.contacts[c].j)]++] = c;
   }
-  keys.swap(bucketed);
+  const auto by_key = [&](std::size_t a, std::size_t b) { return std::make_pair(key_of(a), a) < std::make_pair(key_of(b), b); };
   for (std::size_t d = 0; d + 1 < start.size(); ++d)
-    std::sort(keys.begin() + static_cast<std::ptrdiff_t>(start[d]), keys.begin() + static_cast<std::ptrdiff_t>(start[d + 1]));
-  for (std::size_t a = 1; a < keys.size(); ++a) {
-    if (keys[a].first != keys[a - 1].first) continue;
-    const io::Contact& first = p.contacts[std::min(keys[a].second, keys[a - 1].second)];
-    const io::Contact& second = p.contacts[std::max(keys[a].second, keys[a - 1].second)];
+    std::sort(bucketed.begin() + static_cast<std::ptrdiff_t>(start[d]),
+              bucketed.begin() + static_cast<std::ptrdiff_t>(start[d + 1]), by_key);
+  for (std::size_t a = 1; a < bucketed.size(); ++a) {
+    if (key_of(bucketed[a]) != key_of(bucketed[a - 1])) continue;
+    const io::Contact& first = p.contacts[std::min(bucketed[a], bucketed[a - 1])];
+    const io::Contact& second = p.contacts[std::max(bucketed[a], bucketed[a - 1])];
     throw io::InputError(file, second.line,
                          "contact between discs " + disc_name(p, second.i) + " and " + disc_name(p, second.j) +
                              " at this image is listed twice (first at line " + std::to_string(first.line) + ")");

@@ -52,6 +52,9 @@ Eigen::Matrix2d contact_moment(const ContactNetwork& net, const std::vector<std:
 }
 
 using Index = std::ptrdiff_t;  // OpenMP loop counters are signed
+// Fewer cells or discs than this are measured on one thread: starting the
+// others would cost more than it saves.
+constexpr std::size_t parallel_threshold = 4096;
 
 }  // namespace
 
@@ -74,7 +77,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
   // The walk centres, compact: the disc loop below reads them in random
   // order.
   std::vector<Eigen::Vector2d> walk_centre(n_faces);
-#pragma omp parallel
+#pragma omp parallel if (n_faces >= parallel_threshold)
   {
     std::vector<Eigen::Vector2d> centres_polygon, contacts_polygon;
 #pragma omp for schedule(static)
@@ -110,7 +113,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
 
   // Disc areas and stresses.
   out.discs.resize(p.discs.size());
-#pragma omp parallel
+#pragma omp parallel if (p.discs.size() >= parallel_threshold)
   {
     std::vector<Eigen::Vector2d> disc_polygon;
 #pragma omp for schedule(static)
@@ -151,7 +154,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
 
   // Cell stress from the discs around each cell.
   std::size_t n_p_nonpositive = 0;
-#pragma omp parallel reduction(+ : n_p_nonpositive)
+#pragma omp parallel reduction(+ : n_p_nonpositive) if (n_faces >= parallel_threshold)
   {
     std::vector<std::size_t> around;
 #pragma omp for schedule(static)

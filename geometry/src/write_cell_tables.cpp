@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <exception>
 #include <string_view>
 #include <vector>
@@ -77,14 +78,13 @@ class Row {
   bool first_ = true, first_in_list_ = true;
 };
 
-// Writes a table atomically: the header, then the rows [0, n_rows), which
+// Writes a table into file: the header, then the rows [0, n_rows), which
 // format_rows(row, first, last) appends to a Row. Blocks of rows are
 // formatted in parallel and written in order, so the file is the same for
 // any number of threads.
 template <typename FormatRows>
-void write_table(const std::string& path, std::string_view header, std::size_t n_rows, const FormatRows& format_rows) {
+void write_table(io::AtomicFile& file, std::string_view header, std::size_t n_rows, const FormatRows& format_rows) {
   constexpr std::size_t rows_per_block = 2048;
-  io::AtomicFile file(path);
   file.write(header);
   const auto n_blocks = static_cast<std::ptrdiff_t>((n_rows + rows_per_block - 1) / rows_per_block);
   std::exception_ptr failure;
@@ -107,7 +107,6 @@ void write_table(const std::string& path, std::string_view header, std::size_t n
     }
   }
   if (failure) std::rethrow_exception(failure);
-  file.commit();
 }
 
 constexpr std::string_view cells_header =
@@ -262,12 +261,22 @@ void write_cell_tables(const io::Packing& packing, const CellDecomposition& d, c
   std::filesystem::create_directories(folder, error);
   if (error) throw std::runtime_error(folder + ": cannot create the output folder: " + error.message());
   const std::filesystem::path dir(folder);
-  write_table((dir / "cells.csv").string(), cells_header, d.measures.cells.size(),
+  // Each table is committed (fsync, rename) in the background while the
+  // next one is formatted; summary.json comes after all of them.
+  io::AtomicFile cells((dir / "cells.csv").string());
+  write_table(cells, cells_header, d.measures.cells.size(),
               [&](Row& row, std::size_t first, std::size_t last) { format_cells(row, packing, d, first, last); });
-  write_table((dir / "discs.csv").string(), discs_header, packing.discs.size(),
+  std::future<void> cells_committed = std::async(std::launch::async, [&] { cells.commit(); });
+  io::AtomicFile discs((dir / "discs.csv").string());
+  write_table(discs, discs_header, packing.discs.size(),
               [&](Row& row, std::size_t first, std::size_t last) { format_discs(row, packing, d, first, last); });
-  write_table((dir / "cell_neighbours.csv").string(), "cell_a,cell_b\n", d.measures.cell_neighbours.size(),
+  std::future<void> discs_committed = std::async(std::launch::async, [&] { discs.commit(); });
+  io::AtomicFile neighbours((dir / "cell_neighbours.csv").string());
+  write_table(neighbours, "cell_a,cell_b\n", d.measures.cell_neighbours.size(),
               [&](Row& row, std::size_t first, std::size_t last) { format_neighbours(row, d, first, last); });
+  neighbours.commit();
+  cells_committed.get();
+  discs_committed.get();
   io::AtomicFile summary((dir / "summary.json").string());
   summary.write(cell_summary(packing, d).dump(2) + "\n");
   summary.commit();

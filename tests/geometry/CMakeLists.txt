@@ -7,8 +7,9 @@ add_executable(geometry_tests
   tensor_measures_test.cpp
   cellify_app_test.cpp
   solver_sample_test.cpp
+  parallel_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE cellstress::geometry nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(geometry_tests PRIVATE cellstress::geometry nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX GTest::gtest_main)
 target_compile_definitions(geometry_tests PRIVATE
   CELLSTRESS_HANDMADE_DIR="${PROJECT_SOURCE_DIR}/data/handmade"
   CELLSTRESS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/samples"
