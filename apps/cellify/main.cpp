@@ -55,6 +55,10 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
               inv.max_torque_residual, inv.max_net_force_ratio);
   std::printf("  system stress (backbone): xx %.6g xy %.6g yy %.6g\n", m.system_stress_backbone(0, 0),
               0.5 * (m.system_stress_backbone(0, 1) + m.system_stress_backbone(1, 0)), m.system_stress_backbone(1, 1));
+  if (d.options.cell_shape == geometry::CellShape::conic)
+    std::printf("  cell shape: least-squares ellipse through the contact points; %zu of %zu cells (fewer than 5 "
+                "contacts or no ellipse) have the centres ellipse instead\n",
+                m.n_cells_conic_fallback, m.cells.size());
   for (const std::string& note : d.notes) std::printf("  note: %s\n", note.c_str());
   std::printf("  wrote %s/{cells.csv,discs.csv,cell_neighbours.csv,summary.json}\n", folder.c_str());
 }
@@ -80,7 +84,9 @@ int run(int argc, char** argv) {
       ("cell-stress", po::value(&cell_stress), "discs|boundary (default discs)")
       ("disc-weighting", po::value(&disc_weighting),
        "distinct|occurrence: a disc met twice around a cell counts once or twice (default distinct)")
-      ("cell-shape", po::value(&cell_shape), "centres|contacts (default centres)")
+      ("cell-shape", po::value(&cell_shape),
+       "centres|contacts|conic: second moments of the centre or contact polygon, or the least-squares ellipse "
+       "through the contact points (default centres)")
       ("gap-tolerance", po::value(&gap_tolerance),
        "largest gap accepted in a listed contact (default 1e-3 * mean radius)")
       ("svg", po::value(&svg), "also draw the packing and its cells into this SVG file")
@@ -119,7 +125,9 @@ int run(int argc, char** argv) {
   options.cell_stress = pick<geometry::CellStress>(
       "cell-stress", cell_stress, {{"discs", geometry::CellStress::discs}, {"boundary", geometry::CellStress::boundary}});
   options.cell_shape = pick<geometry::CellShape>(
-      "cell-shape", cell_shape, {{"centres", geometry::CellShape::centres}, {"contacts", geometry::CellShape::contacts}});
+      "cell-shape", cell_shape, {{"centres", geometry::CellShape::centres},
+                                    {"contacts", geometry::CellShape::contacts},
+                                    {"conic", geometry::CellShape::conic}});
   options.disc_weighting = pick<geometry::DiscWeighting>(
       "disc-weighting", disc_weighting,
       {{"distinct", geometry::DiscWeighting::distinct}, {"occurrence", geometry::DiscWeighting::per_occurrence}});

@@ -60,7 +60,11 @@ constexpr std::size_t parallel_threshold = 4096;
 
 ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options) {
   ChosenMeasures out;
-  out.shape = options.cell_shape == CellShape::centres ? cell.shape_centres : cell.shape_contacts;
+  switch (options.cell_shape) {
+    case CellShape::centres: out.shape = cell.shape_centres; break;
+    case CellShape::contacts: out.shape = cell.shape_contacts; break;
+    case CellShape::conic: out.shape = cell.conic_fitted ? cell.shape_conic : cell.shape_centres; break;
+  }
   out.stress = principal_stress(options.cell_stress == CellStress::discs ? cell.stress_discs : cell.stress_boundary);
   out.dtheta = wrap_axial_difference(out.stress.theta - out.shape.theta);
   out.tau_over_p = out.stress.h * std::sin(2 * out.dtheta);
@@ -107,6 +111,11 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       cell.contractible = faces.net_image[f] == Image{} && cell.area > 0;
       cell.shape_centres = second_moment_ellipse(centres_polygon);
       cell.shape_contacts = second_moment_ellipse(contacts_polygon);
+      if (options.cell_shape == CellShape::conic)
+        if (const std::optional<ShapeFit> conic = conic_ellipse(contacts_polygon)) {
+          cell.shape_conic = *conic;
+          cell.conic_fitted = true;
+        }
       cell.stress_boundary = symmetric_part(boundary_moment / cell.area);
     }
   }
@@ -189,6 +198,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     ++out.order_histogram[cell.order];
     if (!cell.simple) ++out.n_nonsimple_cells;
     if (!cell.contractible) ++out.invariants.n_noncontractible_faces;
+    if (options.cell_shape == CellShape::conic && !cell.conic_fitted) ++out.n_cells_conic_fallback;
   }
 
   out.cell_neighbours.reserve(em.edge_ids.size());

@@ -1,5 +1,7 @@
 #include "cellstress/geometry/tensor_measures.hpp"
 
+#include <Eigen/Dense>
+
 namespace cellstress::geometry {
 namespace {
 
@@ -102,6 +104,78 @@ ShapeFit second_moment_ellipse(const std::vector<Eigen::Vector2d>& polygon) {
   if (!(eigen.l2 > 0)) return fit;
   fit.aspect = std::sqrt(eigen.l1 / eigen.l2);
   if (!is_isotropic(eigen.l1, eigen.l2)) fit.theta = eigen.angle;
+  return fit;
+}
+
+std::optional<ShapeFit> conic_ellipse(const std::vector<Eigen::Vector2d>& points) {
+  const std::size_t n = points.size();
+  if (n < 5) return std::nullopt;
+  Eigen::Vector2d mean{0, 0};
+  for (const Eigen::Vector2d& x : points) mean += x;
+  mean /= static_cast<double>(n);
+  double spread = 0;
+  for (const Eigen::Vector2d& x : points) spread += (x - mean).squaredNorm();
+  spread = std::sqrt(spread / static_cast<double>(n));
+  if (!(spread > 0) || !std::isfinite(spread)) return std::nullopt;
+  // Scatter matrices of the quadratic part (x^2, xy, y^2) and the linear
+  // part (x, y, 1) of the design matrix.
+  Eigen::Matrix3d s1 = Eigen::Matrix3d::Zero(), s2 = Eigen::Matrix3d::Zero(), s3 = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector2d& point : points) {
+    const Eigen::Vector2d x = (point - mean) / spread;
+    const Eigen::Vector3d quadratic(x.x() * x.x(), x.x() * x.y(), x.y() * x.y()), linear(x.x(), x.y(), 1);
+    s1 += quadratic * quadratic.transpose();
+    s2 += quadratic * linear.transpose();
+    s3 += linear * linear.transpose();
+  }
+  // Points on a line leave s3 singular.
+  const Eigen::FullPivLU<Eigen::Matrix3d> s3_lu(s3);
+  if (!s3_lu.isInvertible()) return std::nullopt;
+  const Eigen::Matrix3d t = -s3_lu.solve(s2.transpose());  // linear part = t * quadratic part
+  const Eigen::Matrix3d reduced = s1 + s2 * t;
+  // The residual form of the quadratic part: positive semidefinite, with a
+  // null vector for an exact fit. Two or more (fewer than 5 distinct points)
+  // leave the conic undetermined.
+  const Eigen::Vector3d residual_form = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(reduced, Eigen::EigenvaluesOnly).eigenvalues();
+  if (!(residual_form(1) > 1e-9 * residual_form(2))) return std::nullopt;
+  // Multiply by the inverse of the constraint matrix [[0, 0, 2], [0, -1, 0], [2, 0, 0]].
+  Eigen::Matrix3d m;
+  m.row(0) = reduced.row(2) / 2;
+  m.row(1) = -reduced.row(1);
+  m.row(2) = reduced.row(0) / 2;
+  const Eigen::EigenSolver<Eigen::Matrix3d> eigen(m);
+  if (eigen.info() != Eigen::Success) return std::nullopt;
+  // Exactly one eigenvector satisfies the ellipse constraint 4AC - B^2 > 0.
+  std::optional<Eigen::Vector3d> quadratic;
+  double best = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d v = eigen.eigenvectors().col(k).real();
+    const double constraint = (4 * v(0) * v(2) - v(1) * v(1)) / v.squaredNorm();
+    if (constraint > best) {
+      best = constraint;
+      quadratic = v;
+    }
+  }
+  if (!quadratic) return std::nullopt;
+  const Eigen::Vector3d q = *quadratic, l = t * q;
+  // Centre where the gradient vanishes; the conic there is
+  // (x - c)^T Q (x - c) = -f_centre with Q = [[A, B/2], [B/2, C]].
+  const double a = q(0), b = q(1) / 2, c = q(2), d = l(0) / 2, e = l(1) / 2, f = l(2);
+  const double det = a * c - b * b;
+  const Eigen::Vector2d centre((b * e - c * d) / det, (b * d - a * e) / det);
+  const double f_centre = f + d * centre.x() + e * centre.y();
+  // A real ellipse: Q definite with -f_centre of its sign. Its semi-axes
+  // squared are -f_centre / (eigenvalues of Q).
+  const double sign = f_centre < 0 ? 1.0 : -1.0;
+  const SymmetricEigen form = symmetric_eigen(sign * a, sign * b, sign * c);
+  if (!(form.l2 > 0) || !(f_centre != 0)) return std::nullopt;
+  ShapeFit fit;
+  fit.aspect = std::sqrt(form.l1 / form.l2);
+  // The major axis lies along the eigenvector of the smaller eigenvalue.
+  if (!is_isotropic(1 / form.l2, 1 / form.l1)) {
+    double angle = form.angle + M_PI / 2;
+    if (angle >= M_PI) angle -= M_PI;
+    fit.theta = angle;
+  }
   return fit;
 }
 

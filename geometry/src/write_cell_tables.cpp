@@ -185,6 +185,15 @@ void format_neighbours(Row& row, const CellDecomposition& d, std::size_t first, 
   }
 }
 
+const char* cell_shape_name(CellShape shape) {
+  switch (shape) {
+    case CellShape::centres: return "centres";
+    case CellShape::contacts: return "contacts";
+    case CellShape::conic: return "conic";
+  }
+  return "";
+}
+
 nlohmann::ordered_json stress_json(const Eigen::Matrix2d& s) {
   return {{"xx", s(0, 0)}, {"xy", 0.5 * (s(0, 1) + s(1, 0))}, {"yy", s(1, 1)}};
 }
@@ -237,7 +246,7 @@ nlohmann::ordered_json cell_summary(const io::Packing& p, const CellDecompositio
   j["system_stress_backbone"] = stress_json(m.system_stress_backbone);
   j["lx"] = p.lx;
   j["ly"] = p.ly;
-  j["cell_shape"] = d.options.cell_shape == CellShape::centres ? "centres" : "contacts";
+  j["cell_shape"] = cell_shape_name(d.options.cell_shape);
   j["cell_stress"] = d.options.cell_stress == CellStress::discs ? "discs" : "boundary";
   j["disc_weighting"] = d.options.disc_weighting == DiscWeighting::distinct ? "distinct" : "per_occurrence";
   j["contacts_from"] = d.network.from_overlaps ? "overlaps" : "listed";
@@ -252,6 +261,7 @@ nlohmann::ordered_json cell_summary(const io::Packing& p, const CellDecompositio
   j["n_noncontractible_faces"] = inv.n_noncontractible_faces;
   j["n_nonsimple_cells"] = m.n_nonsimple_cells;
   j["n_cells_p_nonpositive"] = m.n_cells_p_nonpositive;
+  if (d.options.cell_shape == CellShape::conic) j["n_cells_conic_fallback"] = m.n_cells_conic_fallback;
   j["notes"] = d.notes;
   return j;
 }

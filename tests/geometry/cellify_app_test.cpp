@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -95,6 +97,35 @@ TEST(CellifyApp, OptionsReachTheSummary) {
   EXPECT_EQ(summary["cell_shape"], "contacts");
   EXPECT_EQ(summary["rattler_threshold"], 3);
   EXPECT_EQ(summary["contacts_from"], "listed");
+  EXPECT_FALSE(summary.contains("n_cells_conic_fallback"));
+  fs::remove_all(out);
+}
+
+TEST(CellifyApp, ConicShapeCountsTheCellsThatFallBack) {
+  // 66 triangles (3 contact points) and one regular hexagon, whose contact
+  // points lie on a circle.
+  const fs::path out = fresh_folder("conic");
+  ASSERT_EQ(run_cellify(handmade + "/hexagonal_vacancy.packing -o " + out.string() + " --cell-shape conic"), 0);
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["cell_shape"], "conic");
+  EXPECT_EQ(summary["n_cells_conic_fallback"], 66);
+  std::ifstream cells(out / "cells.csv");
+  std::string line;
+  std::getline(cells, line);
+  int hexagons = 0;
+  while (std::getline(cells, line)) {
+    std::vector<std::string> fields;
+    for (std::size_t at = 0, comma; at <= line.size(); at = comma + 1) {
+      comma = std::min(line.find(',', at), line.size());
+      fields.push_back(line.substr(at, comma - at));
+    }
+    if (fields[1] != "6") continue;
+    ++hexagons;
+    EXPECT_NEAR(std::stod(fields[5]), 1, 1e-12);  // aspect
+    EXPECT_EQ(fields[6], "nan");                  // theta_c: a circle has no axis
+  }
+  EXPECT_EQ(hexagons, 1);
   fs::remove_all(out);
 }
 

@@ -178,6 +178,37 @@ TEST(SquareTriangleTiling, StripsOfSquaresAndTriangles) {
     EXPECT_NEAR(cell.area, cell.order == 4 ? a * a : std::sqrt(3.0) / 4 * a * a, kTight);
 }
 
+// The vacancy of a centred rectangular lattice (rows b apart along x, c
+// apart along y, equal radii) is a hexagon whose contact points are its
+// edge midpoints (+-3b/4, +-c/2) and (0, +-c): they lie on the ellipse of
+// semi-axes sqrt(3) b / 2 along x and c along y. Its triangles have too few
+// contact points for a conic and fall back to the centres ellipse.
+TEST(CentredRectangularLattice, ConicShapeOfAVacancyAndFallbackForTriangles) {
+  const double b = 0.96, c = 0.7, r = 0.5;
+  const io::Packing full = testing::centred_rectangular_lattice(6, 4, b, c, r);
+  Options options;
+  options.cell_shape = CellShape::conic;
+  const CellDecomposition d = analyse(testing::remove_discs(full, {2 * 6 + 2}), options);
+  ASSERT_EQ(d.measures.order_histogram.at(6), 1u);
+  EXPECT_EQ(d.measures.n_cells_conic_fallback, d.measures.order_histogram.at(3));
+  EXPECT_EQ(d.measures.n_cells_conic_fallback + 1, d.measures.cells.size());
+  for (const CellMeasures& cell : d.measures.cells) {
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
+    if (cell.order == 6) {
+      ASSERT_TRUE(cell.conic_fitted);
+      EXPECT_NEAR(chosen.shape.aspect, std::sqrt(3.0) / 2 * b / c, 1e-12);
+      expect_axial_near(chosen.shape.theta, 0, 1e-12);
+      // The hexagon is an affine image of a regular one: its conic and both
+      // second-moment ellipses are the images of concentric circles.
+      EXPECT_NEAR(cell.shape_centres.aspect, chosen.shape.aspect, 1e-12);
+      EXPECT_NEAR(cell.shape_contacts.aspect, chosen.shape.aspect, 1e-12);
+    } else {
+      EXPECT_FALSE(cell.conic_fitted);
+      EXPECT_EQ(chosen.shape.aspect, cell.shape_centres.aspect);
+    }
+  }
+}
+
 // Isosceles triangles of base b and height c in a rectangular box, loaded
 // by overlaps of two sizes: disc stress derived in data/handmade/README.md.
 TEST(CentredRectangularLattice, LoadedLatticeMatchesTheHandDerivation) {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "cellstress/geometry/tensor_measures.hpp"
 
@@ -82,6 +84,88 @@ TEST(SecondMomentEllipse, ContactTriangleOfTouchingDiscsTurnsByNinetyDegrees) {
   EXPECT_NEAR(std::cos(2 * contact_fit.theta), 1, 1e-12);
   EXPECT_GT(centre_fit.aspect, 1.2);
   EXPECT_GT(contact_fit.aspect, 1.2);
+}
+
+// n points at parameters t_k on the ellipse of semi-axes a >= b whose major
+// axis makes angle theta with x, centred at c.
+std::vector<Eigen::Vector2d> on_ellipse(double a, double b, double theta, Eigen::Vector2d c,
+                                        const std::vector<double>& parameters) {
+  std::vector<Eigen::Vector2d> points;
+  for (double t : parameters) {
+    const Eigen::Vector2d local(a * std::cos(t), b * std::sin(t));
+    points.push_back(c + Eigen::Vector2d(std::cos(theta) * local.x() - std::sin(theta) * local.y(),
+                                         std::sin(theta) * local.x() + std::cos(theta) * local.y()));
+  }
+  return points;
+}
+
+TEST(ConicEllipse, PointsOnAnEllipseGiveItsAxesAndAngle) {
+  // Unevenly spread points, 5 (the conic through them) to 9 of them.
+  const std::vector<double> all = {0.1, 0.9, 1.7, 2.2, 3.5, 4.1, 4.9, 5.6, 6.0};
+  for (std::size_t n = 5; n <= all.size(); ++n) {
+    SCOPED_TRACE(n);
+    const std::vector<double> t(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::optional<ShapeFit> fit = conic_ellipse(on_ellipse(3, 1.25, 0.7, {0, 0}, t));
+    ASSERT_TRUE(fit.has_value());
+    EXPECT_NEAR(fit->aspect, 2.4, 1e-12);
+    EXPECT_NEAR(fit->theta, 0.7, 1e-12);
+  }
+}
+
+TEST(ConicEllipse, RotatedAndTranslatedCopiesGiveTheRotatedAngle) {
+  const std::vector<double> t = {0.3, 1.1, 2.0, 2.9, 4.0, 5.2};
+  for (double theta : {0.0, 0.4, M_PI / 2, 2.5, 3.1}) {
+    SCOPED_TRACE(theta);
+    // Far from the origin, as cells of a large box are.
+    const std::optional<ShapeFit> fit = conic_ellipse(on_ellipse(1.6, 1.0, theta, {412.5, 96.25}, t));
+    ASSERT_TRUE(fit.has_value());
+    EXPECT_NEAR(fit->aspect, 1.6, 1e-12);
+    EXPECT_NEAR(std::sin(2 * (fit->theta - theta)), 0, 1e-12);  // equal modulo pi
+    EXPECT_GE(fit->theta, 0);
+    EXPECT_LT(fit->theta, M_PI);
+  }
+}
+
+TEST(ConicEllipse, CircleHasNoAxis) {
+  const std::optional<ShapeFit> fit = conic_ellipse(on_ellipse(2, 2, 0, {5, -3}, {0.2, 1.0, 2.5, 3.0, 4.4, 5.9}));
+  ASSERT_TRUE(fit.has_value());
+  EXPECT_NEAR(fit->aspect, 1, 1e-12);
+  EXPECT_TRUE(std::isnan(fit->theta));
+}
+
+TEST(ConicEllipse, NoisyPointsGiveANearbyEllipse) {
+  std::vector<Eigen::Vector2d> points = on_ellipse(2, 1, 0.3, {1, 1}, {0, 0.7, 1.4, 2.1, 2.8, 3.5, 4.2, 4.9, 5.6});
+  for (std::size_t k = 0; k < points.size(); ++k) points[k] += 0.01 * Eigen::Vector2d(std::sin(7.0 * k), std::cos(5.0 * k));
+  const std::optional<ShapeFit> fit = conic_ellipse(points);
+  ASSERT_TRUE(fit.has_value());
+  EXPECT_NEAR(fit->aspect, 2, 0.05);
+  EXPECT_NEAR(fit->theta, 0.3, 0.02);
+}
+
+TEST(ConicEllipse, DegenerateInputsGiveNoFit) {
+  const std::vector<Eigen::Vector2d> four = on_ellipse(2, 1, 0.3, {0, 0}, {0, 1, 2, 3});
+  EXPECT_FALSE(conic_ellipse(four).has_value());  // fewer than 5 points
+  std::vector<Eigen::Vector2d> repeated = four;
+  repeated.push_back(four[0]);
+  EXPECT_FALSE(conic_ellipse(repeated).has_value());  // 5 points, 4 distinct
+  std::vector<Eigen::Vector2d> line;
+  for (int k = 0; k < 7; ++k) line.emplace_back(1.0 + k, 2.0 - 0.5 * k);
+  EXPECT_FALSE(conic_ellipse(line).has_value());  // collinear
+  const std::vector<Eigen::Vector2d> same(6, Eigen::Vector2d(3, 4));
+  EXPECT_FALSE(conic_ellipse(same).has_value());
+}
+
+TEST(ConicEllipse, IsEllipseSpecific) {
+  // Points on the hyperbola x y = 1 (both branches) still give an ellipse:
+  // the constraint 4AC - B^2 = 1 admits no other conic. The data are
+  // symmetric under x <-> y and under x -> -x, y -> -y; the fit here is the
+  // circle about the origin.
+  std::vector<Eigen::Vector2d> hyperbola;
+  for (double x : {0.5, 1.0, 2.0, -0.5, -1.0, -2.0}) hyperbola.emplace_back(x, 1 / x);
+  const std::optional<ShapeFit> fit = conic_ellipse(hyperbola);
+  ASSERT_TRUE(fit.has_value());
+  EXPECT_NEAR(fit->aspect, 1, 1e-12);
+  EXPECT_TRUE(std::isnan(fit->theta));
 }
 
 }  // namespace

@@ -47,11 +47,16 @@ struct CellMeasures {
   Eigen::Vector2d centre{0, 0};    // wrapped into the box
   double area = 0;                 // V^c, signed
   ShapeFit shape_centres, shape_contacts;
+  // Only with Options::cell_shape == conic: the least-squares ellipse
+  // through the contact points, and whether it exists.
+  ShapeFit shape_conic;
+  bool conic_fitted = false;
   SymmetricTensor stress_discs, stress_boundary;
 };
 
 // The shape and stress that Options::cell_shape and Options::cell_stress
-// choose, analysed, with their angle difference.
+// choose (for conic, the centres ellipse where the fit failed), analysed,
+// with their angle difference.
 struct ChosenMeasures {
   ShapeFit shape;
   PrincipalStress stress;
@@ -94,6 +99,7 @@ struct Measures {
   std::map<std::size_t, std::size_t> order_histogram;
   std::size_t n_nonsimple_cells = 0;
   std::size_t n_cells_p_nonpositive = 0;  // chosen cell stress with p <= 0 (h is NaN)
+  std::size_t n_cells_conic_fallback = 0; // cell_shape conic: cells given the centres ellipse
   Invariants invariants;
 };
 

@@ -17,10 +17,12 @@ enum class DiscWeighting {
   per_occurrence  // once per occurrence on the boundary walk
 };
 
-// Which polygon gives a cell's second-moment ellipse (METHOD.md section 5).
+// Which ellipse gives a cell's shape (METHOD.md section 5).
 enum class CellShape {
-  centres,   // polygon through the boundary disc centres (default)
-  contacts,  // polygon through the boundary contact points
+  centres,   // second moments of the polygon through the boundary disc centres (default)
+  contacts,  // second moments of the polygon through the boundary contact points
+  conic,     // least-squares ellipse through the boundary contact points (conic_ellipse);
+             // the centres ellipse where that fails (fewer than 5 points, not an ellipse)
 };
 
 struct Options {

@@ -3,6 +3,7 @@
 // (METHOD.md sections 4 and 5).
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,6 +49,19 @@ struct ShapeFit {
   double aspect = NAN;  // a/b >= 1; NaN for a degenerate polygon (zero area or a line)
 };
 ShapeFit second_moment_ellipse(const std::vector<Eigen::Vector2d>& polygon);
+
+// The least-squares ellipse through points: the direct fit of Fitzgibbon,
+// Pilu and Fisher (1999) in the numerically stable form of Halir and
+// Flusser (1998). Of the conics A x^2 + B xy + C y^2 + D x + E y + F = 0
+// with 4AC - B^2 = 1 it takes the one with the least sum of squared
+// algebraic residuals; the points are first moved to their mean and scaled
+// to unit RMS distance (neither changes the axes' angle or ratio). Points on
+// an ellipse give that ellipse exactly (to round-off); any 5 points in
+// general position give the conic through them.
+// Returns nothing for fewer than 5 points, for points that leave the fit
+// undetermined (all on a line, or fewer than 5 distinct), and when the best
+// conic is not a real ellipse.
+std::optional<ShapeFit> conic_ellipse(const std::vector<Eigen::Vector2d>& points);
 
 // Central second moments of area of a closed polygon (Green's theorem),
 // M = integral over the polygon of (x - c)(x - c)^T, signed like the area.
