@@ -94,7 +94,7 @@ void read_discs(LineReader& reader, std::string& line, const std::vector<std::st
   const std::int64_t count = parse_section_header(reader, header, disc_columns, at);
   const std::size_t columns = header.size() - 2;
   packing.has_velocities = at[d_vx] >= 0;
-  packing.discs.reserve(detail::reserve_for_count(count));
+  packing.discs.reserve(detail::reserve_for_count(count, reader.remaining_bytes()));
   std::vector<std::string_view> fields;
   for (std::int64_t k = 0; k < count; ++k) {
     next_row(reader, line, "disc", k, count, columns, fields);
@@ -132,7 +132,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
   const std::size_t columns = header.size() - 2;
   const bool has_points = at[c_px] >= 0;
   packing.has_forces = true;
-  packing.contacts.reserve(detail::reserve_for_count(count));
+  packing.contacts.reserve(detail::reserve_for_count(count, reader.remaining_bytes()));
   std::vector<std::string_view> fields;
   auto disc_index = [&](std::string_view token, const char* which) {
     std::int64_t id = detail::parse_int(reader, token, std::string("contact ") + which);

@@ -57,29 +57,33 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts) {
-  struct Entry {
-    std::size_t i, j;
-    int sx, sy;
-    std::size_t index;
-    bool operator<(const Entry& other) const {
-      return std::tie(i, j, sx, sy, index) < std::tie(other.i, other.j, other.sx, other.sy, other.index);
-    }
-    bool same_contact(const Entry& other) const {
-      return std::tie(i, j, sx, sy) == std::tie(other.i, other.j, other.sx, other.sy);
-    }
-  };
-  std::vector<Entry> entries;
-  entries.reserve(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
+  // The canonical key: (i, j, s) with i < j, or s > 0 for a self-contact.
+  using Key = std::tuple<std::size_t, std::size_t, int, int>;
+  const auto key_of = [&](std::size_t k) {
     const Contact& c = contacts[k];
     const bool forward = c.i < c.j || (c.i == c.j && std::make_pair(c.sx, c.sy) > std::make_pair(0, 0));
-    entries.push_back(forward ? Entry{c.i, c.j, c.sx, c.sy, k} : Entry{c.j, c.i, -c.sx, -c.sy, k});
+    return forward ? Key{c.i, c.j, c.sx, c.sy} : Key{c.j, c.i, -c.sx, -c.sy};
+  };
+  // Bucket the contacts by the first disc of their key (counting sort), then
+  // sort each bucket's few entries by key and list position.
+  std::size_t n_buckets = 0;
+  for (const Contact& c : contacts) n_buckets = std::max(n_buckets, std::min(c.i, c.j) + 1);
+  std::vector<std::size_t> start(n_buckets + 1, 0);
+  for (const Contact& c : contacts) ++start[std::min(c.i, c.j) + 1];
+  for (std::size_t b = 1; b <= n_buckets; ++b) start[b] += start[b - 1];
+  std::vector<std::size_t> order(contacts.size());
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < contacts.size(); ++k) order[fill[std::min(contacts[k].i, contacts[k].j)]++] = k;
   }
-  std::sort(entries.begin(), entries.end());
   std::optional<std::pair<std::size_t, std::size_t>> first;
-  for (std::size_t k = 1; k < entries.size(); ++k)
-    if (entries[k].same_contact(entries[k - 1]) && (!first || entries[k].index < first->second))
-      first = std::make_pair(entries[k - 1].index, entries[k].index);
+  for (std::size_t b = 0; b < n_buckets; ++b) {
+    const auto from = order.begin() + static_cast<std::ptrdiff_t>(start[b]);
+    const auto to = order.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
+    std::sort(from, to, [&](std::size_t x, std::size_t y) { return std::make_pair(key_of(x), x) < std::make_pair(key_of(y), y); });
+    for (auto it = from; it != to && it + 1 != to; ++it)
+      if (key_of(*it) == key_of(*(it + 1)) && (!first || *(it + 1) < first->second)) first = std::make_pair(*it, *(it + 1));
+  }
   return first;
 }
 

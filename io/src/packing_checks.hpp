@@ -24,7 +24,8 @@ void wrap_discs_into_box(Packing& packing, const std::string& file);
 
 // The first contact of `contacts` (in list order) that repeats an earlier
 // one, as (earlier index, later index); a contact and its mirror
-// (j, i, -s) are the same contact. Sorts a copy of the keys: O(n log n).
+// (j, i, -s) are the same contact. Buckets the contacts by disc: linear
+// time but for sorting each disc's few contacts.
 std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts);
 
 // "contact 3-7 image (1,0)", for messages.

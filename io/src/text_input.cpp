@@ -1,12 +1,25 @@
 #include "text_input.hpp"
 
 #include <charconv>
+#include <algorithm>
 #include <cmath>
 #include <system_error>
 
 namespace cellstress::io::detail {
 
-LineReader::LineReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
+LineReader::LineReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {
+  const std::istream::pos_type here = in_.tellg();
+  if (here == std::istream::pos_type(-1)) return;
+  if (in_.seekg(0, std::ios::end)) size_ = static_cast<std::int64_t>(in_.tellg());
+  in_.clear();
+  in_.seekg(here);
+}
+
+std::int64_t LineReader::remaining_bytes() const {
+  if (size_ < 0) return -1;
+  const std::istream::pos_type here = in_.tellg();
+  return here == std::istream::pos_type(-1) ? -1 : std::max<std::int64_t>(0, size_ - static_cast<std::int64_t>(here));
+}
 
 bool LineReader::next(std::string& line) {
   if (!std::getline(in_, line)) return false;
@@ -121,9 +134,9 @@ std::int64_t parse_count(const LineReader& reader, std::string_view token, const
   return count;
 }
 
-std::size_t reserve_for_count(std::int64_t count) {
-  constexpr std::int64_t trusted = 1 << 16;
-  return static_cast<std::size_t>(count < trusted ? count : trusted);
+std::size_t reserve_for_count(std::int64_t count, std::int64_t remaining_bytes) {
+  const std::int64_t trusted = std::max<std::int64_t>(1 << 16, remaining_bytes / 2);
+  return static_cast<std::size_t>(std::max<std::int64_t>(0, std::min(count, trusted)));
 }
 
 }  // namespace cellstress::io::detail

@@ -26,6 +26,8 @@ class LineReader {
   bool next_content(std::string& line);
 
   long line_number() const { return line_number_; }  // of the last line read; 0 before any
+  // Bytes left to read, or -1 when the input cannot tell (not seekable).
+  std::int64_t remaining_bytes() const;
   const std::string& name() const { return name_; }
 
   // InputError at the last line read.
@@ -33,6 +35,7 @@ class LineReader {
 
  private:
   std::istream& in_;
+  std::int64_t size_ = -1;  // of the whole input, -1 if unknown
   std::string name_;
   long line_number_ = 0;
 };
@@ -59,9 +62,11 @@ std::int64_t parse_count(const LineReader& reader, std::string_view token, const
 // low enough that count arithmetic cannot overflow. Memory is never
 // reserved from a count alone (see reserve_for_count).
 constexpr std::int64_t max_count = std::int64_t{1} << 40;
-// How many elements to reserve for a claimed count: the claim is trusted
-// only up to a size that is cheap to allocate.
-std::size_t reserve_for_count(std::int64_t count);
+// How many elements to reserve for a claimed count of rows: the claim is
+// trusted up to a size that is cheap to allocate, or, when the input's
+// remaining size is known (remaining_bytes >= 0), up to the number of lines
+// it can still hold (every row takes at least two bytes).
+std::size_t reserve_for_count(std::int64_t count, std::int64_t remaining_bytes = -1);
 
 // Number of significant digits written in a decimal real ("0.00120" -> 3,
 // "1.5e-3" -> 2): tells how precisely a tool printed its numbers.

@@ -267,6 +267,23 @@ TEST(NativeFormatErrors, ContactListedTwiceAsItsMirror) {
       8, "is listed twice (first at line 7)");
 }
 
+TEST(NativeFormatErrors, TheFirstRepeatInListOrderIsReported) {
+  // Line 10 repeats line 9 (as its mirror), line 11 repeats line 8 and line
+  // 12 line 9 again: line 10 is the first repeat, whichever disc it sorts
+  // under.
+  expect_error(
+      "cellstress-packing 1\nbox 4 4\ndiscs 3 id x y r\n1 0 0 0.5\n2 1 0 0.5\n3 2 0 0.5\n"
+      "contacts 5 i j sx sy fx fy\n1 2 0 0 -1 0\n3 2 0 0 1 0\n2 3 0 0 -1 0\n2 1 0 0 1 0\n3 2 0 0 1 0\nend\n",
+      10, "is listed twice (first at line 9)");
+}
+
+TEST(NativeFormatErrors, AHugeClaimedCountIsNotTrusted) {
+  // A count far beyond what the file can hold is an error, found without
+  // reserving memory for the claim.
+  expect_error("cellstress-packing 1\nbox 2 2\ndiscs 1000000000000 id x y r\n1 0 0 0.5\nend\n", 5,
+               "the discs section has 1 rows, its header says 1000000000000");
+}
+
 TEST(NativeFormatErrors, UnknownSectionAndColumn) {
   expect_error("cellstress-packing 1\nbox 2 2\ndiscs 0 id x y r\nbonds 0\nend\n", 4, "unexpected line starting 'bonds'");
   expect_error("cellstress-packing 1\nmeta a b\nboxes 2 2\n", 3, "expected 'meta KEY VALUE' or 'box LX LY'");
