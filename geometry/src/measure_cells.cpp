@@ -201,10 +201,6 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
     if (options.cell_shape == CellShape::conic && !cell.conic_fitted) ++out.n_cells_conic_fallback;
   }
 
-  out.cell_neighbours.reserve(em.edge_ids.size());
-  for (std::size_t k = 0; k < em.edge_ids.size(); ++k)
-    out.cell_neighbours.emplace_back(faces.face_of[2 * k], faces.face_of[2 * k + 1]);
-
   // System stresses and invariants.
   const double box_area = p.lx * p.ly;
   out.system_stress = contact_moment(net, nullptr) / box_area;

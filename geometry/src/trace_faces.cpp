@@ -9,6 +9,9 @@ Faces trace_faces(const Embedding& em) {
   faces.face_of.assign(n_half, unvisited);
   faces.source_image.resize(n_half);
   faces.walk.reserve(n_half);
+  // Cells have at least 3 edges but for rare ones.
+  faces.face_start.reserve(n_half / 3 + 2);
+  faces.net_image.reserve(n_half / 3 + 1);
   faces.face_start.push_back(0);
   for (std::size_t first = 0; first < n_half; ++first) {
     if (faces.face_of[first] != unvisited) continue;

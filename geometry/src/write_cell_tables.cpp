@@ -180,7 +180,7 @@ void format_discs(Row& row, const io::Packing& p, const CellDecomposition& d, st
 
 void format_neighbours(Row& row, const CellDecomposition& d, std::size_t first, std::size_t last) {
   for (std::size_t k = first; k < last; ++k) {
-    const auto& [a, b] = d.measures.cell_neighbours[k];
+    const auto [a, b] = d.faces.cells_beside(k);
     row.integer(static_cast<long long>(a)).integer(static_cast<long long>(b)).end();
   }
 }
@@ -282,7 +282,7 @@ void write_cell_tables(const io::Packing& packing, const CellDecomposition& d, c
               [&](Row& row, std::size_t first, std::size_t last) { format_discs(row, packing, d, first, last); });
   std::future<void> discs_committed = std::async(std::launch::async, [&] { discs.commit(); });
   io::AtomicFile neighbours((dir / "cell_neighbours.csv").string());
-  write_table(neighbours, "cell_a,cell_b\n", d.measures.cell_neighbours.size(),
+  write_table(neighbours, "cell_a,cell_b\n", d.embedding.edge_ids.size(),
               [&](Row& row, std::size_t first, std::size_t last) { format_neighbours(row, d, first, last); });
   neighbours.commit();
   cells_committed.get();

@@ -76,7 +76,8 @@ TEST(HexagonalLattice, AllCellsAreTrianglesAndEveryDiscHasSixContacts) {
   expect_isotropic(d.measures.system_stress_backbone, disc_stress, kTight);
   // Every cell borders three others.
   std::vector<int> neighbours(d.measures.cells.size(), 0);
-  for (const auto& [a_cell, b_cell] : d.measures.cell_neighbours) {
+  for (std::size_t k = 0; k < d.embedding.edge_ids.size(); ++k) {
+    const auto [a_cell, b_cell] = d.faces.cells_beside(k);
     EXPECT_NE(a_cell, b_cell);
     ++neighbours[a_cell];
     ++neighbours[b_cell];
@@ -308,8 +309,8 @@ TEST(SelfContact, OneDiscTouchingItsFourImagesIsOneSquareCell) {
   EXPECT_NEAR(d.measures.discs[0].area, l * l, kTight);
   expect_isotropic(d.measures.discs[0].stress(), 2 * arm * fn / (l * l), kTight);
   EXPECT_EQ(d.measures.n_nonsimple_cells, 1u);
-  ASSERT_EQ(d.measures.cell_neighbours.size(), 2u);
-  EXPECT_EQ(d.measures.cell_neighbours[0], std::make_pair(std::size_t{0}, std::size_t{0}));
+  ASSERT_EQ(d.embedding.edge_ids.size(), 2u);
+  EXPECT_EQ(d.faces.cells_beside(0), std::make_pair(std::size_t{0}, std::size_t{0}));
 }
 
 TEST(SelfContact, TouchingOnlyAlongXLeavesTwoNonContractibleFaces) {

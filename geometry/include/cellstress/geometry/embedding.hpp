@@ -22,6 +22,7 @@
 // flags the clockwise walk around a backbone that does not wrap the box).
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -77,6 +78,9 @@ struct Faces {
   std::vector<Image> source_image;
 
   std::size_t n_faces() const { return net_image.size(); }
+  // The cells on the two sides of embedded edge k (left of half-edges 2k
+  // and 2k+1): the rows of cell_neighbours.csv.
+  std::pair<std::size_t, std::size_t> cells_beside(std::size_t k) const { return {face_of[2 * k], face_of[2 * k + 1]}; }
 };
 
 Faces trace_faces(const Embedding& embedding);

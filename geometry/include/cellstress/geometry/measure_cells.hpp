@@ -13,7 +13,6 @@
 // - per disc: z, rattler flag, area A^g (signed polygon of its contact points
 //   and the centres of the cells between them), A^g sigma^g = -sum l (x) f,
 //   torque residual;
-// - cell neighbours: one pair of faces per backbone contact edge;
 // - system stresses over all and over backbone contacts, z statistics, the
 //   order histogram and the invariants.
 // Cells and discs are measured in parallel (OpenMP); every sum runs in a
@@ -40,18 +39,18 @@ namespace cellstress::geometry {
 
 // Cell c is face c of Faces; its boundary walk (discs and images) is there.
 struct CellMeasures {
-  std::uint32_t order = 0;         // number of boundary edges
-  bool simple = true;              // no disc met twice
-  bool contractible = true;        // a topological disc: net image offset zero and area > 0
-  Image walk_frame;                // the centre in the walk's frame is centre + walk_frame (lx, ly), up to rounding
   Eigen::Vector2d centre{0, 0};    // wrapped into the box
   double area = 0;                 // V^c, signed
   ShapeFit shape_centres, shape_contacts;
   // Only with Options::cell_shape == conic: the least-squares ellipse
-  // through the contact points, and whether it exists.
+  // through the contact points (conic_fitted: where it exists).
   ShapeFit shape_conic;
-  bool conic_fitted = false;
   SymmetricTensor stress_discs, stress_boundary;
+  Image walk_frame;                // the centre in the walk's frame is centre + walk_frame (lx, ly), up to rounding
+  std::uint32_t order = 0;         // number of boundary edges
+  bool simple = true;              // no disc met twice
+  bool contractible = true;        // a topological disc: net image offset zero and area > 0
+  bool conic_fitted = false;
 };
 
 // The shape and stress that Options::cell_shape and Options::cell_stress
@@ -92,7 +91,6 @@ struct Invariants {
 struct Measures {
   std::vector<CellMeasures> cells;
   std::vector<DiscMeasures> discs;
-  std::vector<std::pair<std::size_t, std::size_t>> cell_neighbours;  // per backbone edge
   Eigen::Matrix2d system_stress = Eigen::Matrix2d::Zero();           // all contacts
   Eigen::Matrix2d system_stress_backbone = Eigen::Matrix2d::Zero();  // backbone contacts
   double z_mean = NAN, z_std = NAN;  // over backbone discs (population standard deviation)
