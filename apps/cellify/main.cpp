@@ -2,11 +2,13 @@
 // cells.csv, discs.csv, cell_neighbours.csv and summary.json
 // (docs/cell-tables.md). Exit status: 0 done, 1 bad input, 2 bad usage.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
 
 #include <boost/program_options.hpp>
+#include <omp.h>
 
 #include "cellstress/geometry/analyse_packing.hpp"
 #include "cellstress/geometry/write_cell_tables.hpp"
@@ -149,6 +151,11 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // On a machine shared with other work, OpenMP threads that wait for a
+  // busy core cost more than they save: unless the user decides
+  // (OMP_DYNAMIC), the runtime fits the number of threads to the idle cores
+  // (by the load average). The tables are the same for any number.
+  if (!std::getenv("OMP_DYNAMIC")) omp_set_dynamic(1);
   try {
     return run(argc, argv);
   } catch (const Usage& e) {

@@ -58,17 +58,31 @@ constexpr std::size_t parallel_threshold = 4096;
 
 }  // namespace
 
-ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options) {
+namespace {
+
+ChosenMeasures choose(const CellMeasures& cell, const Options& options, const PrincipalStress& stress) {
   ChosenMeasures out;
   switch (options.cell_shape) {
     case CellShape::centres: out.shape = cell.shape_centres; break;
     case CellShape::contacts: out.shape = cell.shape_contacts; break;
     case CellShape::conic: out.shape = cell.conic_fitted ? cell.shape_conic : cell.shape_centres; break;
   }
-  out.stress = principal_stress(options.cell_stress == CellStress::discs ? cell.stress_discs : cell.stress_boundary);
+  out.stress = stress;
   out.dtheta = wrap_axial_difference(out.stress.theta - out.shape.theta);
   out.tau_over_p = out.stress.h * std::sin(2 * out.dtheta);
   return out;
+}
+
+}  // namespace
+
+ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options) {
+  return choose(cell, options,
+                principal_stress(options.cell_stress == CellStress::discs ? cell.stress_discs : cell.stress_boundary));
+}
+
+ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options, const PrincipalStress& discs,
+                               const PrincipalStress& boundary) {
+  return choose(cell, options, options.cell_stress == CellStress::discs ? discs : boundary);
 }
 
 Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Backbone& backbone,

@@ -24,14 +24,32 @@ namespace {
 // numbers of a large packing.
 class Row {
  public:
-  Row& number(double x) {
+  // A number already in the current row: its value and where its text is.
+  struct Field {
+    double value = NAN;
+    std::size_t begin = 0, end = 0;
+  };
+
+  Row& number(double x, Field* remember = nullptr) {
     char* at = field(32);
+    const std::size_t begin = size_;
     if (std::isnan(x)) {
       std::memcpy(at, "nan", 3);
       size_ += 3;
     } else {
       size_ = static_cast<std::size_t>(std::to_chars(at, at + 32, x).ptr - buffer_.data());
     }
+    if (remember) *remember = {x, begin, size_};
+    return *this;
+  }
+  // x, copied from `earlier` when it holds the same double (bit for bit:
+  // the same text), formatted otherwise.
+  Row& number_or_copy(double x, const Field& earlier) {
+    if (earlier.end == 0 || std::memcmp(&x, &earlier.value, sizeof x) != 0) return number(x);
+    const std::size_t length = earlier.end - earlier.begin;
+    field(length);
+    std::memcpy(buffer_.data() + size_, buffer_.data() + earlier.begin, length);
+    size_ += length;
     return *this;
   }
   Row& integer(long long x) {
@@ -117,17 +135,20 @@ constexpr std::string_view cells_header =
 void format_cells(Row& row, const io::Packing& p, const CellDecomposition& d, std::size_t first, std::size_t last) {
   for (std::size_t c = first; c < last; ++c) {
     const CellMeasures& cell = d.measures.cells[c];
-    const ChosenMeasures chosen = chosen_measures(cell, d.options);
-    const PrincipalStress& s = chosen.stress;
     const PrincipalStress discs = principal_stress(cell.stress_discs);
     const PrincipalStress boundary = principal_stress(cell.stress_boundary);
+    const ChosenMeasures chosen = chosen_measures(cell, d.options, discs, boundary);
+    const PrincipalStress& s = chosen.stress;
+    // The chosen shape and stress repeat one of the variant columns:
+    // their text is copied rather than formatted again.
+    Row::Field aspect, theta_c, h, theta_s;
     row.integer(static_cast<long long>(c))
         .integer(static_cast<long long>(cell.order))
         .number(cell.centre.x())
         .number(cell.centre.y())
         .number(cell.area)
-        .number(chosen.shape.aspect)
-        .number(chosen.shape.theta)
+        .number(chosen.shape.aspect, &aspect)
+        .number(chosen.shape.theta, &theta_c)
         .number(s.tensor(0, 0))
         .number(s.tensor(0, 1))
         .number(s.tensor(1, 1))
@@ -135,20 +156,20 @@ void format_cells(Row& row, const io::Packing& p, const CellDecomposition& d, st
         .number(s.s2)
         .number(s.p)
         .number(s.q)
-        .number(s.h)
-        .number(s.theta)
+        .number(s.h, &h)
+        .number(s.theta, &theta_s)
         .number(chosen.dtheta)
         .number(chosen.tau_over_p)
         .flag(cell.simple)
         .flag(cell.contractible)
-        .number(cell.shape_centres.theta)
-        .number(cell.shape_centres.aspect)
-        .number(cell.shape_contacts.theta)
-        .number(cell.shape_contacts.aspect)
-        .number(discs.theta)
-        .number(discs.h)
-        .number(boundary.theta)
-        .number(boundary.h)
+        .number_or_copy(cell.shape_centres.theta, theta_c)
+        .number_or_copy(cell.shape_centres.aspect, aspect)
+        .number_or_copy(cell.shape_contacts.theta, theta_c)
+        .number_or_copy(cell.shape_contacts.aspect, aspect)
+        .number_or_copy(discs.theta, theta_s)
+        .number_or_copy(discs.h, h)
+        .number_or_copy(boundary.theta, theta_s)
+        .number_or_copy(boundary.h, h)
         .begin_list();
     for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w)
       row.list_item(p.discs[d.embedding.source[d.faces.walk[w]]].id);

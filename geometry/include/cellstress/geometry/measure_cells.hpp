@@ -63,6 +63,9 @@ struct ChosenMeasures {
   double tau_over_p = NAN;  // stress.h * sin(2 dtheta)
 };
 ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options);
+// The same from both cell stresses, already analysed (principal_stress).
+ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options, const PrincipalStress& discs,
+                               const PrincipalStress& boundary);
 
 struct DiscMeasures {
   int z = 0;             // Backbone::z
