@@ -16,7 +16,7 @@ struct PooledCells {
   std::map<std::string, std::vector<double>> theta_c_by_shape, theta_s_by_stress;
   std::vector<std::pair<std::int64_t, std::int64_t>> neighbour_orders;
   std::vector<double> backbone_z, stress_ratios;
-  std::size_t self_neighbour_edges = 0;
+  std::size_t self_neighbour_edges = 0, skipped_noncontractible = 0;
   std::string chosen_shape, chosen_stress;
 };
 
@@ -40,6 +40,7 @@ PooledCells pool(const std::vector<const CellFolder*>& folders) {
     append(cells.backbone_z, f->backbone_z);
     cells.stress_ratios.push_back(f->stress_ratio);
     cells.self_neighbour_edges += f->self_neighbour_edges;
+    cells.skipped_noncontractible += f->skipped_noncontractible;
     const std::string shape = cells.chosen_shape.empty() || cells.chosen_shape == f->cell_shape ? f->cell_shape : "mixed";
     const std::string stress = cells.chosen_stress.empty() || cells.chosen_stress == f->cell_stress ? f->cell_stress : "mixed";
     cells.chosen_shape = shape;
@@ -159,6 +160,10 @@ namespace {
 SystemResult analyse_cells(const PooledCells& cells, const Options& options, bool fit_distributions) {
   SystemResult result;
   result.n_cells = cells.order.size();
+  if (cells.skipped_noncontractible > 0)
+    result.notes.push_back(std::to_string(cells.skipped_noncontractible) +
+                           " non-contractible faces (cells.csv contractible = 0: the walk wraps the torus) are left "
+                           "out of every statistic, with the contact edges they border");
   result.chosen_shape = cells.chosen_shape;
   result.chosen_stress = cells.chosen_stress;
   result.z = st::mean_with_error(cells.backbone_z);

@@ -75,26 +75,46 @@ CellFolder read_cell_folder(const std::string& dir) {
   const CsvTable cells = read_table(dir, "cells.csv");
   if (cells.rows() == 0) throw InputError(cells.source(), "no cells");
   const auto ids = cells.integers("cell");
-  folder.order = cells.integers("order");
-  folder.h = cells.numbers("h");
-  folder.theta_c = cells.numbers("theta_c");
-  folder.theta_s = cells.numbers("theta_s");
-  folder.dtheta = cells.numbers("dtheta");
-  folder.tau_over_p = cells.numbers("tau_over_p");
-  for (const auto& shape : shape_definitions) folder.theta_c_by_shape[shape] = cells.numbers("theta_c_" + shape);
-  for (const auto& stress : stress_definitions) folder.theta_s_by_stress[stress] = cells.numbers("theta_s_" + stress);
+  const auto order = cells.integers("order");
+  const auto contractible = cells.integers("contractible");
   // Cell ids are 0..F-1; keep a map anyway so that row order does not matter.
+  // Non-contractible faces keep their order here (for the id checks) but
+  // are marked as skipped.
   std::vector<std::int64_t> order_of_id(cells.rows(), -1);
+  std::vector<char> skipped_id(cells.rows(), 0);
+  std::vector<std::size_t> kept;  // rows of contractible cells
   for (std::size_t r = 0; r < cells.rows(); ++r) {
     if (ids[r] < 0 || ids[r] >= static_cast<std::int64_t>(cells.rows()))
       throw InputError(cells.source(), cells.line_of_row(r),
                        "cell id " + std::to_string(ids[r]) + " outside 0.." + std::to_string(cells.rows() - 1));
     if (order_of_id[ids[r]] != -1)
       throw InputError(cells.source(), cells.line_of_row(r), "cell id " + std::to_string(ids[r]) + " repeated");
-    if (folder.order[r] < 1)
-      throw InputError(cells.source(), cells.line_of_row(r), "column 'order': must be >= 1, got " + std::to_string(folder.order[r]));
-    order_of_id[ids[r]] = folder.order[r];
+    if (order[r] < 1)
+      throw InputError(cells.source(), cells.line_of_row(r), "column 'order': must be >= 1, got " + std::to_string(order[r]));
+    if (contractible[r] != 0 && contractible[r] != 1)
+      throw InputError(cells.source(), cells.line_of_row(r),
+                       "column 'contractible': must be 0 or 1, got " + std::to_string(contractible[r]));
+    order_of_id[ids[r]] = order[r];
+    if (contractible[r] == 1) kept.push_back(r);
+    else skipped_id[ids[r]] = 1;
   }
+  folder.skipped_noncontractible = cells.rows() - kept.size();
+  if (kept.empty()) throw InputError(cells.source(), "no contractible cells (every face has contractible 0)");
+  const auto kept_rows = [&](const auto& column) {
+    std::decay_t<decltype(column)> values;
+    values.reserve(kept.size());
+    for (std::size_t r : kept) values.push_back(column[r]);
+    return values;
+  };
+  folder.order = kept_rows(order);
+  folder.h = kept_rows(cells.numbers("h"));
+  folder.theta_c = kept_rows(cells.numbers("theta_c"));
+  folder.theta_s = kept_rows(cells.numbers("theta_s"));
+  folder.dtheta = kept_rows(cells.numbers("dtheta"));
+  folder.tau_over_p = kept_rows(cells.numbers("tau_over_p"));
+  for (const auto& shape : shape_definitions) folder.theta_c_by_shape[shape] = kept_rows(cells.numbers("theta_c_" + shape));
+  for (const auto& stress : stress_definitions)
+    folder.theta_s_by_stress[stress] = kept_rows(cells.numbers("theta_s_" + stress));
 
   const CsvTable neighbours = read_table(dir, "cell_neighbours.csv");
   const auto a = neighbours.integers("cell_a"), b = neighbours.integers("cell_b");
@@ -103,6 +123,7 @@ CellFolder read_cell_folder(const std::string& dir) {
       if (id < 0 || id >= static_cast<std::int64_t>(order_of_id.size()))
         throw InputError(neighbours.source(), neighbours.line_of_row(r),
                          "cell " + std::to_string(id) + " is not in cells.csv");
+    if (skipped_id[a[r]] || skipped_id[b[r]]) continue;
     if (a[r] == b[r]) {
       ++folder.self_neighbour_edges;
       continue;

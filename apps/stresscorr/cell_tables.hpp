@@ -23,12 +23,18 @@ struct CellFolder {
   std::optional<double> mu;
   std::optional<std::int64_t> seed;
   std::string cell_shape, cell_stress;  // definitions behind theta_c and theta_s
-  // One entry per cell.
+  // Faces that are not topological discs (cells.csv `contractible` 0: the
+  // walk wraps around the torus, or goes around the outside of a backbone
+  // that does not wrap the box). Their geometry is not a cell's: they are
+  // left out of every entry below, with the contact edges they border.
+  std::size_t skipped_noncontractible = 0;
+  // One entry per contractible cell.
   std::vector<std::int64_t> order;
   std::vector<double> h, theta_c, theta_s, dtheta, tau_over_p;
   // theta_c_<shape> and theta_s_<stress> for every definition above.
   std::map<std::string, std::vector<double>> theta_c_by_shape, theta_s_by_stress;
-  // One entry per contact edge between two different cells: their orders.
+  // One entry per contact edge between two different contractible cells:
+  // their orders.
   std::vector<std::pair<std::int64_t, std::int64_t>> neighbour_orders;
   std::size_t self_neighbour_edges = 0;  // edges with the same cell on both sides
   // Contact numbers of the backbone discs (rattler == 0).

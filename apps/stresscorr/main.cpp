@@ -167,8 +167,11 @@ int run(int argc, char** argv) {
     }
   }
   write_tables(outdir, results, pooled, options, drawn);
+  std::size_t skipped = 0;
+  for (const auto& folder : folders) skipped += folder.skipped_noncontractible;
   std::cout << "stresscorr: " << systems.size() << " systems, " << pooled.n_cells << " cells from " << folders.size()
-            << " folders -> " << outdir << "/tables.md, fits.json, " << scripts.size() << " figures\n";
+            << " folders (" << skipped << " non-contractible faces skipped) -> " << outdir << "/tables.md, fits.json, "
+            << scripts.size() << " figures\n";
   if (!problem.empty()) {
     std::cerr << "stresscorr: warning: " << problem << "\n";
     if (require_figures) return 1;

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cellstress/io/csv.hpp"
 #include "cellstress/stats/fits.hpp"
@@ -152,6 +154,46 @@ TEST(Stresscorr, HandMadeFolderGivesTheHandComputedTables) {
   EXPECT_NE(tables.find("1 contact edges with the same cell on both sides"), std::string::npos);
   EXPECT_EQ(tables.find("nan"), std::string::npos);
   EXPECT_EQ(tables.find("NaN"), std::string::npos);
+}
+
+TEST(Stresscorr, NonContractibleFacesAreSkippedAndCounted) {
+  // tiny_iso with its last cell (a pentagon) marked as a face that wraps
+  // the torus.
+  const fs::path folder = fs::temp_directory_path() / ("cellstress_wrapping_face_" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  fs::copy(in_data("tiny_iso"), folder);
+  std::stringstream cells(slurp(folder / "cells.csv"));
+  std::string line, edited;
+  std::getline(cells, line);
+  edited = line + "\n";
+  std::size_t contractible_column = 0;
+  for (std::size_t at = 0, k = 0; at < line.size(); at = line.find(',', at) + 1, ++k) {
+    if (line.compare(at, 13, "contractible,") == 0) contractible_column = k;
+    if (line.find(',', at) == std::string::npos) break;
+  }
+  ASSERT_GT(contractible_column, 0u);
+  std::vector<std::string> rows;
+  while (std::getline(cells, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 12u);
+  {
+    std::string& last = rows.back();
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < contractible_column; ++k) at = last.find(',', at) + 1;
+    ASSERT_EQ(last.compare(at, 2, "1,"), 0);
+    last[at] = '0';
+  }
+  for (const auto& row : rows) edited += row + "\n";
+  std::ofstream(folder / "cells.csv") << edited;
+
+  const Outcome run = stresscorr("wrapping", folder.string() + " --min-cells 5");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto j = fits(run);
+  const auto& s = j["systems"]["iso mu=0.5"];
+  EXPECT_EQ(s["n_cells"], 11);
+  const auto q = CsvTable::read((run.out / "order_distribution.csv").string());
+  EXPECT_NEAR(q.numbers("Q")[row_where(q, "system", "iso mu=0.5", "n", "5")], 1.0 / 11.0, 1e-15);
+  EXPECT_NE(slurp(run.out / "tables.md").find("1 non-contractible faces (cells.csv contractible = 0"), std::string::npos);
+  fs::remove_all(folder);
 }
 
 TEST(Stresscorr, FoldersWithTheSameProtocolAndMuArePooledAsSeeds) {
