@@ -1,9 +1,10 @@
-// cellify_bench [N ...] [--runs R] [--kn] [--dir DIR] [--keep]: times each stage of
+// cellify_bench [N ...] [--runs R] [--cpu] [--kn] [--dir DIR] [--keep]: times each stage of
 // cellify on generated packings of N discs and prints a Markdown table of
 // the medians over R runs (default N = 1e4 5e4 1e5 1e6, R = 5). Stage times
-// are wall-clock seconds (the stages run on OMP_NUM_THREADS threads); the
-// last column gives the CPU seconds of the whole run (all threads), which on
-// one thread is the steadier figure on a shared machine.
+// are wall-clock seconds (the stages run on OMP_NUM_THREADS threads), or
+// with --cpu CPU seconds of the process (all threads; on one thread the
+// steadier figure on a shared machine); the last column gives the CPU
+// seconds of the whole run.
 //
 // The packing: a triangular lattice of spacing 1 in a near-square box, each
 // centre jittered uniformly by up to 0.06 and each radius drawn in
@@ -86,10 +87,10 @@ double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double seconds_of(const std::function<void()>& work) {
-  const double start = wall_seconds();
+double seconds_of(const std::function<void()>& work, bool cpu) {
+  const double start = cpu ? cpu_seconds() : wall_seconds();
   work();
-  return wall_seconds() - start;
+  return (cpu ? cpu_seconds() : wall_seconds()) - start;
 }
 
 double median(std::vector<double> v) {
@@ -105,14 +106,15 @@ const std::vector<std::string> stages = {"read", "contacts", "rattlers", "planar
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes;
   int runs = 5;
-  bool from_overlaps = false, keep = false;
+  bool from_overlaps = false, keep = false, cpu = false;
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "cellify_bench";
-  const char* usage = "usage: cellify_bench [N...] [--runs K] [--kn] [--dir DIR] [--keep]\n";
+  const char* usage = "usage: cellify_bench [N...] [--runs K] [--cpu] [--kn] [--dir DIR] [--keep]\n";
   try {
     for (int a = 1; a < argc; ++a) {
       const std::string arg = argv[a];
       if (arg == "--runs" && a + 1 < argc) runs = std::stoi(argv[++a]);
       else if (arg == "--kn") from_overlaps = true;
+      else if (arg == "--cpu") cpu = true;
       else if (arg == "--dir" && a + 1 < argc) dir = argv[++a];
       else if (arg == "--keep") keep = true;
       else sizes.push_back(static_cast<std::size_t>(std::stod(arg)));
@@ -149,19 +151,19 @@ int main(int argc, char** argv) {
       d.options = options;
       std::map<std::string, double> t;
       const double cpu_start = cpu_seconds();
-      t["read"] = seconds_of([&] { p = io::read_packing_file(file, io::ReadOptions{}); });
-      t["contacts"] = seconds_of([&] { d.network = geometry::build_contact_network(p, options); });
+      t["read"] = seconds_of([&] { p = io::read_packing_file(file, io::ReadOptions{}); }, cpu);
+      t["contacts"] = seconds_of([&] { d.network = geometry::build_contact_network(p, options); }, cpu);
       t["rattlers"] = seconds_of([&] {
         d.backbone = geometry::find_backbone(p.discs.size(), d.network.edges, options.rattler_threshold);
-      });
-      t["planarity"] = seconds_of([&] { geometry::check_planarity(p, d.network.edges, d.backbone.edges); });
+      }, cpu);
+      t["planarity"] = seconds_of([&] { geometry::check_planarity(p, d.network.edges, d.backbone.edges); }, cpu);
       t["faces"] = seconds_of([&] {
         d.embedding = geometry::build_embedding(p.discs.size(), d.network.edges, d.backbone.edges);
         d.faces = geometry::trace_faces(d.embedding);
-      });
+      }, cpu);
       t["measures"] = seconds_of(
-          [&] { d.measures = geometry::measure_cells(p, d.network, d.backbone, d.embedding, d.faces, options); });
-      t["write"] = seconds_of([&] { geometry::write_cell_tables(p, d, (dir / "out").string()); });
+          [&] { d.measures = geometry::measure_cells(p, d.network, d.backbone, d.embedding, d.faces, options); }, cpu);
+      t["write"] = seconds_of([&] { geometry::write_cell_tables(p, d, (dir / "out").string()); }, cpu);
       cpus.push_back(cpu_seconds() - cpu_start);
       double total = 0;
       for (const std::string& s : stages) {

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <filesystem>
 #include <future>
-#include <exception>
 #include <string_view>
 #include <vector>
 
@@ -97,34 +96,27 @@ class Row {
 };
 
 // Writes a table into file: the header, then the rows [0, n_rows), which
-// format_rows(row, first, last) appends to a Row. Blocks of rows are
-// formatted in parallel and written in order, so the file is the same for
-// any number of threads.
+// format_rows(row, first, last) appends to a Row. Rounds of a few blocks of
+// rows are formatted in parallel, then written in order, so the file is the
+// same for any number of threads. (A round per few blocks rather than a hand
+// over per block: threads that wait for a busy core cost less.)
 template <typename FormatRows>
 void write_table(io::AtomicFile& file, std::string_view header, std::size_t n_rows, const FormatRows& format_rows) {
-  constexpr std::size_t rows_per_block = 2048;
+  constexpr std::size_t rows_per_block = 1024, blocks_per_round = 8;
   file.write(header);
-  const auto n_blocks = static_cast<std::ptrdiff_t>((n_rows + rows_per_block - 1) / rows_per_block);
-  std::exception_ptr failure;
-#pragma omp parallel if (n_blocks > 1)
-  {
-    Row row;
-#pragma omp for ordered schedule(static, 1)
+  std::vector<Row> blocks(blocks_per_round);
+  for (std::size_t round = 0; round < n_rows; round += rows_per_block * blocks_per_round) {
+    const std::size_t round_end = std::min(n_rows, round + rows_per_block * blocks_per_round);
+    const auto n_blocks = static_cast<std::ptrdiff_t>((round_end - round + rows_per_block - 1) / rows_per_block);
+#pragma omp parallel for schedule(static) if (n_blocks > 1)
     for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
-      const std::size_t first = static_cast<std::size_t>(b) * rows_per_block;
+      const std::size_t first = round + static_cast<std::size_t>(b) * rows_per_block;
+      Row& row = blocks[static_cast<std::size_t>(b)];
       row.clear();
-      format_rows(row, first, std::min(n_rows, first + rows_per_block));
-#pragma omp ordered
-      if (!failure) {
-        try {
-          file.write(row.text());
-        } catch (...) {
-          failure = std::current_exception();
-        }
-      }
+      format_rows(row, first, std::min(round_end, first + rows_per_block));
     }
+    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) file.write(blocks[static_cast<std::size_t>(b)].text());
   }
-  if (failure) std::rethrow_exception(failure);
 }
 
 constexpr std::string_view cells_header =
