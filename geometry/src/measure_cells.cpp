@@ -56,10 +56,6 @@ using Index = std::ptrdiff_t;  // OpenMP loop counters are signed
 // others would cost more than it saves.
 constexpr std::size_t parallel_threshold = 4096;
 
-}  // namespace
-
-namespace {
-
 ChosenMeasures choose(const CellMeasures& cell, const Options& options, const PrincipalStress& stress) {
   ChosenMeasures out;
   switch (options.cell_shape) {
