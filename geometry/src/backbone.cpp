@@ -73,6 +73,7 @@ Backbone find_backbone(std::size_t n_discs, const std::vector<ContactEdge>& edge
     return result;
   }
   const std::size_t backbone_component = static_cast<std::size_t>(largest - size.begin());
+  result.edges.reserve(edges.size());
   for (std::size_t d = 0; d < n_discs; ++d)
     if (!removed[d] && component[d] == backbone_component) {
       result.in_backbone[d] = 1;
