@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
       t["planarity"] = seconds_of([&] { geometry::check_planarity(p, d.network.edges, d.backbone.edges); }, cpu);
       t["faces"] = seconds_of([&] {
         d.embedding = geometry::build_embedding(p.discs.size(), d.network.edges, d.backbone.edges);
-        d.faces = geometry::trace_faces(d.embedding);
+        d.faces = geometry::trace_faces(d.embedding, d.network.edges);
       }, cpu);
       t["measures"] = seconds_of(
           [&] { d.measures = geometry::measure_cells(p, d.network, d.backbone, d.embedding, d.faces, options); }, cpu);

@@ -70,7 +70,7 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   progress.update(3, "planarity");
 
   out.embedding = build_embedding(packing.discs.size(), net.edges, out.backbone.edges);
-  out.faces = trace_faces(out.embedding);
+  out.faces = trace_faces(out.embedding, net.edges);
   progress.update(4, "faces");
 
   out.measures = measure_cells(packing, net, out.backbone, out.embedding, out.faces, options);

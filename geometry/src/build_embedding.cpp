@@ -48,13 +48,10 @@ Embedding build_embedding(std::size_t n_discs, const std::vector<ContactEdge>& e
   em.edge_ids = edge_ids;
   const std::size_t n_half = 2 * edge_ids.size();
   em.source.resize(n_half);
-  em.shift.resize(n_half);
   for (std::size_t k = 0; k < edge_ids.size(); ++k) {
     const ContactEdge& e = edges[edge_ids[k]];
     em.source[2 * k] = e.i;
-    em.shift[2 * k] = {e.sx, e.sy};
     em.source[2 * k + 1] = e.j;
-    em.shift[2 * k + 1] = {-e.sx, -e.sy};
   }
   em.ring_start.assign(n_discs + 1, 0);
   for (std::size_t h = 0; h < n_half; ++h) ++em.ring_start[em.source[h] + 1];

@@ -2,7 +2,7 @@
 
 namespace cellstress::geometry {
 
-Faces trace_faces(const Embedding& em) {
+Faces trace_faces(const Embedding& em, const std::vector<ContactEdge>& edges) {
   const std::size_t n_half = em.n_half_edges();
   constexpr std::size_t unvisited = static_cast<std::size_t>(-1);
   Faces faces;
@@ -22,7 +22,7 @@ Faces trace_faces(const Embedding& em) {
       faces.face_of[h] = f;
       faces.source_image[h] = image;
       faces.walk.push_back(h);
-      image = image + em.shift[h];
+      image = image + em.shift(edges, h);
       h = em.ccw_prev(Embedding::twin(h));
     } while (h != first);
     faces.net_image.push_back(image);

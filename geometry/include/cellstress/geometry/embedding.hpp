@@ -13,7 +13,8 @@
 // two half-edges leave a disc in the same direction (check_planarity
 // reports that case first, with disc names).
 //
-// trace_faces: the faces of the rotation system. The successor of half-edge
+// trace_faces: the faces of the rotation system (edges: the contact edges
+// the embedding was built from). The successor of half-edge
 // u -> v is the half-edge that precedes its twin v -> u in v's
 // counterclockwise order, so every face lies to the left of its walk and an
 // ordinary cell is walked counterclockwise (positive area). The image offset
@@ -42,7 +43,6 @@ struct Embedding {
   std::size_t n_discs = 0;
   std::vector<std::size_t> edge_ids;  // network edge of half-edges 2k and 2k+1
   std::vector<std::size_t> source;    // per half-edge
-  std::vector<Image> shift;           // per half-edge: target's image relative to source
   // Rotation system, compressed by disc: the outgoing half-edges of disc g
   // are ring[ring_start[g] .. ring_start[g+1]), counterclockwise.
   std::vector<std::size_t> ring_start;
@@ -57,6 +57,11 @@ struct Embedding {
   // The contact edge of half-edge h, and whether h runs from its j to its i.
   const ContactEdge& edge(const std::vector<ContactEdge>& edges, std::size_t h) const { return edges[edge_ids[h / 2]]; }
   static bool reversed(std::size_t h) { return (h & 1u) != 0; }
+  // The target's image relative to the source.
+  Image shift(const std::vector<ContactEdge>& edges, std::size_t h) const {
+    const ContactEdge& e = edge(edges, h);
+    return reversed(h) ? Image{-e.sx, -e.sy} : Image{e.sx, e.sy};
+  }
   // From the source centre to the target image centre.
   Eigen::Vector2d branch(const std::vector<ContactEdge>& edges, std::size_t h) const {
     const Eigen::Vector2d& b = edge(edges, h).branch;
@@ -83,6 +88,6 @@ struct Faces {
   std::pair<std::size_t, std::size_t> cells_beside(std::size_t k) const { return {face_of[2 * k], face_of[2 * k + 1]}; }
 };
 
-Faces trace_faces(const Embedding& embedding);
+Faces trace_faces(const Embedding& embedding, const std::vector<ContactEdge>& edges);
 
 }  // namespace cellstress::geometry
