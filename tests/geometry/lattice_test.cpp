@@ -54,28 +54,30 @@ TEST(HexagonalLattice, AllCellsAreTrianglesAndEveryDiscHasSixContacts) {
     EXPECT_EQ(disc.z, 6);
     EXPECT_FALSE(disc.rattler);
     EXPECT_NEAR(disc.area, disc_area, kTight);
-    expect_isotropic(disc.stress, disc_stress, kTight);
+    expect_isotropic(disc.stress(), disc_stress, kTight);
     EXPECT_LT(disc.torque_residual, kTight);
     EXPECT_LT(disc.net_force, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells) {
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
     EXPECT_EQ(cell.order, 3u);
     EXPECT_TRUE(cell.simple);
     EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
-    EXPECT_NEAR(cell.shape.aspect, 1, 1e-9);
-    EXPECT_TRUE(std::isnan(cell.shape.theta));  // equilateral: no axis
-    expect_isotropic(cell.stress_discs.tensor, disc_stress, kTight);
+    EXPECT_NEAR(chosen.shape.aspect, 1, 1e-9);
+    EXPECT_TRUE(std::isnan(chosen.shape.theta));  // equilateral: no axis
+    expect_isotropic(principal_stress(cell.stress_discs).tensor, disc_stress, kTight);
     // The boundary stress counts each contact in both cells it borders.
-    expect_isotropic(cell.stress_boundary.tensor, 2 * disc_stress, kTight);
-    EXPECT_TRUE(std::isnan(cell.stress.theta));
-    EXPECT_NEAR(cell.stress.h, 0, kTight);
-    EXPECT_TRUE(std::isnan(cell.dtheta));
+    expect_isotropic(principal_stress(cell.stress_boundary).tensor, 2 * disc_stress, kTight);
+    EXPECT_TRUE(std::isnan(chosen.stress.theta));
+    EXPECT_NEAR(chosen.stress.h, 0, kTight);
+    EXPECT_TRUE(std::isnan(chosen.dtheta));
   }
   expect_isotropic(d.measures.system_stress, disc_stress, kTight);
   expect_isotropic(d.measures.system_stress_backbone, disc_stress, kTight);
   // Every cell borders three others.
   std::vector<int> neighbours(d.measures.cells.size(), 0);
-  for (const auto& [a_cell, b_cell] : d.measures.cell_neighbours) {
+  for (std::size_t k = 0; k < d.embedding.edge_ids.size(); ++k) {
+    const auto [a_cell, b_cell] = d.faces.cells_beside(k);
     EXPECT_NE(a_cell, b_cell);
     ++neighbours[a_cell];
     ++neighbours[b_cell];
@@ -96,14 +98,14 @@ TEST(SquareLattice, CoCircularCentresGiveSquareCells) {
   for (const DiscMeasures& disc : d.measures.discs) {
     EXPECT_EQ(disc.z, 4);
     EXPECT_NEAR(disc.area, a * a, kTight);
-    expect_isotropic(disc.stress, fn / a, kTight);
+    expect_isotropic(disc.stress(), fn / a, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells) {
     EXPECT_EQ(cell.order, 4u);
     EXPECT_NEAR(cell.area, a * a, kTight);
     EXPECT_TRUE(std::isnan(cell.shape_centres.theta));
     EXPECT_TRUE(std::isnan(cell.shape_contacts.theta));
-    expect_isotropic(cell.stress_boundary.tensor, 2 * fn / a, kTight);
+    expect_isotropic(principal_stress(cell.stress_boundary).tensor, 2 * fn / a, kTight);
   }
 }
 
@@ -171,10 +173,41 @@ TEST(SquareTriangleTiling, StripsOfSquaresAndTriangles) {
     EXPECT_NEAR(disc.area, area, kTight);
     // Two contacts along x, one along y, two at 60 and 120 degrees: the
     // fabric sum n (x) n is 5/2 I, so the disc stress is isotropic.
-    expect_isotropic(disc.stress, 1.25 * a * fn / area, kTight);
+    expect_isotropic(disc.stress(), 1.25 * a * fn / area, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells)
     EXPECT_NEAR(cell.area, cell.order == 4 ? a * a : std::sqrt(3.0) / 4 * a * a, kTight);
+}
+
+// The vacancy of a centred rectangular lattice (rows b apart along x, c
+// apart along y, equal radii) is a hexagon whose contact points are its
+// edge midpoints (+-3b/4, +-c/2) and (0, +-c): they lie on the ellipse of
+// semi-axes sqrt(3) b / 2 along x and c along y. Its triangles have too few
+// contact points for a conic and fall back to the centres ellipse.
+TEST(CentredRectangularLattice, ConicShapeOfAVacancyAndFallbackForTriangles) {
+  const double b = 0.96, c = 0.7, r = 0.5;
+  const io::Packing full = testing::centred_rectangular_lattice(6, 4, b, c, r);
+  Options options;
+  options.cell_shape = CellShape::conic;
+  const CellDecomposition d = analyse(testing::remove_discs(full, {2 * 6 + 2}), options);
+  ASSERT_EQ(d.measures.order_histogram.at(6), 1u);
+  EXPECT_EQ(d.measures.n_cells_conic_fallback, d.measures.order_histogram.at(3));
+  EXPECT_EQ(d.measures.n_cells_conic_fallback + 1, d.measures.cells.size());
+  for (const CellMeasures& cell : d.measures.cells) {
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
+    if (cell.order == 6) {
+      ASSERT_TRUE(cell.conic_fitted);
+      EXPECT_NEAR(chosen.shape.aspect, std::sqrt(3.0) / 2 * b / c, 1e-12);
+      expect_axial_near(chosen.shape.theta, 0, 1e-12);
+      // The hexagon is an affine image of a regular one: its conic and both
+      // second-moment ellipses are the images of concentric circles.
+      EXPECT_NEAR(cell.shape_centres.aspect, chosen.shape.aspect, 1e-12);
+      EXPECT_NEAR(cell.shape_contacts.aspect, chosen.shape.aspect, 1e-12);
+    } else {
+      EXPECT_FALSE(cell.conic_fitted);
+      EXPECT_EQ(chosen.shape.aspect, cell.shape_centres.aspect);
+    }
+  }
 }
 
 // Isosceles triangles of base b and height c in a rectangular box, loaded
@@ -192,13 +225,14 @@ TEST(CentredRectangularLattice, LoadedLatticeMatchesTheHandDerivation) {
   const double h = (syy - sxx) / (syy + sxx);
   for (const DiscMeasures& disc : d.measures.discs) {
     EXPECT_NEAR(disc.area, b * c, kTight);
-    EXPECT_NEAR(disc.stress(0, 0), sxx, kTight);
-    EXPECT_NEAR(disc.stress(1, 1), syy, kTight);
-    EXPECT_NEAR(disc.stress(0, 1), 0, kTight);
-    EXPECT_NEAR(disc.stress(1, 0), 0, kTight);
+    EXPECT_NEAR(disc.stress()(0, 0), sxx, kTight);
+    EXPECT_NEAR(disc.stress()(1, 1), syy, kTight);
+    EXPECT_NEAR(disc.stress()(0, 1), 0, kTight);
+    EXPECT_NEAR(disc.stress()(1, 0), 0, kTight);
   }
   const double aspect = b / c * std::sqrt(3.0) / 2;  // sqrt((b^2/24) / (c^2/18))
   for (const CellMeasures& cell : d.measures.cells) {
+    const ChosenMeasures chosen = chosen_measures(cell, d.options);
     EXPECT_NEAR(cell.area, b * c / 2, kTight);
     EXPECT_NEAR(cell.shape_centres.aspect, aspect, 1e-12);
     expect_axial_near(cell.shape_centres.theta, 0, 1e-12);
@@ -206,16 +240,16 @@ TEST(CentredRectangularLattice, LoadedLatticeMatchesTheHandDerivation) {
     // similar to the centre triangle, with the same axis.
     EXPECT_NEAR(cell.shape_contacts.aspect, aspect, 1e-12);
     expect_axial_near(cell.shape_contacts.theta, 0, 1e-12);
-    EXPECT_NEAR(cell.stress.s1, syy, kTight);
-    EXPECT_NEAR(cell.stress.s2, sxx, kTight);
-    EXPECT_NEAR(cell.stress.h, h, 1e-12);
-    expect_axial_near(cell.stress.theta, M_PI / 2, 1e-12);
-    EXPECT_NEAR(std::abs(cell.dtheta), M_PI / 2, 1e-9);
-    EXPECT_GE(cell.dtheta, -M_PI / 2);
-    EXPECT_LT(cell.dtheta, M_PI / 2);
-    EXPECT_NEAR(cell.tau_over_p, 0, 1e-9);
-    EXPECT_NEAR(cell.stress_boundary.tensor(0, 0), 2 * sxx, kTight);
-    EXPECT_NEAR(cell.stress_boundary.tensor(1, 1), 2 * syy, kTight);
+    EXPECT_NEAR(chosen.stress.s1, syy, kTight);
+    EXPECT_NEAR(chosen.stress.s2, sxx, kTight);
+    EXPECT_NEAR(chosen.stress.h, h, 1e-12);
+    expect_axial_near(chosen.stress.theta, M_PI / 2, 1e-12);
+    EXPECT_NEAR(std::abs(chosen.dtheta), M_PI / 2, 1e-9);
+    EXPECT_GE(chosen.dtheta, -M_PI / 2);
+    EXPECT_LT(chosen.dtheta, M_PI / 2);
+    EXPECT_NEAR(chosen.tau_over_p, 0, 1e-9);
+    EXPECT_NEAR(principal_stress(cell.stress_boundary).tensor(0, 0), 2 * sxx, kTight);
+    EXPECT_NEAR(principal_stress(cell.stress_boundary).tensor(1, 1), 2 * syy, kTight);
   }
   EXPECT_NEAR(d.measures.system_stress(0, 0), sxx, kTight);
   EXPECT_NEAR(d.measures.system_stress(1, 1), syy, kTight);
@@ -234,7 +268,7 @@ TEST(ShiftedLattice, DiscsStraddlingTheBoundaryChangeNothing) {
   EXPECT_EQ(d.measures.order_histogram, base.measures.order_histogram);
   for (std::size_t g = 0; g < shifted.discs.size(); ++g) {
     EXPECT_NEAR(d.measures.discs[g].area, base.measures.discs[g].area, kTight);
-    EXPECT_NEAR((d.measures.discs[g].stress - base.measures.discs[g].stress).norm(), 0, kTight);
+    EXPECT_NEAR((d.measures.discs[g].stress() - base.measures.discs[g].stress()).norm(), 0, kTight);
   }
   for (const CellMeasures& cell : d.measures.cells) {
     EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
@@ -273,10 +307,10 @@ TEST(SelfContact, OneDiscTouchingItsFourImagesIsOneSquareCell) {
   EXPECT_NEAR(cell.centre.x(), l / 3 + l / 2, kTight);
   EXPECT_NEAR(cell.centre.y(), l / 4 + l / 2, kTight);
   EXPECT_NEAR(d.measures.discs[0].area, l * l, kTight);
-  expect_isotropic(d.measures.discs[0].stress, 2 * arm * fn / (l * l), kTight);
+  expect_isotropic(d.measures.discs[0].stress(), 2 * arm * fn / (l * l), kTight);
   EXPECT_EQ(d.measures.n_nonsimple_cells, 1u);
-  ASSERT_EQ(d.measures.cell_neighbours.size(), 2u);
-  EXPECT_EQ(d.measures.cell_neighbours[0], std::make_pair(std::size_t{0}, std::size_t{0}));
+  ASSERT_EQ(d.embedding.edge_ids.size(), 2u);
+  EXPECT_EQ(d.faces.cells_beside(0), std::make_pair(std::size_t{0}, std::size_t{0}));
 }
 
 TEST(SelfContact, TouchingOnlyAlongXLeavesTwoNonContractibleFaces) {
@@ -328,7 +362,7 @@ TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
   EXPECT_EQ(d.measures.discs[dangler].z, 1);
   EXPECT_FALSE(d.measures.discs[dangler].rattler);
   EXPECT_EQ(d.measures.discs[dangler].area, 0);  // one contact point and one cell centre
-  EXPECT_TRUE(std::isnan(d.measures.discs[dangler].stress(0, 0)));
+  EXPECT_TRUE(std::isnan(d.measures.discs[dangler].stress()(0, 0)));
   EXPECT_EQ(d.measures.invariants.euler, 0);
   EXPECT_LT(d.measures.invariants.area_sum_residual, kTight);
   ASSERT_EQ(d.measures.order_histogram.at(8), 1u);  // 6 discs + the dangling edge walked both ways
@@ -355,9 +389,9 @@ TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
       const Eigen::Matrix2d s = moment / area;
       return Eigen::Matrix2d(0.5 * (s + s.transpose()));
     };
-    EXPECT_LT((cell.stress_discs.tensor - weighted_mean(unique)).norm(), kTight);
-    EXPECT_LT((o.measures.cells[c].stress_discs.tensor - weighted_mean(walk)).norm(), kTight);
-    EXPECT_GT((cell.stress_discs.tensor - o.measures.cells[c].stress_discs.tensor).norm(), 1e-6);
+    EXPECT_LT((principal_stress(cell.stress_discs).tensor - weighted_mean(unique)).norm(), kTight);
+    EXPECT_LT((principal_stress(o.measures.cells[c].stress_discs).tensor - weighted_mean(walk)).norm(), kTight);
+    EXPECT_GT((principal_stress(cell.stress_discs).tensor - principal_stress(o.measures.cells[c].stress_discs).tensor).norm(), 1e-6);
   }
 }
 
