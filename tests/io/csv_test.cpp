@@ -8,6 +8,8 @@
 
 #include "cellstress/io/input_error.hpp"
 
+#include <unistd.h>
+
 using cellstress::io::CsvTable;
 using cellstress::io::InputError;
 using cellstress::io::parse_number;
@@ -91,7 +93,7 @@ TEST(Csv, HeaderProblemsAreErrors) {
 }
 
 TEST(Csv, ReadsAFileAndReportsAMissingOne) {
-  const auto path = std::filesystem::temp_directory_path() / "cellstress_csv_test.csv";
+  const auto path = std::filesystem::temp_directory_path() / ("cellstress_csv_test_" + std::to_string(::getpid()) + ".csv");
   {
     std::ofstream out(path);
     out << "x,y\n1,2\n";

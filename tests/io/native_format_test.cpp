@@ -11,6 +11,8 @@
 
 #include "input_error_matchers.hpp"
 
+#include <unistd.h>
+
 using namespace cellstress::io;
 
 namespace {
@@ -326,7 +328,7 @@ TEST(NativeFormatWriter, RejectsWhatTheFormatCannotHold) {
 }
 
 TEST(NativeFormatWriter, SaveWritesAFileThatReadsBack) {
-  const auto path = (std::filesystem::temp_directory_path() / "cellstress_io_save_test.txt").string();
+  const auto path = (std::filesystem::temp_directory_path() / ("cellstress_io_save_test_" + std::to_string(::getpid()) + ".txt")).string();
   const Packing original = awkward_packing();
   save_native_packing(original, path);
   std::ifstream in(path);

@@ -8,6 +8,8 @@
 
 #include "input_error_matchers.hpp"
 
+#include <unistd.h>
+
 using namespace cellstress::io;
 
 namespace {
@@ -15,7 +17,7 @@ namespace {
 const std::string data_dir = CELLSTRESS_DATA_DIR;
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = (std::filesystem::temp_directory_path() / ("cellstress_read_packing_" + name)).string();
+  const auto path = (std::filesystem::temp_directory_path() / ("cellstress_read_packing_" + name + "_" + std::to_string(::getpid()))).string();
   std::ofstream(path) << text;
   return path;
 }
