@@ -2,9 +2,12 @@ add_library(cellstress_solver
   src/params.cpp
   src/engine.cpp
   src/compression.cpp
+  src/backbone.cpp
+  src/equilibrium.cpp
+  src/rigidity.cpp
 )
 target_include_directories(cellstress_solver PUBLIC include)
-target_link_libraries(cellstress_solver PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(cellstress_solver PUBLIC OpenMP::OpenMP_CXX PRIVATE cellstress_suitesparse)
 target_compile_options(cellstress_solver PRIVATE -O3)
 add_library(cellstress::solver ALIAS cellstress_solver)
 

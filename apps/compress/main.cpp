@@ -57,11 +57,22 @@ std::string fmt(const char* format, double v) {
   return buffer;
 }
 
+// The polish's part of the progress line: confirmation under way, last residual.
+std::string polish_status(const solver::CompressionState& state) {
+  std::string status;
+  if (state.confirm_until >= 0) status += ", confirming to step " + std::to_string(state.confirm_until);
+  if (state.polish_attempts > 0)
+    status += ", polish " + std::to_string(state.polish_attempts) + ": residual " +
+              fmt("%.1e", state.last_polish.before.force) + " -> " + fmt("%.1e", state.last_polish.after.force);
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Params p;
   std::string protocol = "iso", output, params_file, from, checkpoint_path, interval_text = "300s";
+  std::string polish = "on", rigidity = "on";
   int threads = 1;
   po::options_description run("Run");
   run.add_options()
@@ -104,7 +115,17 @@ int main(int argc, char** argv) {
       ("hold-band", po::value(&p.hold_band)->default_value(p.hold_band), "half width of the held band / Sigma_c")
       ("sigma-c-over-kn", po::value(&p.sigma_c_over_kn)->default_value(p.sigma_c_over_kn), "target stress / kn")
       ("ek-over-kn", po::value(&p.ek_over_kn)->default_value(p.ek_over_kn),
-       "stability: kinetic energy per disc / (kn rbar^2)");
+       "stability: kinetic energy per disc / (kn rbar^2)")
+      ("polish", po::value(&polish)->default_value(polish),
+       "on: stable only after a converged static-equilibrium polish (Newton, CHOLMOD); off: Ek and stress only")
+      ("polish-tolerance", po::value(&p.polish_tolerance)->default_value(p.polish_tolerance),
+       "polish: largest net force / mean contact force to reach (or the round-off floor, if higher)")
+      ("polish-at-ek-over-kn", po::value(&p.polish_at_ek_over_kn)->default_value(p.polish_at_ek_over_kn),
+       "polish early, once Ek per disc < this * kn, then confirm at rest; 0: polish when Ek is below the threshold")
+      ("confirm-crossings", po::value(&p.confirm_crossings)->default_value(p.confirm_crossings),
+       "confirmation window after an early polish, in sound-crossing times of the box");
+  run.add_options()("rigidity", po::value(&rigidity)->default_value(rigidity),
+                    "on: rank of the final equilibrium matrix (SPQR): floppy modes, self-stress, isostatic");
   po::options_description all("compress " + std::string(cellstress::version) +
                               ": makes a jammed packing of frictional discs\n\n"
                               "compress --protocol iso|aniso --mu MU -N N --seed S -o PACKING [options]");
@@ -131,6 +152,12 @@ int main(int argc, char** argv) {
     if (output.empty()) throw std::invalid_argument("no output file: give -o PACKING");
     if (threads < 1) throw std::invalid_argument("--threads must be >= 1");
     p.protocol = solver::protocol_from_string(protocol);
+    auto on_off = [](const std::string& name, const std::string& value) {
+      if (value != "on" && value != "off") throw std::invalid_argument("--" + name + " must be on or off, got '" + value + "'");
+      return value == "on";
+    };
+    p.polish = on_off("polish", polish);
+    const bool analyse_rigidity = on_off("rigidity", rigidity);
     const CheckpointInterval interval = parse_interval(interval_text);
     const bool resume = vm.count("resume") > 0;
     if (resume && checkpoint_path.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
@@ -197,7 +224,8 @@ int main(int argc, char** argv) {
                         solver::to_string(run->state().phase) + " phi " + fmt("%.5f", run->phi()) + " S/kn " +
                             fmt("%.3e", run->driven_stress() / params.kn) + " P/kn " +
                             fmt("%.3e", run->pressure() / params.kn) + " Ek/kn " +
-                            fmt("%.2e", ek / params.kn) + " z " + fmt("%.3f", run->mean_contacts()) + eta);
+                            fmt("%.2e", ek / params.kn) + " z " + fmt("%.3f", run->mean_contacts()) + eta +
+                            polish_status(run->state()));
       }
     }
     if (!checkpoint_path.empty()) solver::save_checkpoint(*run, checkpoint_path);
@@ -206,6 +234,11 @@ int main(int argc, char** argv) {
     record.wall_seconds = wall;
     record.threads = threads;
     record.start = start;
+    if (analyse_rigidity) {
+      solver::RigidityOptions rigidity_options;
+      rigidity_options.frictionless = params.mu == 0;
+      record.rigidity = solver::analyse_rigidity(run->engine(), rigidity_options);
+    }
     io::save_native_packing(solver::to_packing(*run, record), output);
     const long steps = run->state().step - first_step;
     progress.finish(run->state().stop_reason + ", phi " + fmt("%.5f", run->phi()));
@@ -215,6 +248,25 @@ int main(int argc, char** argv) {
               << (run->state().inertial_at_load_end < 0 ? std::string("(not reached)")
                                                         : fmt("%.2e", run->state().inertial_at_load_end))
               << ", Ek/elastic " << fmt("%.2e", run->ek_to_elastic()) << "\n";
+    const solver::CompressionState& state = run->state();
+    if (state.polish_attempts > 0) {
+      const solver::PolishReport& polish_report = state.last_polish;
+      std::cerr << "polish: " << (polish_report.converged ? "converged" : "not converged: " + polish_report.message)
+                << " in " << polish_report.iterations << " iterations (" << state.polish_attempts << " attempts, "
+                << state.failed_confirmations << " failed confirmations), net force / mean contact force "
+                << fmt("%.2e", polish_report.before.force) << " -> " << fmt("%.2e", polish_report.after.force)
+                << ", torque " << fmt("%.2e", polish_report.before.torque) << " -> "
+                << fmt("%.2e", polish_report.after.torque) << " (round-off floor " << fmt("%.1e", polish_report.floor)
+                << "), sliding contacts " << polish_report.sliding << "\n";
+    }
+    if (record.rigidity) {
+      const solver::RigidityReport& r = *record.rigidity;
+      std::cerr << "rigidity (" << (params.mu == 0 ? "frictionless" : "frictional") << "): backbone " << r.discs
+                << " discs (" << r.rattlers << " rattlers excluded), dof " << r.dof << ", constraints "
+                << r.constraints << " (" << r.sliding << " sliding), rank " << r.rank << ", floppy modes "
+                << r.floppy_modes << " (2 global translations excluded), self-stress states " << r.self_stress
+                << ", isostatic " << (r.isostatic ? "yes" : "no") << "\n";
+    }
     return 0;
   } catch (const std::exception& error) {
     std::cerr << "compress: " << error.what() << "\n";

@@ -89,8 +89,11 @@ class Reader {
 };
 
 // Parameters, state and engine in one fixed order, for both directions.
+// Version 1 ends with the engine's totals; version 2 adds the polish
+// parameters and bookkeeping. A version-1 run was made without the polish
+// and continues without it.
 template <class Io, class P, class S, class E>
-void fields(Io& io, P& p, S& s, E& e) {
+void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
   auto& f = io;
   int protocol = static_cast<int>(p.protocol);
   f(protocol);
@@ -108,6 +111,15 @@ void fields(Io& io, P& p, S& s, E& e) {
   f(e.pfn), f(e.x_ref), f(e.y_ref), f(e.lx_ref), f(e.ly_ref), f(e.rebuilds);
   f(e.totals.sxx), f(e.totals.syy), f(e.totals.sxy), f(e.totals.syx), f(e.totals.kinetic), f(e.totals.elastic);
   f(e.totals.contacts), f(e.totals.max_overlap);
+  if (version < 2) {
+    p.polish = false;
+    return;
+  }
+  f(p.polish), f(p.polish_tolerance), f(p.polish_at_ek_over_kn), f(p.confirm_crossings);
+  f(s.confirm_until), f(s.next_polish_step), f(s.polish_attempts), f(s.failed_confirmations);
+  auto& r = s.last_polish;
+  f(r.before.force), f(r.before.torque), f(r.after.force), f(r.after.torque), f(r.floor), f(r.iterations);
+  f(r.sliding), f(r.contacts), f(r.backbone), f(r.converged), f(r.message);
 }
 
 }  // namespace
@@ -118,7 +130,7 @@ void save_checkpoint(const Compression& run, const std::string& path) {
   CompressionState s = run.state();
   Engine e = run.engine();
   auto put = [&w](auto& v) { w.put(v); };
-  fields(put, p, s, e);
+  fields(put, p, s, e, checkpoint_version);
   const std::string& payload = w.bytes();
   io::write_file_atomically(path, [&](std::ostream& out) {
     out.write(magic, sizeof magic);
@@ -145,8 +157,8 @@ Compression load_checkpoint(const std::string& path) {
   std::memcpy(&version, bytes.data() + sizeof magic + 4, 4);
   std::memcpy(&size, bytes.data() + sizeof magic + 8, 8);
   if (marker != endian_marker) throw io::InputError(path, "checkpoint written on a machine of other byte order");
-  if (version != checkpoint_version)
-    throw io::InputError(path, "checkpoint version " + std::to_string(version) + ", this program reads version " +
+  if (version != checkpoint_version && version != 1)
+    throw io::InputError(path, "checkpoint version " + std::to_string(version) + ", this program reads versions 1 to " +
                                    std::to_string(checkpoint_version));
   if (size != bytes.size() - header - 8) throw io::InputError(path, "corrupt checkpoint: truncated or padded");
   std::memcpy(&sum, bytes.data() + header + size, 8);
@@ -156,7 +168,7 @@ Compression load_checkpoint(const std::string& path) {
   CompressionState s;
   Engine e;
   auto get = [&r](auto& v) { r.get(v); };
-  fields(get, p, s, e);
+  fields(get, p, s, e, version);
   if (!r.at_end()) r.fail("unread bytes at the end");
   const std::size_t n = e.x.size();
   const bool sizes_ok = e.y.size() == n && e.r.size() == n && e.id.size() == n && e.row.size() == n + 1 &&

@@ -176,9 +176,56 @@ void Compression::control() {
       break;
     }
   }
-  if (state_.phase == Phase::hold && s >= sigma_c && ek_per_disc() < ek_threshold())
-    state_.stop_reason = "stable";
-  else if (params_.max_steps > 0 && state_.step >= params_.max_steps)
+  check_stop();
+}
+
+bool Compression::in_hold_band() const {
+  const double s = driven_stress() / params_.sigma_c();
+  return s >= 1 && std::fabs(params_.hold_target - s) < params_.hold_band;
+}
+
+long Compression::confirm_steps() const {
+  const double sound_speed = 2 * std::sqrt(params_.kn / mean_mass(params_));
+  const double crossing = std::max(engine_.lx, engine_.ly) / sound_speed;
+  return std::max(1L, static_cast<long>(std::ceil(params_.confirm_crossings * crossing / dt())));
+}
+
+bool Compression::try_polish() {
+  Engine before = engine_;
+  PolishOptions options;
+  options.tolerance = params_.polish_tolerance;
+  state_.last_polish = polish_equilibrium(engine_, options);
+  ++state_.polish_attempts;
+  if (state_.last_polish.converged && in_hold_band()) return true;
+  engine_ = std::move(before);
+  state_.next_polish_step = state_.step + confirm_steps();
+  return false;
+}
+
+void Compression::check_stop() {
+  const bool loaded = state_.phase == Phase::hold && driven_stress() >= params_.sigma_c();
+  const bool resting = ek_per_disc() < ek_threshold();
+  if (!params_.polish) {
+    if (loaded && resting) state_.stop_reason = "stable";
+  } else if (state_.confirm_until >= 0) {
+    if (!resting || !in_hold_band()) {
+      // The polished state did not stay at rest: back to the dynamics.
+      state_.confirm_until = -1;
+      ++state_.failed_confirmations;
+      state_.next_polish_step = state_.step + confirm_steps();
+    } else if (state_.step >= state_.confirm_until) {
+      state_.confirm_until = -1;
+      if (try_polish()) state_.stop_reason = "stable";
+    }
+  } else if (loaded && state_.step >= state_.next_polish_step) {
+    const bool early = params_.polish_at_ek_over_kn > 0 && ek_per_disc() < params_.polish_at_ek_over_kn * params_.kn;
+    if (resting) {
+      if (try_polish()) state_.stop_reason = "stable";
+    } else if (early && in_hold_band() && try_polish()) {
+      state_.confirm_until = state_.step + confirm_steps();
+    }
+  }
+  if (state_.stop_reason.empty() && params_.max_steps > 0 && state_.step >= params_.max_steps)
     state_.stop_reason = "max-steps";
 }
 

@@ -43,6 +43,10 @@ std::vector<std::pair<std::string, std::string>> parameter_records(const Params&
       {"hold-band", text(p.hold_band)},
       {"sigma-c-over-kn", text(p.sigma_c_over_kn)},
       {"ek-over-kn", text(p.ek_over_kn)},
+      {"polish", p.polish ? "on" : "off"},
+      {"polish-tolerance", text(p.polish_tolerance)},
+      {"polish-at-ek-over-kn", text(p.polish_at_ek_over_kn)},
+      {"confirm-crossings", text(p.confirm_crossings)},
   };
 }
 
@@ -139,6 +143,33 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   meta("inertial-number-at-load-end", text(s.inertial_at_load_end));
   meta("max-net-force-over-mean-contact-force", text(mean_force > 0 ? max_force / mean_force : 0.0));
   meta("max-net-torque-over-mean-contact-force", text(mean_force > 0 ? max_torque / mean_force : 0.0));
+  if (s.polish_attempts > 0) {
+    const PolishReport& polish = s.last_polish;
+    meta("polish-attempts", std::to_string(s.polish_attempts));
+    meta("failed-confirmations", std::to_string(s.failed_confirmations));
+    meta("polish-converged", polish.converged ? "yes" : "no");
+    meta("polish-iterations", std::to_string(polish.iterations));
+    meta("residual-force-before", text(polish.before.force));
+    meta("residual-torque-before", text(polish.before.torque));
+    meta("residual-force-after", text(polish.after.force));
+    meta("residual-torque-after", text(polish.after.torque));
+    meta("residual-round-off-floor", text(polish.floor));
+    meta("sliding-contacts", std::to_string(polish.sliding));
+  }
+  if (record.rigidity) {
+    const RigidityReport& rigidity = *record.rigidity;
+    meta("rigidity-backbone-discs", std::to_string(rigidity.discs));
+    meta("rigidity-rattlers", std::to_string(rigidity.rattlers));
+    meta("rigidity-contacts", std::to_string(rigidity.contacts));
+    meta("rigidity-sliding-contacts", std::to_string(rigidity.sliding));
+    meta("rigidity-dof", std::to_string(rigidity.dof));
+    meta("rigidity-constraints", std::to_string(rigidity.constraints));
+    meta("rigidity-rank", std::to_string(rigidity.rank));
+    meta("rigidity-rank-tolerance", text(rigidity.tolerance_used));
+    meta("floppy-modes", std::to_string(rigidity.floppy_modes));
+    meta("self-stress-states", std::to_string(rigidity.self_stress));
+    meta("isostatic", rigidity.isostatic ? "yes" : "no");
+  }
   return packing;
 }
 

@@ -53,6 +53,11 @@ void validate(const Params& p) {
           ">= 1 + hold band (the held stress must stay above Sigma_c)");
   require(finite(p.sigma_c_over_kn) && p.sigma_c_over_kn > 0, "Sigma_c/kn", p.sigma_c_over_kn, "> 0");
   require(finite(p.ek_over_kn) && p.ek_over_kn > 0, "Ek/kn", p.ek_over_kn, "> 0");
+  require(finite(p.polish_tolerance) && p.polish_tolerance > 0 && p.polish_tolerance < 1, "polish tolerance",
+          p.polish_tolerance, "in (0, 1)");
+  require(finite(p.polish_at_ek_over_kn) && (p.polish_at_ek_over_kn == 0 || p.polish_at_ek_over_kn > p.ek_over_kn),
+          "polish at Ek/kn", p.polish_at_ek_over_kn, "0 (off) or above the stability threshold Ek/kn");
+  require(finite(p.confirm_crossings) && p.confirm_crossings > 0, "confirm crossings", p.confirm_crossings, "> 0");
   require(p.max_steps >= 0, "max steps", static_cast<double>(p.max_steps), ">= 0 (0: no limit)");
 }
 

@@ -3,6 +3,8 @@ add_executable(solver_tests
   compression_test.cpp
   lammps_input_test.cpp
   compress_app_test.cpp
+  equilibrium_test.cpp
+  rigidity_test.cpp
 )
 target_link_libraries(solver_tests PRIVATE cellstress::solver_io GTest::gtest_main)
 target_compile_definitions(solver_tests PRIVATE

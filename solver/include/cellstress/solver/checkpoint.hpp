@@ -16,7 +16,9 @@
 
 namespace cellstress::solver {
 
-inline constexpr unsigned checkpoint_version = 1;
+// 2: polish parameters and state; version-1 files are still read (their
+// run continues without the polish, as it was made).
+inline constexpr unsigned checkpoint_version = 2;
 
 void save_checkpoint(const Compression& run, const std::string& path);
 Compression load_checkpoint(const std::string& path);

@@ -21,6 +21,17 @@
 // The run stops (stop_reason set) when Ek per disc < ek_over_kn kn rbar^2
 // and S >= Sigma_c ("stable"), or at the step limit ("max-steps"; a resumed
 // run with a higher limit continues).
+// With params.polish, "stable" needs more: then the state is polished to
+// static equilibrium (equilibrium.hpp) and the run stops only if the polish
+// converged (residual below polish_tolerance or the round-off floor,
+// Coulomb satisfied) with S still in the hold band; otherwise the run goes
+// back to the state before the polish and the dynamics continue for one
+// confirmation window before the next try. With polish_at_ek_over_kn > 0
+// the polish comes earlier: in the hold band, once Ek per disc falls below
+// that level, the state is polished (velocities zero) and must then stay
+// below the Ek threshold and in the band for a confirmation window of
+// confirm_crossings sound-crossing times of the box (max(Lx, Ly) / c, c =
+// 2 rbar sqrt(kn / m_mean)); a last polish at its end gives the packing.
 // Everything the next step depends on is in Engine and CompressionState, so
 // a run restored from a checkpoint continues bit for bit.
 
@@ -28,6 +39,7 @@
 #include <vector>
 
 #include "cellstress/solver/engine.hpp"
+#include "cellstress/solver/equilibrium.hpp"
 #include "cellstress/solver/params.hpp"
 
 namespace cellstress::solver {
@@ -43,6 +55,12 @@ struct CompressionState {
   long steps_at_level = 0;           // steps loaded at rate_level since it last changed
   double inertial_at_load_end = -1;  // inertial number when S first reached Sigma_c (-1: not yet)
   std::string stop_reason;           // "stable", "max-steps"; empty while running
+  // Polish bookkeeping (params.polish).
+  long confirm_until = -1;           // step at which the confirmation window ends (-1: not confirming)
+  long next_polish_step = 0;         // no polish before this step (after a failed try)
+  long polish_attempts = 0;
+  long failed_confirmations = 0;
+  PolishReport last_polish;          // of the last attempt
 };
 
 // Discs for a start given from outside (--from): box, centres, radii, velocities.
@@ -80,9 +98,15 @@ class Compression {
   double ek_to_elastic() const;    // kinetic / elastic energy
   double inertial_number() const;  // current rate * 2 rbar * sqrt(density / S)
   double mean_contacts() const;    // 2 * contacts / N (all discs)
+  long confirm_steps() const;      // length of the confirmation window
 
  private:
   void control();
+  void check_stop();
+  bool in_hold_band() const;
+  // Polishes the engine; true when converged with S in the band. Otherwise
+  // the engine is restored and the next try waits a confirmation window.
+  bool try_polish();
 
   Params params_;
   Engine engine_;

@@ -6,15 +6,18 @@
 // image shift, total force on i from j and contact point, plus the
 // metadata records that say how the packing was made (parameters, seed,
 // version, final phi and stress, steps, wall time, stop reason, inertial
-// number and kinetic/elastic energy ratio reached).
+// number and kinetic/elastic energy ratio reached; the last polish's
+// residuals and sliding contacts; the rigidity analysis when given).
 // start_from_packing: a packing read from a file as a start for compress.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "cellstress/io/packing.hpp"
 #include "cellstress/solver/compression.hpp"
+#include "cellstress/solver/rigidity.hpp"
 
 namespace cellstress::solver {
 
@@ -22,6 +25,7 @@ struct RunRecord {
   double wall_seconds = 0;
   int threads = 1;
   std::string start;  // "random" or the --from path
+  std::optional<RigidityReport> rigidity;  // of the final state, when analysed
 };
 
 io::Packing to_packing(const Compression& run, const RunRecord& record);

@@ -50,6 +50,12 @@ struct Params {
   double ek_over_kn = 1e-17;      // kinetic energy per disc below which the packing is stable
   long max_steps = 0;             // > 0: stop after this many steps and write the state
 
+  // Static-equilibrium polish in the stop criterion (compression.hpp).
+  bool polish = true;                // stable only after a converged polish
+  double polish_tolerance = 1e-9;    // residual (net force / mean contact force) to reach
+  double polish_at_ek_over_kn = 0;   // > 0: polish early, once Ek per disc < this * kn, then confirm
+  double confirm_crossings = 5;      // confirmation window, in sound-crossing times of the box
+
   double kt() const { return kt_over_kn * kn; }
   double sigma_c() const { return sigma_c_over_kn * kn; }
 };

@@ -1,0 +1,403 @@
+#include "cellstress/solver/equilibrium.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <SuiteSparseQR.hpp>
+
+#include "cellstress/solver/backbone.hpp"
+#include "cholmod_session.hpp"
+
+namespace cellstress::solver {
+namespace {
+
+// A pair of the engine's list with at least one backbone disc.
+struct StaticPair {
+  std::size_t p, i, j;
+  double xi0;         // spring at the start
+  bool had_contact;   // in contact at the start (otherwise its spring stays 0)
+};
+
+// What a pair does at the current trial positions.
+struct PairState {
+  bool active = false;  // overlapping
+  int sliding = 0;      // 0: sticking; +1 / -1: ft = sliding mu fn (the trial spring force beyond the limit)
+  double nx = 0, ny = 0, tx = 0, ty = 0, dist = 0, ai = 0, aj = 0;
+  double fn = 0, ft = 0, xi = 0;
+};
+
+class StaticProblem {
+ public:
+  StaticProblem(const Engine& e, const std::vector<bool>& member) : e_(e) {
+    const std::size_t n = e.size();
+    // Unknowns dx, dy, dtheta of the k-th backbone disc at 3k, 3k+1, 3k+2; -1: pinned.
+    slot_.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (member[i]) slot_[i] = 3 * discs_++;
+    unknowns_ = 3 * discs_;
+    const std::vector<std::int32_t> first = e.pair_first();
+    for (std::size_t p = 0; p < e.pair_count(); ++p) {
+      const std::size_t i = first[p], j = e.pj[p];
+      if (slot_[i] < 0 && slot_[j] < 0) continue;
+      pairs_.push_back(StaticPair{p, i, j, e.pxi[p], e.pfn[p] > 0});
+    }
+    rbar_ = n ? std::accumulate(e.r.begin(), e.r.end(), 0.0) / static_cast<double>(n) : 1;
+    states_.resize(pairs_.size());
+  }
+
+  std::size_t unknowns() const { return static_cast<std::size_t>(unknowns_); }
+  std::size_t discs() const { return static_cast<std::size_t>(discs_); }
+  double rbar() const { return rbar_; }
+
+  // Contact forces at displacement q; the net force and torque of every
+  // backbone disc into residual; returns the mean contact force.
+  double evaluate(const std::vector<double>& q, std::vector<double>& residual) {
+    residual.assign(unknowns(), 0);
+    const LinearCoulombLaw& law = e_.settings.law;
+    double force_sum = 0;
+    long count = 0;
+    for (std::size_t c = 0; c < pairs_.size(); ++c) {
+      const StaticPair& sp = pairs_[c];
+      PairState& s = states_[c];
+      s = PairState{};
+      const long si = slot_[sp.i], sj = slot_[sp.j];
+      auto at = [&](long slot, int k) { return slot < 0 ? 0.0 : q[slot + k]; };
+      const double dx = e_.x[sp.j] + at(sj, 0) + e_.psx[sp.p] * e_.lx - e_.x[sp.i] - at(si, 0);
+      const double dy = e_.y[sp.j] + at(sj, 1) + e_.psy[sp.p] * e_.ly - e_.y[sp.i] - at(si, 1);
+      const double rsum = e_.r[sp.i] + e_.r[sp.j];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= rsum * rsum) continue;
+      s.active = true;
+      s.dist = std::sqrt(d2);
+      const double inv = 1 / s.dist;
+      s.nx = dx * inv, s.ny = dy * inv, s.tx = -s.ny, s.ty = s.nx;
+      const double overlap = rsum - s.dist;
+      s.ai = e_.r[sp.i] - 0.5 * overlap;
+      s.aj = e_.r[sp.j] - 0.5 * overlap;
+      s.fn = law.kn * overlap;
+      if (sp.had_contact) {
+        // Trial spring: the tangential slip since the start, with the
+        // starting tangent and lever arms (the same linear map of q in every
+        // evaluation); beyond the Coulomb limit the contact slides and the
+        // spring keeps the elongation of the limit force, as in the engine.
+        const StartGeometry& g = start_geometry(c);
+        const double slip = (at(si, 0) - at(sj, 0)) * g.tx + (at(si, 1) - at(sj, 1)) * g.ty + g.ai * at(si, 2) +
+                            g.aj * at(sj, 2);
+        s.xi = sp.xi0 + slip;
+        s.ft = -law.kt * s.xi;
+        if (std::fabs(s.ft) > law.mu * s.fn) {
+          s.sliding = s.ft > 0 ? 1 : -1;
+          s.ft = s.sliding * law.mu * s.fn;
+          s.xi = law.kt > 0 ? -s.ft / law.kt : 0.0;
+        }
+      }
+      const double fx = -s.fn * s.nx + s.ft * s.tx, fy = -s.fn * s.ny + s.ft * s.ty;
+      if (si >= 0) residual[si] += fx, residual[si + 1] += fy, residual[si + 2] += s.ai * s.ft;
+      if (sj >= 0) residual[sj] -= fx, residual[sj + 1] -= fy, residual[sj + 2] += s.aj * s.ft;
+      force_sum += std::hypot(s.fn, s.ft);
+      ++count;
+    }
+    return count ? force_sum / static_cast<double>(count) : 0.0;
+  }
+
+  // K + shift diag(K) (states_ of the last evaluate) in triplets: the upper
+  // triangle of the symmetric part, or (full) every entry including the
+  // unsymmetric stiffness of sliding contacts, -s mu kn b w^T (their
+  // tangential force follows the normal one).
+  void stiffness(std::vector<SuiteSparse_long>& ri, std::vector<SuiteSparse_long>& ci, std::vector<double>& v,
+                 double shift, bool full) const {
+    const LinearCoulombLaw& law = e_.settings.law;
+    std::vector<double> diag(unknowns(), 0);
+    ri.clear(), ci.clear(), v.clear();
+    for (std::size_t c = 0; c < pairs_.size(); ++c) {
+      const StaticPair& sp = pairs_[c];
+      const PairState& s = states_[c];
+      if (!s.active) continue;
+      const long si = slot_[sp.i], sj = slot_[sp.j];
+      const long slot[6] = {si, si + 1, si + 2, sj, sj + 1, sj + 2};
+      const bool known[6] = {si >= 0, si >= 0, si >= 0, sj >= 0, sj >= 0, sj >= 0};
+      const double w[6] = {s.nx, s.ny, 0, -s.nx, -s.ny, 0};
+      const double wt[6] = {s.tx, s.ty, 0, -s.tx, -s.ty, 0};
+      const double b[6] = {s.tx, s.ty, s.ai, -s.tx, -s.ty, s.aj};
+      const double geometric = s.fn / s.dist;
+      const double kt = s.sliding == 0 && sp.had_contact ? law.kt : 0.0;
+      const double follower = full ? s.sliding * law.mu * law.kn : 0.0;
+      for (int a = 0; a < 6; ++a) {
+        if (!known[a]) continue;
+        for (int c2 = 0; c2 < 6; ++c2) {
+          if (!known[c2] || (!full && slot[a] > slot[c2])) continue;
+          const double k =
+              law.kn * w[a] * w[c2] - geometric * wt[a] * wt[c2] + kt * b[a] * b[c2] - follower * b[a] * w[c2];
+          if (k == 0) continue;
+          ri.push_back(slot[a]);
+          ci.push_back(slot[c2]);
+          v.push_back(k);
+          if (slot[a] == slot[c2]) diag[slot[a]] += k;
+        }
+      }
+    }
+    // Levenberg-Marquardt shift on the diagonal; a floor keeps a direction
+    // that nothing stiffens (the rotation of a disc whose contacts all slide)
+    // from making the matrix singular.
+    const double floor = 1e-12 * law.kn;
+    for (std::size_t k = 0; k < unknowns(); ++k) {
+      ri.push_back(static_cast<SuiteSparse_long>(k));
+      ci.push_back(static_cast<SuiteSparse_long>(k));
+      v.push_back(shift * std::max(std::fabs(diag[k]), floor) + floor);
+    }
+  }
+
+  long sliding_contacts() const {
+    long count = 0;
+    for (const PairState& s : states_) count += s.active && s.sliding != 0;
+    return count;
+  }
+  long active_contacts() const {
+    long count = 0;
+    for (const PairState& s : states_) count += s.active;
+    return count;
+  }
+
+  // Largest net force and torque over backbone discs, reduced.
+  EquilibriumResidual reduce(const std::vector<double>& residual, double mean_force) const {
+    EquilibriumResidual out;
+    for (std::size_t k = 0; k < discs(); ++k) {
+      out.force = std::max(out.force, std::hypot(residual[3 * k], residual[3 * k + 1]));
+      out.torque = std::max(out.torque, std::fabs(residual[3 * k + 2]));
+    }
+    if (mean_force > 0) {
+      out.force /= mean_force;
+      out.torque /= mean_force * rbar_;
+    }
+    return out;
+  }
+
+  // Positions, springs (states_ of the last evaluate) into the engine.
+  void write_back(Engine& e, const std::vector<double>& q) const {
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (slot_[i] < 0) continue;
+      e.x[i] += q[slot_[i]];
+      e.y[i] += q[slot_[i] + 1];
+    }
+    for (std::size_t c = 0; c < pairs_.size(); ++c) e.pxi[pairs_[c].p] = states_[c].active ? states_[c].xi : 0.0;
+  }
+
+ private:
+  struct StartGeometry {
+    double tx, ty, ai, aj;
+  };
+  const StartGeometry& start_geometry(std::size_t c) {
+    if (start_.empty()) {
+      start_.resize(pairs_.size());
+      for (std::size_t k = 0; k < pairs_.size(); ++k) {
+        const StaticPair& sp = pairs_[k];
+        double dx, dy;
+        e_.branch(sp.i, sp.p, dx, dy);
+        const double dist = std::hypot(dx, dy), overlap = e_.r[sp.i] + e_.r[sp.j] - dist;
+        start_[k] = StartGeometry{-dy / dist, dx / dist, e_.r[sp.i] - 0.5 * overlap, e_.r[sp.j] - 0.5 * overlap};
+      }
+    }
+    return start_[c];
+  }
+
+  const Engine& e_;
+  std::vector<long> slot_;
+  long unknowns_ = 0, discs_ = 0;
+  std::vector<StaticPair> pairs_;
+  std::vector<PairState> states_;
+  std::vector<StartGeometry> start_;
+  double rbar_ = 1;
+};
+
+// Merit of a residual: squared norm, torques per mean radius.
+double merit(const std::vector<double>& residual, double rbar) {
+  double sum = 0;
+  for (std::size_t k = 0; k < residual.size(); ++k) {
+    const double v = k % 3 == 2 ? residual[k] / rbar : residual[k];
+    sum += v * v;
+  }
+  return sum;
+}
+
+// Solves (K + shift D) dq = residual. Without sliding contacts K is
+// symmetric: CHOLMOD, false when the shifted matrix is not positive
+// definite. With them it is not: SuiteSparseQR's sparse QR solve.
+bool solve_step(const StaticProblem& problem, double shift, const std::vector<double>& residual,
+                std::vector<double>& step, CholmodSession& session) {
+  cholmod_common* cc = session.get();
+  std::vector<SuiteSparse_long> ri, ci;
+  std::vector<double> v;
+  const std::size_t n = problem.unknowns();
+  if (problem.sliding_contacts() > 0) {
+    problem.stiffness(ri, ci, v, shift, true);
+    cholmod_triplet* t = cholmod_l_allocate_triplet(n, n, v.size(), 0, CHOLMOD_REAL, cc);
+    std::copy(ri.begin(), ri.end(), static_cast<SuiteSparse_long*>(t->i));
+    std::copy(ci.begin(), ci.end(), static_cast<SuiteSparse_long*>(t->j));
+    std::copy(v.begin(), v.end(), static_cast<double*>(t->x));
+    t->nnz = v.size();
+    cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, v.size(), cc);
+    cholmod_l_free_triplet(&t, cc);
+    cholmod_dense* b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, cc);
+    std::copy(residual.begin(), residual.end(), static_cast<double*>(b->x));
+    cholmod_dense* x = SuiteSparseQR<double>(SPQR_ORDERING_DEFAULT, SPQR_DEFAULT_TOL, a, b, cc);
+    const bool solved = x != nullptr && cc->status == CHOLMOD_OK;
+    if (solved) {
+      const double* xs = static_cast<const double*>(x->x);
+      step.assign(xs, xs + n);
+    }
+    cholmod_l_free_dense(&x, cc);
+    cholmod_l_free_dense(&b, cc);
+    cholmod_l_free_sparse(&a, cc);
+    return solved;
+  }
+  problem.stiffness(ri, ci, v, shift, false);
+  cholmod_triplet* t = cholmod_l_allocate_triplet(n, n, v.size(), 1, CHOLMOD_REAL, cc);
+  std::copy(ri.begin(), ri.end(), static_cast<SuiteSparse_long*>(t->i));
+  std::copy(ci.begin(), ci.end(), static_cast<SuiteSparse_long*>(t->j));
+  std::copy(v.begin(), v.end(), static_cast<double*>(t->x));
+  t->nnz = v.size();
+  cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, v.size(), cc);
+  cholmod_l_free_triplet(&t, cc);
+  cholmod_factor* l = cholmod_l_analyze(a, cc);
+  cholmod_l_factorize(a, l, cc);
+  const bool positive = cc->status == CHOLMOD_OK && l->minor == l->n;
+  if (positive) {
+    cholmod_dense* b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, cc);
+    std::copy(residual.begin(), residual.end(), static_cast<double*>(b->x));
+    cholmod_dense* x = cholmod_l_solve(CHOLMOD_A, l, b, cc);
+    const double* xs = static_cast<const double*>(x->x);
+    step.assign(xs, xs + n);
+    cholmod_l_free_dense(&x, cc);
+    cholmod_l_free_dense(&b, cc);
+  }
+  cholmod_l_free_factor(&l, cc);
+  cholmod_l_free_sparse(&a, cc);
+  return positive;
+}
+
+bool below(const EquilibriumResidual& r, double limit) { return r.force < limit && r.torque < limit; }
+
+}  // namespace
+
+double round_off_floor(const Engine& engine, double mean_contact_force) {
+  if (!(mean_contact_force > 0)) return 0;
+  double largest = std::max(engine.lx, engine.ly);
+  for (std::size_t i = 0; i < engine.size(); ++i)
+    largest = std::max({largest, std::fabs(engine.x[i]), std::fabs(engine.y[i])});
+  const double ulp = std::nextafter(largest, std::numeric_limits<double>::infinity()) - largest;
+  return 4 * engine.settings.law.kn * ulp / mean_contact_force;
+}
+
+EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
+  const Backbone backbone = find_backbone(engine, min_contacts);
+  const std::vector<std::int32_t> first = engine.pair_first();
+  double force_sum = 0, rsum = 0;
+  long count = 0;
+  for (std::size_t p = 0; p < engine.pair_count(); ++p) {
+    if (!(engine.pfn[p] > 0) || !(backbone.member[first[p]] || backbone.member[engine.pj[p]])) continue;
+    force_sum += std::hypot(engine.pout[p].fx, engine.pout[p].fy);
+    ++count;
+  }
+  EquilibriumResidual out;
+  for (std::size_t i = 0; i < engine.size(); ++i) {
+    rsum += engine.r[i];
+    if (!backbone.member[i]) continue;
+    out.force = std::max(out.force, std::hypot(engine.fx[i], engine.fy[i]));
+    out.torque = std::max(out.torque, std::fabs(engine.torque[i]));
+  }
+  if (count > 0) {
+    const double mean_force = force_sum / static_cast<double>(count);
+    const double rbar = rsum / static_cast<double>(engine.size());
+    out.force /= mean_force;
+    out.torque /= mean_force * rbar;
+  }
+  return out;
+}
+
+PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
+  PolishReport report;
+  const Backbone backbone = find_backbone(engine, options.min_contacts);
+  report.backbone = static_cast<long>(backbone.size);
+  if (backbone.size == 0) {
+    report.message = "no backbone";
+    return report;
+  }
+  StaticProblem problem(engine, backbone.member);
+  CholmodSession session;
+  std::vector<double> q(problem.unknowns(), 0), residual, trial_q, trial_residual, step;
+  double mean_force = problem.evaluate(q, residual);
+  report.before = problem.reduce(residual, mean_force);
+  report.floor = round_off_floor(engine, mean_force);
+  const double limit = std::max(options.tolerance, report.floor);
+  double current = merit(residual, problem.rbar());
+  double shift = 1e-10;
+  constexpr double max_shift = 1e6;
+  bool done = false;
+  while (report.iterations < options.max_iterations) {
+    if (below(problem.reduce(residual, mean_force), limit)) {
+      done = true;
+      break;
+    }
+    if (!solve_step(problem, shift, residual, step, session)) {
+      shift *= 100;
+      if (shift > max_shift) break;
+      continue;
+    }
+    // Halving line search on the residual.
+    bool accepted = false;
+    for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
+      trial_q = q;
+      for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
+      const double trial_mean = problem.evaluate(trial_q, trial_residual);
+      const double trial = merit(trial_residual, problem.rbar());
+      if (trial < current) {
+        q.swap(trial_q);
+        residual.swap(trial_residual);
+        mean_force = trial_mean;
+        current = trial;
+        accepted = true;
+        if (alpha == 1) shift = std::max(1e-14, shift / 10);
+        break;
+      }
+    }
+    if (!accepted) {
+      // No progress: at the round-off floor, or the model is too far from
+      // the true Jacobian at this shift.
+      shift *= 100;
+      if (shift > max_shift) break;
+      continue;
+    }
+    ++report.iterations;
+  }
+  problem.evaluate(q, residual);  // states_ for q
+  report.sliding = problem.sliding_contacts();
+  report.contacts = problem.active_contacts();
+  if (!done) {
+    report.after = problem.reduce(residual, mean_force);
+    report.message = report.iterations >= options.max_iterations ? "iteration limit" : "no descent";
+    return report;
+  }
+
+  const Engine saved = engine;
+  problem.write_back(engine, q);
+  std::fill(engine.vx.begin(), engine.vx.end(), 0.0);
+  std::fill(engine.vy.begin(), engine.vy.end(), 0.0);
+  std::fill(engine.omega.begin(), engine.omega.end(), 0.0);
+  engine.compute_forces(1, 1, 0);
+  // The engine's own forces are the judge (its backbone may differ if a contact opened).
+  report.after = engine_residual(engine, options.min_contacts);
+  const LinearCoulombLaw& law = engine.settings.law;
+  bool coulomb = true;
+  for (std::size_t p = 0; p < engine.pair_count(); ++p)
+    coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12) + 1e-300;
+  report.converged = below(report.after, limit) && coulomb;
+  if (!report.converged) {
+    report.message = coulomb ? "the engine's forces disagree with the static model" : "Coulomb violated";
+    engine = saved;
+  }
+  return report;
+}
+
+}  // namespace cellstress::solver

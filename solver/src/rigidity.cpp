@@ -1,0 +1,105 @@
+#include "cellstress/solver/rigidity.hpp"
+
+#include <SuiteSparseQR.hpp>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "cellstress/solver/backbone.hpp"
+#include "cholmod_session.hpp"
+
+namespace cellstress::solver {
+
+RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& options) {
+  RigidityReport report;
+  const Backbone backbone = find_backbone(engine, options.min_contacts);
+  const std::size_t n = engine.size();
+  report.discs = static_cast<long>(backbone.size);
+  report.rattlers = static_cast<long>(n - backbone.size);
+  const int per_disc = options.frictionless ? 2 : 3;
+  std::vector<long> row_of(n, -1);
+  long discs = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (backbone.member[i]) row_of[i] = per_disc * discs++;
+  report.dof = per_disc * discs;
+  report.trivial_modes = discs > 0 ? 2 : 0;
+  const double rbar = n ? std::accumulate(engine.r.begin(), engine.r.end(), 0.0) / static_cast<double>(n) : 1;
+  const double mu = engine.settings.law.mu;
+
+  std::vector<SuiteSparse_long> ri, ci;
+  std::vector<double> v;
+  long column = 0;
+  // Entry of the current column: force (fx, fy) on disc i and torque t.
+  auto add = [&](std::size_t i, double fx, double fy, double t) {
+    const long r0 = row_of[i];
+    const double entries[3] = {fx, fy, t / rbar};
+    for (int k = 0; k < per_disc; ++k) {
+      if (entries[k] == 0) continue;
+      ri.push_back(r0 + k);
+      ci.push_back(column);
+      v.push_back(entries[k]);
+    }
+  };
+  const std::vector<std::int32_t> first = engine.pair_first();
+  for (std::size_t p = 0; p < engine.pair_count(); ++p) {
+    const std::size_t i = first[p], j = engine.pj[p];
+    if (!(engine.pfn[p] > 0) || !backbone.member[i] || !backbone.member[j]) continue;
+    ++report.contacts;
+    double dx, dy;
+    engine.branch(i, p, dx, dy);
+    const double dist = std::hypot(dx, dy), overlap = engine.r[i] + engine.r[j] - dist;
+    const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
+    const double ai = engine.r[i] - 0.5 * overlap, aj = engine.r[j] - 0.5 * overlap;
+    if (options.frictionless) {
+      add(i, -nx, -ny, 0), add(j, nx, ny, 0);
+      ++column;
+      continue;
+    }
+    const double ft = engine.pout[p].fx * tx + engine.pout[p].fy * ty;
+    if (std::fabs(ft) >= mu * engine.pfn[p] * (1 - 1e-9)) {
+      // Sliding: one unknown fn, force fn (-n + s mu t) on i.
+      ++report.sliding;
+      const double s = ft > 0 ? mu : -mu;
+      const double fx = -nx + s * tx, fy = -ny + s * ty, norm = std::hypot(fx, fy);
+      add(i, fx / norm, fy / norm, ai * s / norm), add(j, -fx / norm, -fy / norm, aj * s / norm);
+      ++column;
+      continue;
+    }
+    add(i, -nx, -ny, 0), add(j, nx, ny, 0);
+    ++column;
+    add(i, tx, ty, ai), add(j, -tx, -ty, aj);
+    ++column;
+  }
+  report.constraints = column;
+
+  if (report.dof > 0 && report.constraints > 0) {
+    CholmodSession session;
+    cholmod_common* cc = session.get();
+    // The QR is of A^T: its column pivoting (Heath's rank detection) then
+    // sees the dependencies among the balance equations (the global
+    // translations, floppy modes), which a QR of the wide A would miss.
+    // Duplicates (a disc touching its own image) are summed by the conversion.
+    cholmod_triplet* t = cholmod_l_allocate_triplet(report.constraints, report.dof, std::max<std::size_t>(1, v.size()),
+                                                    0, CHOLMOD_REAL, cc);
+    std::copy(ci.begin(), ci.end(), static_cast<SuiteSparse_long*>(t->i));
+    std::copy(ri.begin(), ri.end(), static_cast<SuiteSparse_long*>(t->j));
+    std::copy(v.begin(), v.end(), static_cast<double*>(t->x));
+    t->nnz = v.size();
+    cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, v.size(), cc);
+    cholmod_l_free_triplet(&t, cc);
+    cholmod_sparse* r = nullptr;
+    SuiteSparse_long* e = nullptr;
+    const double tol = options.tolerance >= 0 ? options.tolerance : SPQR_DEFAULT_TOL;
+    report.rank = SuiteSparseQR<double>(SPQR_ORDERING_DEFAULT, tol, 0, a, &r, &e, cc);
+    report.tolerance_used = cc->SPQR_tol_used;
+    cholmod_l_free_sparse(&r, cc);
+    if (e) cholmod_l_free(report.dof, sizeof(SuiteSparse_long), e, cc);
+    cholmod_l_free_sparse(&a, cc);
+  }
+  report.self_stress = report.constraints - report.rank;
+  report.floppy_modes = report.dof - report.rank - report.trivial_modes;
+  report.isostatic = report.discs > 0 && report.floppy_modes == 0 && report.self_stress == 1;
+  return report;
+}
+
+}  // namespace cellstress::solver

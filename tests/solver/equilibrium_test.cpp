@@ -1,0 +1,112 @@
+// Static-equilibrium polish on hand-made lattices and on small jammed packings.
+
+#include "cellstress/solver/equilibrium.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "cellstress/solver/compression.hpp"
+#include "lattices.hpp"
+
+using namespace cellstress::solver;
+
+namespace {
+
+// Moves every disc by a random vector of length up to `amount`, keeping
+// the springs as they are, and re-evaluates the forces at rest.
+void shake(Engine& e, double amount, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-amount, amount);
+  for (std::size_t i = 0; i < e.size(); ++i) e.x[i] += u(rng), e.y[i] += u(rng);
+  e.compute_forces(1, 1, 0);
+}
+
+double largest_coulomb_excess(const Engine& e) {
+  double worst = -INFINITY;
+  for (std::size_t p = 0; p < e.pair_count(); ++p) {
+    if (!(e.pfn[p] > 0)) continue;
+    worst = std::max(worst, std::fabs(e.settings.law.kt * e.pxi[p]) - e.settings.law.mu * e.pfn[p]);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(Equilibrium, ShakenFrictionlessLatticeReturnsToTheLattice) {
+  Engine lattice = lattices::triangular(lattices::settings(0.5, 0.0), 6, 6, 0.02);
+  const Engine exact = lattice;
+  Engine e = lattice;
+  shake(e, 2e-3, 1);
+  PolishOptions options;
+  options.tolerance = 1e-12;
+  const PolishReport report = polish_equilibrium(e, options);
+  ASSERT_TRUE(report.converged) << report.message;
+  EXPECT_GT(report.before.force, 1e-2);
+  EXPECT_LT(report.after.force, 1e-12);
+  EXPECT_LT(report.after.torque, 1e-12);
+  EXPECT_EQ(report.backbone, 36);
+  EXPECT_EQ(report.contacts, 36 * 3);
+  // The lattice, up to the free global translation.
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) mx += e.x[i] - exact.x[i], my += e.y[i] - exact.y[i];
+  mx /= static_cast<double>(e.size()), my /= static_cast<double>(e.size());
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    ASSERT_EQ(e.id[i], exact.id[i]);
+    EXPECT_NEAR(e.x[i] - mx, exact.x[i], 1e-11);
+    EXPECT_NEAR(e.y[i] - my, exact.y[i], 1e-11);
+  }
+  EXPECT_NEAR(e.totals.sxx, exact.totals.sxx, 1e-9 * exact.totals.sxx);
+}
+
+TEST(Equilibrium, ShakenFrictionalLatticeBalancesWithinCoulomb) {
+  Engine e = lattices::triangular(lattices::settings(0.1), 6, 6, 0.02);
+  shake(e, 2e-3, 2);
+  // Loaded tangential springs, some beyond mu fn (the engine puts those on
+  // the Coulomb limit: sliding contacts).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1e-2, 1e-2);
+  for (std::size_t p = 0; p < e.pair_count(); ++p)
+    if (e.pfn[p] > 0) e.pxi[p] = u(rng);
+  e.compute_forces(1, 1, 0);
+  PolishOptions options;
+  options.tolerance = 1e-12;
+  const PolishReport report = polish_equilibrium(e, options);
+  ASSERT_TRUE(report.converged) << report.message;
+  EXPECT_GT(report.before.torque, 1e-2);
+  EXPECT_LT(report.after.force, 1e-12);
+  EXPECT_LT(report.after.torque, 1e-12);
+  EXPECT_GT(report.sliding, 0);
+  EXPECT_LT(report.sliding, report.contacts);
+  EXPECT_LE(largest_coulomb_excess(e), 1e-12 * e.settings.law.kn * 0.02);
+  for (double v : e.vx) EXPECT_EQ(v, 0.0);
+}
+
+// Jammed packings of the protocol (without the polish in the stop) polished
+// to the round-off floor (below 1e-9 of the mean contact force), within
+// Coulomb, with the stress changed by no more than the residual removed.
+TEST(Equilibrium, PolishesJammedPackingsToTheRoundOffFloor) {
+  for (double mu : {0.01, 0.5, 10.0}) {
+    Params p;
+    p.mu = mu;
+    p.n_discs = 160;
+    p.seed = 1;
+    p.polish = false;
+    Compression run(p);
+    while (run.advance()) {
+    }
+    Engine e = run.engine();
+    const Totals before = e.totals;
+    const PolishReport report = polish_equilibrium(e);
+    std::printf("mu %g: before %.3e %.3e after %.3e %.3e floor %.2e it %d sliding %ld of %ld backbone %ld %s\n", mu,
+                report.before.force, report.before.torque, report.after.force, report.after.torque, report.floor,
+                report.iterations, report.sliding, report.contacts, report.backbone, report.message.c_str());
+    EXPECT_TRUE(report.converged) << report.message;
+    EXPECT_LT(report.after.force, 1e-9);
+    EXPECT_LT(report.after.torque, 1e-9);
+    EXPECT_LE(largest_coulomb_excess(e), 1e-9 * e.settings.law.mu * p.sigma_c());
+    EXPECT_NEAR(e.totals.sxx, before.sxx, 1e-4 * before.sxx);
+    EXPECT_NEAR(e.totals.syy, before.syy, 1e-4 * before.syy);
+  }
+}
