@@ -18,6 +18,8 @@ struct StaticPair {
   std::size_t p, i, j;
   double xi0;         // spring at the start
   bool had_contact;   // in contact at the start (otherwise its spring stays 0)
+  int flips = 0;      // changes between sticking and sliding so far
+  int frozen = 0;     // +1 / -1: held sliding in this direction (it kept flipping)
 };
 
 // What a pair does at the current trial positions.
@@ -87,8 +89,8 @@ class StaticProblem {
                             g.aj * at(sj, 2);
         s.xi = sp.xi0 + slip;
         s.ft = -law.kt * s.xi;
-        if (std::fabs(s.ft) > law.mu * s.fn) {
-          s.sliding = s.ft > 0 ? 1 : -1;
+        if (sp.frozen != 0 || std::fabs(s.ft) > law.mu * s.fn) {
+          s.sliding = sp.frozen != 0 ? sp.frozen : (s.ft > 0 ? 1 : -1);
           s.ft = s.sliding * law.mu * s.fn;
           s.xi = law.kt > 0 ? -s.ft / law.kt : 0.0;
         }
@@ -147,6 +149,32 @@ class StaticProblem {
       ci.push_back(static_cast<SuiteSparse_long>(k));
       v.push_back(shift * std::max(std::fabs(diag[k]), floor) + floor);
     }
+  }
+
+  std::vector<int> statuses() const {
+    std::vector<int> out(states_.size());
+    for (std::size_t c = 0; c < states_.size(); ++c) out[c] = states_[c].sliding;
+    return out;
+  }
+
+  // A contact at the Coulomb limit can make Newton's iterates flip it
+  // between sticking and sliding without end. Those whose status changed
+  // against `before` (the previous iterate) are counted; from their second
+  // change (or at once, `now`) they are held sliding in their direction: a
+  // force on the Coulomb limit is a valid static state (the engine at rest
+  // keeps it). Returns how many were newly held.
+  long hold_flipping(const std::vector<int>& before, bool now) {
+    long held = 0;
+    for (std::size_t c = 0; c < pairs_.size(); ++c) {
+      StaticPair& sp = pairs_[c];
+      const PairState& s = states_[c];
+      if (sp.frozen != 0 || !s.active || !sp.had_contact || s.sliding == before[c]) continue;
+      if (++sp.flips >= 2 || now) {
+        sp.frozen = s.sliding != 0 ? s.sliding : before[c];
+        ++held;
+      }
+    }
+    return held;
   }
 
   long sliding_contacts() const {
@@ -340,6 +368,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
       done = true;
       break;
     }
+    const std::vector<int> status = problem.statuses();
     if (!solve_step(problem, shift, residual, step, session)) {
       shift *= 100;
       if (shift > max_shift) break;
@@ -347,11 +376,13 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     }
     // Halving line search on the residual.
     bool accepted = false;
+    std::vector<int> full_step_status;
     for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
       trial_q = q;
       for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
       const double trial_mean = problem.evaluate(trial_q, trial_residual);
       const double trial = merit(trial_residual, problem.rbar());
+      if (alpha == 1) full_step_status = problem.statuses();
       if (trial < current) {
         q.swap(trial_q);
         residual.swap(trial_residual);
@@ -362,14 +393,24 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
         break;
       }
     }
-    if (!accepted) {
-      // No progress: at the round-off floor, or the model is too far from
-      // the true Jacobian at this shift.
-      shift *= 100;
-      if (shift > max_shift) break;
+    if (accepted) {
+      ++report.iterations;
+      if (problem.hold_flipping(status, false) > 0) {
+        mean_force = problem.evaluate(q, residual);
+        current = merit(residual, problem.rbar());
+      }
       continue;
     }
-    ++report.iterations;
+    // No progress. Contacts that the full step would flip are held sliding
+    // first; else the model is too far from the true Jacobian at this shift.
+    problem.evaluate(q, residual);
+    if (problem.hold_flipping(full_step_status, true) > 0) {
+      mean_force = problem.evaluate(q, residual);
+      current = merit(residual, problem.rbar());
+      continue;
+    }
+    shift *= 100;
+    if (shift > max_shift) break;
   }
   problem.evaluate(q, residual);  // states_ for q
   report.sliding = problem.sliding_contacts();
@@ -391,7 +432,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   const LinearCoulombLaw& law = engine.settings.law;
   bool coulomb = true;
   for (std::size_t p = 0; p < engine.pair_count(); ++p)
-    coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12) + 1e-300;
+    coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12);
   report.converged = below(report.after, limit) && coulomb;
   if (!report.converged) {
     report.message = coulomb ? "the engine's forces disagree with the static model" : "Coulomb violated";

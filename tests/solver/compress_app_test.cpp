@@ -50,7 +50,9 @@ std::string physics_only(const std::string& path) {
 TEST(CompressApp, ImpossibleParametersFailWithoutTouchingTheOutput) {
   const std::string out = dir + "kept.packing";
   for (const std::string bad : {"--kn -1", "--mu -0.5", "--phi0 1", "-N 0", "--dt-fraction 0.5",
-                                "--protocol diagonal", "--restitution 0.1", "--checkpoint-interval 5x"}) {
+                                "--protocol diagonal", "--restitution 0.1", "--polish maybe", "--rigidity 1",
+                                "--polish-tolerance 0", "--confirm-crossings -1", "--polish-at-ek-over-kn 1e-20",
+                                "--checkpoint-interval 5x"}) {
     put(out, "previous content\n");
     EXPECT_NE(compress(bad + " -o " + out), 0) << bad;
     EXPECT_EQ(slurp(out), "previous content\n") << bad;
@@ -74,6 +76,38 @@ TEST(CompressApp, WritesAPackingThatSaysHowItWasMade) {
   EXPECT_EQ(*cellstress::io::find_metadata(packing, "steps"), "2000");
   EXPECT_EQ(*cellstress::io::find_metadata(packing, "stop-reason"), "max-steps");
   for (std::size_t k = 1; k < packing.discs.size(); ++k) EXPECT_LT(packing.discs[k - 1].id, packing.discs[k].id);
+  EXPECT_EQ(cellstress::io::find_metadata(packing, "polish-attempts"), nullptr);  // stopped before any
+}
+
+TEST(CompressApp, StableRunRecordsThePolishAndTheRigidity) {
+  const std::string out = dir + "polished.packing";
+  ASSERT_EQ(compress("--mu 0.5 -N 100 --seed 2 -o " + out), 0);
+  std::ifstream in(out);
+  const auto packing = cellstress::io::read_native_packing(in, out);
+  auto meta = [&](const char* key) {
+    const std::string* value = cellstress::io::find_metadata(packing, key);
+    EXPECT_NE(value, nullptr) << key;
+    return value ? *value : std::string();
+  };
+  auto number = [&](const char* key) { return std::stod(meta(key)); };
+  EXPECT_EQ(meta("stop-reason"), "stable");
+  EXPECT_EQ(meta("polish"), "on");
+  EXPECT_EQ(meta("polish-converged"), "yes");
+  EXPECT_LT(number("residual-force-after"), std::max(1e-9, number("residual-round-off-floor")));
+  EXPECT_LT(number("residual-force-after"), number("residual-force-before"));
+  EXPECT_GE(number("sliding-contacts"), 0);
+  EXPECT_EQ(number("rigidity-dof"), 3 * number("rigidity-backbone-discs"));
+  EXPECT_EQ(number("rigidity-rank"), number("rigidity-dof") - 2 - number("floppy-modes"));
+  EXPECT_EQ(number("self-stress-states"), number("rigidity-constraints") - number("rigidity-rank"));
+  EXPECT_GE(number("self-stress-states"), 1);  // the forces of the packing are one
+  EXPECT_TRUE(meta("isostatic") == "yes" || meta("isostatic") == "no");
+  const std::string log = slurp(log_path());
+  EXPECT_NE(log.find("polish: converged"), std::string::npos) << log;
+  EXPECT_NE(log.find("rigidity (frictional)"), std::string::npos) << log;
+
+  ASSERT_EQ(compress("--mu 0.5 -N 100 --seed 2 --rigidity off -o " + out), 0);
+  std::ifstream again(out);
+  EXPECT_EQ(cellstress::io::find_metadata(cellstress::io::read_native_packing(again, out), "rigidity-rank"), nullptr);
 }
 
 TEST(CompressApp, ResumeEndsWithTheSamePackingAsAnUninterruptedRun) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <numeric>
 #include <string>
@@ -13,6 +14,7 @@
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/solver/checkpoint.hpp"
 #include "cellstress/solver/compression.hpp"
+#include "cellstress/solver/equilibrium.hpp"
 
 using namespace cellstress::solver;
 
@@ -113,6 +115,11 @@ TEST(Params, ImpossibleValuesAreRejectedWithTheirName) {
   rejects([](Params& p) { p.dt_fraction = 0.3; }, "dt fraction");
   rejects([](Params& p) { p.restitution = 0; }, "restitution");
   rejects([](Params& p) { p.r_max = 0.5; }, "r_max");
+  rejects([](Params& p) { p.polish_tolerance = 0; }, "polish tolerance");
+  rejects([](Params& p) { p.polish_tolerance = 1; }, "polish tolerance");
+  rejects([](Params& p) { p.polish_at_ek_over_kn = 1e-18; }, "polish at Ek/kn");
+  rejects([](Params& p) { p.polish_at_ek_over_kn = -1; }, "polish at Ek/kn");
+  rejects([](Params& p) { p.confirm_crossings = 0; }, "confirm crossings");
   EXPECT_NO_THROW(validate(Params{}));
 }
 
@@ -205,6 +212,115 @@ TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
   refuses(other_version, "version 9");
   write(bytes);
   EXPECT_NO_THROW(load_checkpoint(path));
+  std::remove(path.c_str());
+}
+
+// The stop with the polish: "stable" only with a converged polish, whose
+// state is the one left in the engine (at rest, balanced to the tolerance
+// or the round-off floor, stress in the hold band).
+TEST(Compression, PolishedStopIsBalancedAtRestInTheBand) {
+  for (const double early : {0.0, 1e-13}) {
+    Params p = small(Protocol::iso, 0.5, 160, 1);
+    p.polish_at_ek_over_kn = early;
+    const Compression run = run_to_end(p);
+    const CompressionState& s = run.state();
+    ASSERT_EQ(s.stop_reason, "stable");
+    EXPECT_TRUE(s.last_polish.converged);
+    EXPECT_GE(s.polish_attempts, 1);
+    const EquilibriumResidual residual = engine_residual(run.engine());
+    EXPECT_LT(residual.force, std::max(p.polish_tolerance, s.last_polish.floor));
+    EXPECT_LT(residual.torque, std::max(p.polish_tolerance, s.last_polish.floor));
+    EXPECT_EQ(residual.force, s.last_polish.after.force);
+    EXPECT_EQ(run.ek_per_disc(), 0.0);
+    EXPECT_GE(run.driven_stress(), p.sigma_c());
+    EXPECT_LT(std::fabs(run.driven_stress() / p.sigma_c() - p.hold_target), p.hold_band);
+    std::printf("polish at Ek/kn %g: steps %ld, attempts %ld, failed confirmations %ld, residual %.2e -> %.2e\n",
+                early, s.step, s.polish_attempts, s.failed_confirmations, s.last_polish.before.force,
+                s.last_polish.after.force);
+  }
+}
+
+// Without the polish the run stops earlier or at the same step, never
+// balanced as well: the polish is what brings the residual down.
+TEST(Compression, WithoutPolishTheResidualIsThatOfTheDynamics) {
+  Params p = small(Protocol::iso, 0.5, 160, 1);
+  p.polish = false;
+  const Compression run = run_to_end(p);
+  ASSERT_EQ(run.state().stop_reason, "stable");
+  EXPECT_EQ(run.state().polish_attempts, 0);
+  EXPECT_GT(run.ek_per_disc(), 0.0);
+  EXPECT_GT(engine_residual(run.engine()).force, 1e-7);
+}
+
+TEST(Checkpoint, ResumeInsideTheConfirmationWindowEqualsUninterruptedRun) {
+  Params p = small(Protocol::iso, 0.5, 160, 1);
+  p.polish_at_ek_over_kn = 1e-13;
+  const Compression whole = run_to_end(p);
+  Compression first(p);
+  while (first.advance() && first.state().confirm_until < 0) {
+  }
+  ASSERT_FALSE(first.done());
+  for (int k = 0; k < 10; ++k) first.advance();
+  const std::string path = ::testing::TempDir() + "confirm_resume_test.ckpt";
+  save_checkpoint(first, path);
+  Compression resumed = load_checkpoint(path);
+  EXPECT_EQ(resumed.state().confirm_until, first.state().confirm_until);
+  EXPECT_EQ(resumed.state().polish_attempts, first.state().polish_attempts);
+  while (resumed.advance()) {
+  }
+  EXPECT_EQ(resumed.state().step, whole.state().step);
+  EXPECT_EQ(resumed.state().stop_reason, "stable");
+  EXPECT_EQ(resumed.state().last_polish.after.force, whole.state().last_polish.after.force);
+  expect_same_state(whole.engine(), resumed.engine());
+  std::remove(path.c_str());
+}
+
+// A version-1 checkpoint (before the polish) is the version-2 payload
+// without its trailing polish fields; it resumes, without the polish.
+TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
+  Params p = small(Protocol::iso, 0.5, 50, 3);
+  p.polish = false;
+  p.max_steps = 400;
+  const Compression whole = run_to_end(p);
+  Compression first(p);
+  for (int k = 0; k < 200; ++k) first.advance();
+  const std::string path = ::testing::TempDir() + "version1_test.ckpt";
+  save_checkpoint(first, path);
+  std::string bytes;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    char buffer[4096];
+    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, f)) > 0;) bytes.append(buffer, got);
+    std::fclose(f);
+  }
+  const std::size_t magic = sizeof("cellstress-compress-checkpoint"), header = magic + 4 + 4 + 8;
+  // polish, tolerance, early level, crossings; four state counters; the
+  // report: five doubles, iterations, three counts, converged, empty message.
+  const std::size_t polish_fields = 1 + 3 * 8 + 4 * 8 + 5 * 8 + 4 + 3 * 8 + 1 + 8;
+  std::uint64_t size = 0;
+  std::memcpy(&size, bytes.data() + magic + 8, 8);
+  ASSERT_EQ(bytes.size(), header + size + 8);
+  const std::string payload = bytes.substr(header, size - polish_fields);
+  std::uint64_t sum = 1469598103934665603ull;
+  for (unsigned char c : payload) sum = (sum ^ c) * 1099511628211ull;
+  const std::uint32_t version = 1;
+  const std::uint64_t new_size = payload.size();
+  std::string v1 = bytes.substr(0, magic + 4);
+  v1.append(reinterpret_cast<const char*>(&version), 4);
+  v1.append(reinterpret_cast<const char*>(&new_size), 8);
+  v1 += payload;
+  v1.append(reinterpret_cast<const char*>(&sum), 8);
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    std::fwrite(v1.data(), 1, v1.size(), f);
+    std::fclose(f);
+  }
+  Compression resumed = load_checkpoint(path);
+  EXPECT_FALSE(resumed.params().polish);
+  EXPECT_EQ(resumed.state().step, 200);
+  while (resumed.advance()) {
+  }
+  expect_same_state(whole.engine(), resumed.engine());
   std::remove(path.c_str());
 }
 

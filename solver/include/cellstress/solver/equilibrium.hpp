@@ -5,21 +5,23 @@
 // Input: an Engine whose pair list and springs describe a near-static
 // packing (box held fixed). Unknowns: dx, dy, dtheta of every backbone disc
 // (backbone.hpp); rattlers are pinned where they are. The static contact
-// law is the engine's at zero velocity: fn = kn delta; a sticking contact
-// carries ft = -kt xi with xi = xi_0 + the tangential relative displacement
-// since the start; a sliding one (|ft| at mu fn) carries ft = s mu fn along
-// its direction s, and no tangential stiffness. A pair that comes into
-// contact during the polish has xi = 0 (as the engine would give it).
+// law is the engine's at zero velocity: fn = kn delta; the trial spring is
+// xi = xi_0 + the tangential relative displacement since the start; within
+// Coulomb the contact sticks, ft = -kt xi; beyond it it slides, ft = s mu fn
+// along the trial direction s, with no tangential stiffness (the engine's
+// return map, at every iterate: contacts start and stop sliding as the
+// iteration goes, and every contact satisfies Coulomb). A pair that comes
+// into contact during the polish has xi = 0 (as the engine would give it).
 //
 // Each iteration assembles K = kn w w^T - (fn / |d|) w_t w_t^T (+ kt b b^T
 // for sticking contacts) over the contacts, with w, w_t, b the normal,
 // tangential-translation and tangential-slip vectors of a contact; the
-// second term is the geometric stiffness of the normal force. The net
-// force is solved from (K + lambda D) dq = F (D = diag K, Levenberg-
-// Marquardt shift lambda raised while CHOLMOD finds the matrix not positive
-// definite or the step does not lower the residual; halving line search on
-// the residual). On convergence every sticking contact is checked against
-// Coulomb; one that exceeds mu fn becomes sliding and the iteration goes on.
+// second term is the geometric stiffness of the normal force. The step
+// solves (K + lambda D) dq = F (D = diag K; Levenberg-Marquardt shift
+// lambda raised while CHOLMOD finds the matrix not positive definite or the
+// step does not lower the residual; halving line search on the residual).
+// Sliding contacts add the unsymmetric -s mu kn b w^T (their tangential
+// force follows fn); then the step is solved by SuiteSparseQR instead.
 //
 // Output: the report below; on success the engine holds the polished
 // positions and springs, velocities zero, forces re-evaluated by the engine
@@ -37,7 +39,7 @@ struct PolishOptions {
   // tolerance times (mean contact force * mean radius) -- or below the
   // round-off floor when that is higher (see round_off_floor).
   double tolerance = 1e-9;
-  int max_iterations = 40;
+  int max_iterations = 15;  // a state that needs more is not near an equilibrium
   int min_contacts = 2;  // rattler threshold of the backbone
 };
 
