@@ -362,6 +362,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   double current = merit(residual, problem.rbar());
   double shift = 1e-10;
   constexpr double max_shift = 1e6;
+  constexpr int give_up_after = 5;
   bool done = false;
   while (report.iterations < options.max_iterations) {
     if (below(problem.reduce(residual, mean_force), limit)) {
@@ -395,6 +396,13 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     }
     if (accepted) {
       ++report.iterations;
+      // Newton from near an equilibrium gains orders of magnitude per step;
+      // a state that has not gained three in five steps is not near one
+      // (and each further step may cost a sparse QR).
+      if (report.iterations >= give_up_after && problem.reduce(residual, mean_force).force > 1e-3 * report.before.force) {
+        report.message = "not near an equilibrium";
+        break;
+      }
       if (problem.hold_flipping(status, false) > 0) {
         mean_force = problem.evaluate(q, residual);
         current = merit(residual, problem.rbar());
@@ -417,7 +425,8 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   report.contacts = problem.active_contacts();
   if (!done) {
     report.after = problem.reduce(residual, mean_force);
-    report.message = report.iterations >= options.max_iterations ? "iteration limit" : "no descent";
+    if (report.message.empty())
+      report.message = report.iterations >= options.max_iterations ? "iteration limit" : "no descent";
     return report;
   }
 

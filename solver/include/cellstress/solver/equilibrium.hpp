@@ -39,7 +39,9 @@ struct PolishOptions {
   // tolerance times (mean contact force * mean radius) -- or below the
   // round-off floor when that is higher (see round_off_floor).
   double tolerance = 1e-9;
-  int max_iterations = 15;  // a state that needs more is not near an equilibrium
+  // A state that needs more is not near an equilibrium; the polish also
+  // gives up after 5 iterations that did not lower the residual by 1e3.
+  int max_iterations = 15;
   int min_contacts = 2;  // rattler threshold of the backbone
 };
 
