@@ -84,29 +84,39 @@ TEST(Equilibrium, ShakenFrictionalLatticeBalancesWithinCoulomb) {
 }
 
 // Jammed packings of the protocol (without the polish in the stop) polished
-// to the round-off floor (below 1e-9 of the mean contact force), within
-// Coulomb, with the stress changed by no more than the residual removed.
+// to the round-off floor (below 1e-9 of the mean contact force; 1e-10 with
+// the ten times larger overlaps of Sigma_c = 1e-3 kn), within Coulomb, with
+// the stress changed by no more than the order of the residual removed.
 TEST(Equilibrium, PolishesJammedPackingsToTheRoundOffFloor) {
-  for (double mu : {0.01, 0.5, 10.0}) {
+  struct Case {
+    double mu, sigma_c_over_kn, tolerance;
+  };
+  for (const Case c : {Case{0.01, 1e-5, 1e-9}, Case{0.5, 1e-5, 1e-9}, Case{10.0, 1e-5, 1e-9}, Case{0.5, 1e-3, 1e-10}}) {
+    const double mu = c.mu;
     Params p;
     p.mu = mu;
     p.n_discs = 160;
     p.seed = 1;
     p.polish = false;
+    p.sigma_c_over_kn = c.sigma_c_over_kn;
     Compression run(p);
     while (run.advance()) {
     }
     Engine e = run.engine();
     const Totals before = e.totals;
-    const PolishReport report = polish_equilibrium(e);
+    PolishOptions options;
+    options.tolerance = c.tolerance / 10;
+    const PolishReport report = polish_equilibrium(e, options);
     std::printf("mu %g: before %.3e %.3e after %.3e %.3e floor %.2e it %d sliding %ld of %ld backbone %ld %s\n", mu,
                 report.before.force, report.before.torque, report.after.force, report.after.torque, report.floor,
                 report.iterations, report.sliding, report.contacts, report.backbone, report.message.c_str());
     EXPECT_TRUE(report.converged) << report.message;
-    EXPECT_LT(report.after.force, 1e-9);
-    EXPECT_LT(report.after.torque, 1e-9);
+    EXPECT_LT(report.after.force, c.tolerance);
+    EXPECT_LT(report.after.torque, c.tolerance);
     EXPECT_LE(largest_coulomb_excess(e), 1e-9 * e.settings.law.mu * p.sigma_c());
-    EXPECT_NEAR(e.totals.sxx, before.sxx, 1e-4 * before.sxx);
-    EXPECT_NEAR(e.totals.syy, before.syy, 1e-4 * before.syy);
+    const double change = std::max(report.before.force, report.before.torque) * 10 + 1e-9;
+    EXPECT_NEAR(e.totals.sxx, before.sxx, change * before.sxx);
+    EXPECT_NEAR(e.totals.syy, before.syy, change * before.syy);
+    std::printf("  stress change %.2e %.2e\n", e.totals.sxx / before.sxx - 1, e.totals.syy / before.syy - 1);
   }
 }
