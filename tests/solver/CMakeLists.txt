@@ -6,7 +6,7 @@ add_executable(solver_tests
   equilibrium_test.cpp
   rigidity_test.cpp
 )
-target_link_libraries(solver_tests PRIVATE cellstress::solver_io GTest::gtest_main)
+target_link_libraries(solver_tests PRIVATE cellstress::solver_io Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(solver_tests PRIVATE
   COMPRESS_EXE="$<TARGET_FILE:compress>"
   SOURCE_DIR="${PROJECT_SOURCE_DIR}")

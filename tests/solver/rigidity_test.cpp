@@ -4,6 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <cmath>
+#include <numeric>
+
+#include "cellstress/solver/backbone.hpp"
+#include "cellstress/solver/compression.hpp"
 #include "lattices.hpp"
 
 using namespace cellstress::solver;
@@ -82,4 +88,73 @@ TEST(Rigidity, LonePairCounts) {
   EXPECT_EQ(frictionless.rank, 1);
   EXPECT_EQ(frictionless.floppy_modes, 1);
   EXPECT_EQ(frictionless.self_stress, 0);
+}
+
+// On a jammed packing the sparse QR's rank agrees with the rank from a
+// dense singular value decomposition of the same matrix, built here
+// independently (singular values above 1e-10 of the largest count).
+TEST(Rigidity, SparseRankAgreesWithADenseSvdOnAJammedPacking) {
+  for (const double mu : {0.5, 10.0}) {
+    Params p;
+    p.mu = mu;
+    p.n_discs = 120;
+    p.seed = 4;
+    Compression run(p);
+    while (run.advance()) {
+    }
+    ASSERT_EQ(run.state().stop_reason, "stable");
+    const Engine& e = run.engine();
+    for (const bool frictionless : {false, true}) {
+      const RigidityReport report = analyse(e, frictionless);
+      const Backbone backbone = find_backbone(e, 2);
+      const int per_disc = frictionless ? 2 : 3;
+      std::vector<long> row(e.size(), -1);
+      long rows = 0;
+      for (std::size_t i = 0; i < e.size(); ++i)
+        if (backbone.member[i]) row[i] = rows, rows += per_disc;
+      const double rbar = std::accumulate(e.r.begin(), e.r.end(), 0.0) / static_cast<double>(e.size());
+      std::vector<Eigen::VectorXd> columns;
+      auto column = [&] { return Eigen::VectorXd::Zero(rows).eval(); };
+      const std::vector<std::int32_t> first = e.pair_first();
+      for (std::size_t k = 0; k < e.pair_count(); ++k) {
+        const std::size_t i = first[k], j = e.pj[k];
+        if (!(e.pfn[k] > 0) || !backbone.member[i] || !backbone.member[j]) continue;
+        double dx, dy;
+        e.branch(i, k, dx, dy);
+        const double dist = std::hypot(dx, dy), overlap = e.r[i] + e.r[j] - dist;
+        const Eigen::Vector2d n(dx / dist, dy / dist), t(-n.y(), n.x());
+        const double ai = e.r[i] - overlap / 2, aj = e.r[j] - overlap / 2;
+        const double ft = e.pout[k].fx * t.x() + e.pout[k].fy * t.y();
+        const bool sliding = std::fabs(ft) >= mu * e.pfn[k] * (1 - 1e-9);
+        // force direction on i, torque arm factor
+        auto add = [&](const Eigen::Vector2d& f, double torque_i, double torque_j) {
+          Eigen::VectorXd c = column();
+          c.segment<2>(row[i]) += f;
+          c.segment<2>(row[j]) -= f;
+          if (!frictionless) c(row[i] + 2) += torque_i / rbar, c(row[j] + 2) += torque_j / rbar;
+          columns.push_back(c);
+        };
+        if (frictionless) {
+          add(-n, 0, 0);
+        } else if (sliding) {
+          const double s = ft > 0 ? mu : -mu;
+          add(-n + s * t, ai * s, aj * s);
+        } else {
+          add(-n, 0, 0);
+          add(t, ai, aj);
+        }
+      }
+      Eigen::MatrixXd a(rows, static_cast<long>(columns.size()));
+      for (std::size_t c = 0; c < columns.size(); ++c) a.col(static_cast<long>(c)) = columns[c];
+      const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
+      long rank = 0;
+      for (long k = 0; k < sv.size(); ++k) rank += sv(k) > 1e-10 * sv(0);
+      EXPECT_EQ(report.dof, rows);
+      EXPECT_EQ(report.constraints, static_cast<long>(columns.size()));
+      EXPECT_EQ(report.rank, rank) << "mu " << mu << (frictionless ? " frictionless" : " frictional");
+      std::printf("mu %g %s: rank %ld of %ld x %ld, smallest kept singular value %.2e, next %.2e\n", mu,
+                  frictionless ? "frictionless" : "frictional", rank, a.rows(), a.cols(), sv(rank - 1),
+                  rank < sv.size() ? sv(rank) : 0.0);
+    }
+  }
 }
