@@ -123,7 +123,9 @@ int main(int argc, char** argv) {
       ("polish-at-ek-over-kn", po::value(&p.polish_at_ek_over_kn)->default_value(p.polish_at_ek_over_kn),
        "polish early, once Ek per disc < this * kn, then confirm at rest; 0: polish when Ek is below the threshold")
       ("confirm-crossings", po::value(&p.confirm_crossings)->default_value(p.confirm_crossings),
-       "confirmation window after an early polish, in sound-crossing times of the box");
+       "confirmation window after an early polish, in sound-crossing times of the box")
+      ("polish-attempts-at-rest", po::value(&p.polish_attempts_at_rest)->default_value(p.polish_attempts_at_rest),
+       "failed polishes of a state at rest under Sigma_c after which the run stops unpolished (recorded)");
   run.add_options()("rigidity", po::value(&rigidity)->default_value(rigidity),
                     "on: rank of the final equilibrium matrix (SPQR): floppy modes, self-stress, isostatic");
   po::options_description all("compress " + std::string(cellstress::version) +

@@ -196,7 +196,7 @@ bool Compression::try_polish() {
   options.tolerance = params_.polish_tolerance;
   state_.last_polish = polish_equilibrium(engine_, options);
   ++state_.polish_attempts;
-  if (state_.last_polish.converged && in_hold_band()) return true;
+  if (state_.last_polish.converged && driven_stress() >= params_.sigma_c()) return true;
   engine_ = std::move(before);
   state_.next_polish_step = state_.step + confirm_steps();
   return false;
@@ -220,7 +220,8 @@ void Compression::check_stop() {
   } else if (loaded && state_.step >= state_.next_polish_step) {
     const bool early = params_.polish_at_ek_over_kn > 0 && ek_per_disc() < params_.polish_at_ek_over_kn * params_.kn;
     if (resting) {
-      if (try_polish()) state_.stop_reason = "stable";
+      if (try_polish() || ++state_.failed_polishes_at_rest >= params_.polish_attempts_at_rest)
+        state_.stop_reason = "stable";
     } else if (early && in_hold_band() && try_polish()) {
       state_.confirm_until = state_.step + confirm_steps();
     }

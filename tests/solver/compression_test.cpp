@@ -269,8 +269,8 @@ TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
 
 // The stop with the polish: "stable" only with a converged polish, whose
 // state is the one left in the engine (at rest, balanced to the tolerance
-// or the round-off floor, stress in the hold band).
-TEST(Compression, PolishedStopIsBalancedAtRestInTheBand) {
+// or the round-off floor, stress at least Sigma_c, not above the band).
+TEST(Compression, PolishedStopIsBalancedAtRestAboveSigmaC) {
   for (const double early : {0.0, 1e-13}) {
     Params p = small(Protocol::iso, 0.5, 160, 1);
     p.polish_at_ek_over_kn = early;
@@ -285,11 +285,32 @@ TEST(Compression, PolishedStopIsBalancedAtRestInTheBand) {
     EXPECT_EQ(residual.force, s.last_polish.after.force);
     EXPECT_EQ(run.ek_per_disc(), 0.0);
     EXPECT_GE(run.driven_stress(), p.sigma_c());
-    EXPECT_LT(std::fabs(run.driven_stress() / p.sigma_c() - p.hold_target), p.hold_band);
+    EXPECT_LT(run.driven_stress() / p.sigma_c(), p.hold_target + p.hold_band);
     std::printf("polish at Ek/kn %g: steps %ld, attempts %ld, failed confirmations %ld, residual %.2e -> %.2e\n",
                 early, s.step, s.polish_attempts, s.failed_confirmations, s.last_polish.before.force,
                 s.last_polish.after.force);
   }
+}
+
+// A resting state whose polish keeps failing (aniso mu = 0.01, N = 300,
+// seed 1: hundreds of contacts at the Coulomb limit, the Newton steps find
+// no equilibrium nearby) stops after polish_attempts_at_rest tries instead
+// of running on forever, with the failed polish on record and the Ek and
+// stress criteria met. About 10 s in Release; too slow under the sanitizers.
+TEST(Compression, AStateWhosePolishKeepsFailingStopsUnpolished) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "run by the Release tests";
+#endif
+  Params p = small(Protocol::aniso, 0.01, 300, 1);
+  const Compression run = run_to_end(p);
+  const CompressionState& s = run.state();
+  ASSERT_EQ(s.stop_reason, "stable");
+  EXPECT_FALSE(s.last_polish.converged);
+  EXPECT_EQ(s.failed_polishes_at_rest, p.polish_attempts_at_rest);
+  EXPECT_EQ(s.polish_attempts, p.polish_attempts_at_rest);
+  EXPECT_LT(run.ek_per_disc(), run.ek_threshold());
+  EXPECT_GE(run.driven_stress(), p.sigma_c());
+  EXPECT_GT(s.last_polish.after.force, std::max(p.polish_tolerance, s.last_polish.floor));
 }
 
 // Without the polish the run stops earlier or at the same step, never
@@ -346,9 +367,10 @@ TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
     std::fclose(f);
   }
   const std::size_t magic = sizeof("cellstress-compress-checkpoint"), header = magic + 4 + 4 + 8;
-  // polish, tolerance, early level, crossings; four state counters; the
-  // report: five doubles, iterations, three counts, converged, empty message.
-  const std::size_t polish_fields = 1 + 3 * 8 + 4 * 8 + 5 * 8 + 4 + 3 * 8 + 1 + 8;
+  // polish, tolerance, early level, crossings, attempts at rest; five state
+  // counters; the report: five doubles, iterations, three counts, converged,
+  // empty message.
+  const std::size_t polish_fields = 1 + 4 * 8 + 5 * 8 + 5 * 8 + 4 + 3 * 8 + 1 + 8;
   std::uint64_t size = 0;
   std::memcpy(&size, bytes.data() + magic + 8, 8);
   ASSERT_EQ(bytes.size(), header + size + 8);

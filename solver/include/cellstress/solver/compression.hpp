@@ -24,9 +24,12 @@
 // With params.polish, "stable" needs more: then the state is polished to
 // static equilibrium (equilibrium.hpp) and the run stops only if the polish
 // converged (residual below polish_tolerance or the round-off floor,
-// Coulomb satisfied) with S still in the hold band; otherwise the run goes
+// Coulomb satisfied) with S still >= Sigma_c; otherwise the run goes
 // back to the state before the polish and the dynamics continue for one
-// confirmation window before the next try. With polish_at_ek_over_kn > 0
+// confirmation window before the next try. A state that meets the Ek and
+// stress criteria but fails polish_attempts_at_rest polishes stops
+// "stable" unpolished (last_polish.converged false, recorded in the
+// packing): the dynamics alone will not balance it better. With polish_at_ek_over_kn > 0
 // the polish comes earlier: in the hold band, once Ek per disc falls below
 // that level, the state is polished (velocities zero) and must then stay
 // below the Ek threshold and in the band for a confirmation window of
@@ -60,6 +63,7 @@ struct CompressionState {
   long next_polish_step = 0;         // no polish before this step (after a failed try)
   long polish_attempts = 0;
   long failed_confirmations = 0;
+  long failed_polishes_at_rest = 0;  // failed polishes of states that met the Ek and stress criteria
   PolishReport last_polish;          // of the last attempt
 };
 
