@@ -260,13 +260,7 @@ bool solve_step(const StaticProblem& problem, double shift, const std::vector<do
   const std::size_t n = problem.unknowns();
   if (problem.sliding_contacts() > 0) {
     problem.stiffness(ri, ci, v, shift, true);
-    cholmod_triplet* t = cholmod_l_allocate_triplet(n, n, v.size(), 0, CHOLMOD_REAL, cc);
-    std::copy(ri.begin(), ri.end(), static_cast<SuiteSparse_long*>(t->i));
-    std::copy(ci.begin(), ci.end(), static_cast<SuiteSparse_long*>(t->j));
-    std::copy(v.begin(), v.end(), static_cast<double*>(t->x));
-    t->nnz = v.size();
-    cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, v.size(), cc);
-    cholmod_l_free_triplet(&t, cc);
+    cholmod_sparse* a = sparse_from_triplets(n, n, ri, ci, v, 0, cc);
     cholmod_dense* b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, cc);
     std::copy(residual.begin(), residual.end(), static_cast<double*>(b->x));
     cholmod_dense* x = SuiteSparseQR<double>(SPQR_ORDERING_DEFAULT, SPQR_DEFAULT_TOL, a, b, cc);
@@ -281,13 +275,7 @@ bool solve_step(const StaticProblem& problem, double shift, const std::vector<do
     return solved;
   }
   problem.stiffness(ri, ci, v, shift, false);
-  cholmod_triplet* t = cholmod_l_allocate_triplet(n, n, v.size(), 1, CHOLMOD_REAL, cc);
-  std::copy(ri.begin(), ri.end(), static_cast<SuiteSparse_long*>(t->i));
-  std::copy(ci.begin(), ci.end(), static_cast<SuiteSparse_long*>(t->j));
-  std::copy(v.begin(), v.end(), static_cast<double*>(t->x));
-  t->nnz = v.size();
-  cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, v.size(), cc);
-  cholmod_l_free_triplet(&t, cc);
+  cholmod_sparse* a = sparse_from_triplets(n, n, ri, ci, v, 1, cc);
   cholmod_factor* l = cholmod_l_analyze(a, cc);
   cholmod_l_factorize(a, l, cc);
   const bool positive = cc->status == CHOLMOD_OK && l->minor == l->n;

@@ -79,14 +79,7 @@ RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& opt
     // sees the dependencies among the balance equations (the global
     // translations, floppy modes), which a QR of the wide A would miss.
     // Duplicates (a disc touching its own image) are summed by the conversion.
-    cholmod_triplet* t = cholmod_l_allocate_triplet(report.constraints, report.dof, std::max<std::size_t>(1, v.size()),
-                                                    0, CHOLMOD_REAL, cc);
-    std::copy(ci.begin(), ci.end(), static_cast<SuiteSparse_long*>(t->i));
-    std::copy(ri.begin(), ri.end(), static_cast<SuiteSparse_long*>(t->j));
-    std::copy(v.begin(), v.end(), static_cast<double*>(t->x));
-    t->nnz = v.size();
-    cholmod_sparse* a = cholmod_l_triplet_to_sparse(t, v.size(), cc);
-    cholmod_l_free_triplet(&t, cc);
+    cholmod_sparse* a = sparse_from_triplets(report.constraints, report.dof, ci, ri, v, 0, cc);
     cholmod_sparse* r = nullptr;
     SuiteSparse_long* e = nullptr;
     const double tol = options.tolerance >= 0 ? options.tolerance : SPQR_DEFAULT_TOL;
