@@ -88,6 +88,21 @@ double backbone_z(const Engine& e) {
   return static_cast<double>(contacts) / static_cast<double>(size[big]);
 }
 
+std::string read_bytes(const std::string& path) {
+  std::string bytes;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  char buffer[4096];
+  for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, f)) > 0;) bytes.append(buffer, got);
+  std::fclose(f);
+  return bytes;
+}
+
+void write_bytes(const std::string& path, const std::string& content) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  std::fwrite(content.data(), 1, content.size(), f);
+  std::fclose(f);
+}
+
 Compression run_to_end(const Params& p) {
   Compression run(p);
   while (run.advance()) {
@@ -232,20 +247,9 @@ TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
   for (int k = 0; k < 10; ++k) run.advance();
   const std::string path = ::testing::TempDir() + "corrupt_test.ckpt";
   save_checkpoint(run, path);
-  std::string bytes;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    char buffer[4096];
-    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, f)) > 0;) bytes.append(buffer, got);
-    std::fclose(f);
-  }
-  auto write = [&](const std::string& content) {
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    std::fwrite(content.data(), 1, content.size(), f);
-    std::fclose(f);
-  };
+  const std::string bytes = read_bytes(path);
   auto refuses = [&](const std::string& content, const std::string& why) {
-    write(content);
+    write_bytes(path, content);
     try {
       load_checkpoint(path);
       ADD_FAILURE() << "accepted: " << why;
@@ -262,7 +266,7 @@ TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
   std::string other_version = bytes;
   other_version[sizeof("cellstress-compress-checkpoint") + 4] = 9;
   refuses(other_version, "version 9");
-  write(bytes);
+  write_bytes(path, bytes);
   EXPECT_NO_THROW(load_checkpoint(path));
   std::remove(path.c_str());
 }
@@ -359,13 +363,7 @@ TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
   for (int k = 0; k < 200; ++k) first.advance();
   const std::string path = ::testing::TempDir() + "version1_test.ckpt";
   save_checkpoint(first, path);
-  std::string bytes;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    char buffer[4096];
-    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, f)) > 0;) bytes.append(buffer, got);
-    std::fclose(f);
-  }
+  const std::string bytes = read_bytes(path);
   const std::size_t magic = sizeof("cellstress-compress-checkpoint"), header = magic + 4 + 4 + 8;
   // polish, tolerance, early level, crossings, attempts at rest; five state
   // counters; the report: five doubles, iterations, three counts, converged,
@@ -384,11 +382,7 @@ TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
   v1.append(reinterpret_cast<const char*>(&new_size), 8);
   v1 += payload;
   v1.append(reinterpret_cast<const char*>(&sum), 8);
-  {
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    std::fwrite(v1.data(), 1, v1.size(), f);
-    std::fclose(f);
-  }
+  write_bytes(path, v1);
   Compression resumed = load_checkpoint(path);
   EXPECT_FALSE(resumed.params().polish);
   EXPECT_EQ(resumed.state().step, 200);
