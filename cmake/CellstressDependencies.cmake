@@ -4,6 +4,8 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options graph)
 find_package(nlohmann_json 3.10 REQUIRED)
+# fmt: only its shortest-digit generation (Dragonbox), header-only, in io/src/number_text.cpp.
+find_package(fmt 9 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 if(CELLSTRESS_TESTS)

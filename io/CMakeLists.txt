@@ -9,7 +9,8 @@ add_library(cellstress_io
   src/lammps_dump.cpp
   src/read_packing.cpp
   src/csv.cpp
+  src/number_text.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
-target_link_libraries(cellstress_io PUBLIC cellstress_version)
+target_link_libraries(cellstress_io PUBLIC cellstress_version PRIVATE fmt::fmt-header-only)
 add_library(cellstress::io ALIAS cellstress_io)

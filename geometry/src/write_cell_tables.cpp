@@ -1,7 +1,6 @@
 #include "cellstress/geometry/write_cell_tables.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -12,15 +11,16 @@
 #include <nlohmann/json.hpp>
 
 #include "cellstress/io/atomic_file.hpp"
+#include "cellstress/io/number_text.hpp"
 #include "cellstress/version.hpp"
 
 namespace cellstress::geometry {
 namespace {
 
 // Text assembled in a growing buffer that is reused from block to block.
-// Numbers take std::to_chars's shortest round-trip form: exact like %.17g,
-// but shorter and several times faster than printf for the millions of
-// numbers of a large packing.
+// Numbers take the shortest round-trip form (io::write_shortest, spelled as
+// std::to_chars spells it): exact like %.17g, but shorter and many times
+// faster than printf for the millions of numbers of a large packing.
 class Row {
  public:
   // A number already in the current row: its value and where its text is.
@@ -30,14 +30,9 @@ class Row {
   };
 
   Row& number(double x, Field* remember = nullptr) {
-    char* at = field(32);
+    char* at = field(io::number_text_room);
     const std::size_t begin = size_;
-    if (std::isnan(x)) {
-      std::memcpy(at, "nan", 3);
-      size_ += 3;
-    } else {
-      size_ = static_cast<std::size_t>(std::to_chars(at, at + 32, x).ptr - buffer_.data());
-    }
+    size_ = static_cast<std::size_t>(io::write_shortest(at, x) - buffer_.data());
     if (remember) *remember = {x, begin, size_};
     return *this;
   }
@@ -52,8 +47,8 @@ class Row {
     return *this;
   }
   Row& integer(long long x) {
-    char* at = field(24);
-    size_ = static_cast<std::size_t>(std::to_chars(at, at + 24, x).ptr - buffer_.data());
+    char* at = field(io::number_text_room);
+    size_ = static_cast<std::size_t>(io::write_integer(at, x) - buffer_.data());
     return *this;
   }
   Row& flag(bool b) { return integer(b ? 1 : 0); }
@@ -64,11 +59,10 @@ class Row {
     return *this;
   }
   Row& list_item(long long x) {
-    reserve(25);
+    reserve(io::number_text_room + 1);
     if (!first_in_list_) buffer_[size_++] = ' ';
     first_in_list_ = false;
-    size_ = static_cast<std::size_t>(std::to_chars(buffer_.data() + size_, buffer_.data() + size_ + 24, x).ptr -
-                                     buffer_.data());
+    size_ = static_cast<std::size_t>(io::write_integer(buffer_.data() + size_, x) - buffer_.data());
     return *this;
   }
   void end() {
