@@ -14,13 +14,10 @@
 #define FMT_USE_FULL_CACHE_DRAGONBOX 1
 #include <fmt/format.h>
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "eight_digits puts the first digit in the lowest byte");
+
 namespace cellstress::io {
 namespace {
-
-constexpr char digit_pairs[] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
 
 int count_digits(std::uint64_t v) {
   static constexpr std::uint64_t powers_of_ten[] = {1ull,
@@ -49,27 +46,38 @@ int count_digits(std::uint64_t v) {
   return guess + ((v | 1) >= powers_of_ten[guess]);
 }
 
-void write_four_digits(char* at, std::uint32_t v) {
-  std::memcpy(at, digit_pairs + 2 * (v / 100), 2);
-  std::memcpy(at + 2, digit_pairs + 2 * (v % 100), 2);
+// The eight decimal digits of v < 10^8 (leading zeros included) as ASCII,
+// the first digit in the lowest byte: v is split into halves of four
+// digits, pairs and single digits in the lanes of one 64-bit word, each
+// division by 10^4, 100 and 10 a multiplication and a shift that is exact in
+// that range (checked for every v < 10^8).
+std::uint64_t eight_digits(std::uint32_t v) {
+  const std::uint64_t high = (std::uint64_t{v} * 109951163) >> 40;  // v / 10^4
+  const std::uint64_t fours = high | ((v - high * 10000) << 32);
+  const std::uint64_t hundreds = ((fours * 10486) >> 20) & 0x0000007F0000007Full;
+  const std::uint64_t pairs = hundreds | ((fours - hundreds * 100) << 16);
+  const std::uint64_t tens = ((pairs * 103) >> 10) & 0x000F000F000F000Full;
+  const std::uint64_t digits = tens | ((pairs - tens * 10) << 8);
+  return digits + 0x3030303030303030ull;
 }
 
-// The n decimal digits of v (leading zeros if v is shorter), ending at `end`.
-void write_digits_before(char* end, std::uint64_t v, int n) {
-  for (; n >= 8; n -= 8) {
-    const auto low = static_cast<std::uint32_t>(v % 100000000u);
+// The n >= 1 decimal digits of v at `at`; may write up to 8 bytes past
+// them (later digits overwrite those, the caller's room holds the rest).
+void write_digits(char* at, std::uint64_t v, int n) {
+  std::uint32_t groups[2];  // the last 8 and the 8 before, for n up to 24
+  const int n_groups = (n - 1) / 8;
+  for (int g = 0; g < n_groups; ++g) {
+    groups[g] = static_cast<std::uint32_t>(v % 100000000u);
     v /= 100000000u;
-    end -= 8;
-    write_four_digits(end, low / 10000);
-    write_four_digits(end + 4, low % 10000);
   }
-  auto rest = static_cast<std::uint32_t>(v);
-  for (; n >= 2; n -= 2) {
-    end -= 2;
-    std::memcpy(end, digit_pairs + 2 * (rest % 100), 2);
-    rest /= 100;
+  const int leading = n - 8 * n_groups;  // 1 to 8 digits
+  std::uint64_t text = eight_digits(static_cast<std::uint32_t>(v)) >> (8 * (8 - leading));
+  std::memcpy(at, &text, 8);
+  at += leading;
+  for (int g = n_groups - 1; g >= 0; --g, at += 8) {
+    text = eight_digits(groups[g]);
+    std::memcpy(at, &text, 8);
   }
-  if (n == 1) *--end = static_cast<char>('0' + rest);
 }
 
 // An integer-valued double of more than 53 bits in fixed form: its exact
@@ -110,32 +118,43 @@ char* write_shortest(char* out, double x) {
   const int fixed_length = exponent >= 0               ? n + exponent
                            : scientific_exponent >= 0 ? n + 1
                                                       : n + 1 - scientific_exponent;
+  // The digits as ASCII in registers: the last sixteen (zero-padded, the
+  // first in the lowest byte) and, for 17 digits, the one before them.
+  const std::uint64_t upper = digits / 100000000u;
+  const auto top = static_cast<std::uint32_t>(upper / 100000000u);
+  const auto middle = static_cast<std::uint32_t>(upper - std::uint64_t{top} * 100000000u);
+  const auto low = static_cast<std::uint32_t>(digits - upper * 100000000u);
+  const unsigned __int128 sixteen = eight_digits(middle) | (static_cast<unsigned __int128>(eight_digits(low)) << 64);
+  const bool seventeen = n == 17;
+  // text: the digits after the first (for 17 digits) or all of them.
+  const unsigned __int128 text = seventeen ? sixteen : sixteen >> (8 * (16 - n));
+  const char first = seventeen ? static_cast<char>('0' + top) : static_cast<char>(text);
+  const auto put16 = [](char* at, unsigned __int128 bytes) { std::memcpy(at, &bytes, 16); };
   if (fixed_length <= scientific_length) {  // std::to_chars takes fixed on a tie
-    if (exponent >= 0) {                    // an integer: digits, then zeros
+    if (exponent >= 0) {                    // an integer: digits, then at most 5 zeros
       if (x >= 0x1p53) return write_exact_integer(out, x, fixed_length);
-      write_digits_before(out + n, digits, n);
-      std::memset(out + n, '0', static_cast<std::size_t>(exponent));
-      return out + fixed_length;
+      put16(out, text);  // n <= 16 below 2^53
+      std::memcpy(out + n, "00000000", 8);
+    } else if (scientific_exponent >= 0) {  // ddd.ddd
+      char* at = out + seventeen;
+      const int integer_digits = scientific_exponent + 1 - seventeen;  // of text: at most 15
+      out[0] = first;
+      put16(at, text);
+      at[integer_digits] = '.';
+      put16(at + integer_digits + 1, text >> (8 * integer_digits));
+    } else {  // 0.ddd, 0.0ddd, 0.00ddd or 0.000ddd
+      std::memcpy(out, "0.000", 5);
+      char* at = out + (fixed_length - n);
+      at[0] = first;
+      put16(at + seventeen, text);
     }
-    if (scientific_exponent >= 0) {  // d.ddd: the digits, then the point moved in
-      const int integer_digits = scientific_exponent + 1;
-      write_digits_before(out + n + 1, digits, n);
-      std::memmove(out, out + 1, static_cast<std::size_t>(integer_digits));
-      out[integer_digits] = '.';
-      return out + fixed_length;
-    }
-    std::memcpy(out, "0.000", 5);  // 0.000ddd: at most three zeros after the point here
-    write_digits_before(out + fixed_length, digits, n);
     return out + fixed_length;
   }
-  // d.ddde+XX: the digits one place right, the first moved before the point.
-  write_digits_before(out + 1 + n, digits, n);
-  out[0] = out[1];
-  char* at = out + 1;
-  if (n > 1) {
-    out[1] = '.';
-    at = out + 1 + n;
-  }
+  // d.ddde+XX
+  out[0] = first;
+  out[1] = '.';
+  put16(out + 2, seventeen ? text : text >> 8);
+  char* at = out + (n > 1 ? n + 1 : 1);
   int e = scientific_exponent;
   *at++ = 'e';
   *at++ = e < 0 ? '-' : '+';
@@ -144,8 +163,9 @@ char* write_shortest(char* out, double x) {
     *at++ = static_cast<char>('0' + e / 100);
     e %= 100;
   }
-  std::memcpy(at, digit_pairs + 2 * e, 2);
-  return at + 2;
+  *at++ = static_cast<char>('0' + e / 10);
+  *at++ = static_cast<char>('0' + e % 10);
+  return at;
 }
 
 char* write_integer(char* out, std::int64_t v) {
@@ -155,7 +175,7 @@ char* write_integer(char* out, std::int64_t v) {
     magnitude = 0 - magnitude;
   }
   const int n = count_digits(magnitude);
-  write_digits_before(out + n, magnitude, n);
+  write_digits(out, magnitude, n);
   return out + n;
 }
 

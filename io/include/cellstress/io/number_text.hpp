@@ -20,7 +20,7 @@
 
 namespace cellstress::io {
 
-inline constexpr std::size_t number_text_room = 32;
+inline constexpr std::size_t number_text_room = 40;
 
 char* write_shortest(char* out, double x);
 char* write_integer(char* out, std::int64_t v);
