@@ -10,6 +10,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include "cellstress/io/input_error.hpp"
+#include "direction_order.hpp"
 
 namespace cellstress::geometry {
 namespace {
@@ -146,9 +147,8 @@ class PlanarityCheck {
     return {a, Kernel::Point_2(a.x() + e.branch.x(), a.y() + e.branch.y())};
   }
   // Direction in which copy c leaves its end v.
-  Kernel::Direction_2 leaving(const SegmentCopy& c, bool from_start) const {
-    const Eigen::Vector2d d = from_start ? edges_[c.edge].branch : Eigen::Vector2d(-edges_[c.edge].branch);
-    return {d.x(), d.y()};
+  Eigen::Vector2d leaving(const SegmentCopy& c, bool from_start) const {
+    return from_start ? edges_[c.edge].branch : Eigen::Vector2d(-edges_[c.edge].branch);
   }
 
   void check_pair(const SegmentCopy& a, const SegmentCopy& b) const {
@@ -160,7 +160,7 @@ class PlanarityCheck {
       // leave it in the same direction.
       const bool a_from_start = a0 == b0 || a0 == b1;
       const bool b_from_start = b0 == a0 || b0 == a1;
-      if (leaving(a, a_from_start) == leaving(b, b_from_start)) fail(a, b, "overlap (collinear)");
+      if (compare_directions(leaving(a, a_from_start), leaving(b, b_from_start)) == 0) fail(a, b, "overlap (collinear)");
       return;
     }
     if (CGAL::do_intersect(segment(a), segment(b))) fail(a, b, "cross");
