@@ -107,14 +107,16 @@ class PlanarityCheck {
         const auto b = static_cast<std::size_t>(bi);
         const long cx = static_cast<long>(cell_of[b]) % count[0], cy = static_cast<long>(cell_of[b]) / count[0];
         try {
-          for (long y = std::max(0L, cy - 1); y <= std::min(count[1] - 1, cy + 1); ++y)
-            for (long x = std::max(0L, cx - 1); x <= std::min(count[0] - 1, cx + 1); ++x) {
-              const std::size_t c = static_cast<std::size_t>(y * count[0] + x);
-              for (std::size_t m = start[c]; m < start[c + 1]; ++m) {
-                const std::size_t other = members[m];
-                if (other > b && boxes_[b].overlaps(boxes_[other])) check_pair(copies_[b], copies_[other]);
-              }
+          // The up to three neighbouring cells of a row hold consecutive members.
+          const long x_first = std::max(0L, cx - 1), x_last = std::min(count[0] - 1, cx + 1);
+          for (long y = std::max(0L, cy - 1); y <= std::min(count[1] - 1, cy + 1); ++y) {
+            const auto row = static_cast<std::size_t>(y * count[0]);
+            const std::size_t m_end = start[row + static_cast<std::size_t>(x_last) + 1];
+            for (std::size_t m = start[row + static_cast<std::size_t>(x_first)]; m < m_end; ++m) {
+              const std::size_t other = members[m];
+              if (other > b && boxes_[b].overlaps(boxes_[other])) check_pair(copies_[b], copies_[other]);
             }
+          }
         } catch (...) {
           my_failure = bi;
           my_error = std::current_exception();
