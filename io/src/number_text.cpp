@@ -174,6 +174,10 @@ char* write_integer(char* out, std::int64_t v) {
     *out++ = '-';
     magnitude = 0 - magnitude;
   }
+  if (magnitude < 10) {  // the flags, orders and coordination numbers
+    *out = static_cast<char>('0' + magnitude);
+    return out + 1;
+  }
   const int n = count_digits(magnitude);
   write_digits(out, magnitude, n);
   return out + n;
