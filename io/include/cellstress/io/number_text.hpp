@@ -1,6 +1,6 @@
 #pragma once
-// Numbers as text for the tables cellstress writes: the one place that
-// formats them.
+// Numbers as text, fast, for the large tables (the cell tables of
+// geometry::write_cell_tables: millions of numbers for a large packing).
 //
 // write_shortest(out, x) writes the shortest decimal text that reads back
 // (strtod, std::from_chars, the csv readers) to exactly x, spelled as
@@ -8,7 +8,7 @@
 // form ("2.5e-05", "1e+22") when that is shorter; large integers in fixed
 // form exactly ("1152921504606846976"); "-0" for negative zero; "inf",
 // "-inf". Every NaN is written "nan" (never "-nan"). It is the same text as
-// std::to_chars, about three times faster (Dragonbox digits).
+// std::to_chars with less than half its instructions (Dragonbox digits).
 //
 // write_integer(out, v) writes v in plain decimal.
 //
