@@ -147,7 +147,8 @@ TEST(NumberText, TheCsvReaderReadsBackTheSameDoubles) {
 TEST(NumberText, IntegersMatchStdToChars) {
   std::vector<std::int64_t> values = {0, 1, -1, 9, 10, -10, std::numeric_limits<std::int64_t>::max(),
                                       std::numeric_limits<std::int64_t>::min()};
-  for (std::int64_t power = 1; power <= 1000000000000000000; power *= 10)
+  std::int64_t power = 1;  // 10^0 to 10^18, each digit count's edges
+  for (int k = 0; k <= 18; ++k, power *= k <= 18 ? 10 : 1)
     for (std::int64_t v : {power - 1, power, power + 1}) {
       values.push_back(v);
       values.push_back(-v);
