@@ -11,10 +11,10 @@
 # at true strain rate 1e-3 per time unit, kn 1e7, compress's default
 # timestep and damping (examples/lammps/in.compress).
 set -euo pipefail
-# Sleeping (not spinning) OpenMP threads at barriers: on a shared machine a
-# spinning thread whose partner was descheduled wastes whole time slices
-# (measured here: 2 threads at 7.8e5 disc-steps/s spinning, 2.0e7 passive).
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+# OpenMP threads wait at barriers as libgomp does by default (spin briefly,
+# then sleep) unless OMP_WAIT_POLICY is set. On a machine whose cores are
+# taken by other work, OMP_WAIT_POLICY=passive (sleep at once) is better:
+# a spinning thread whose partner was descheduled wastes whole time slices.
 n=${1:-10000}
 steps=${2:-5000}
 build=${3:-build/release}
@@ -48,7 +48,7 @@ for threads in 1 2; do
   rate[solver$threads]=$(printf "%s" "$solver_runs" | median)
   rate[lammps$threads]=$(printf "%s" "$lammps_runs" | median)
 done
-printf "N %s, %s steps, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$steps" "$OMP_WAIT_POLICY" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
+printf "N %s, %s steps, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$steps" "${OMP_WAIT_POLICY:-default}" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
 printf "| cores | compress disc-steps/s | LAMMPS disc-steps/s | ratio |\n|---|---|---|---|\n"
 for threads in 1 2; do
   awk -v t="$threads" -v s="${rate[solver$threads]}" -v l="${rate[lammps$threads]}" \
