@@ -5,6 +5,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
@@ -56,6 +58,39 @@ std::string fmt(const char* format, double v) {
   std::snprintf(buffer, sizeof buffer, format, v);
   return buffer;
 }
+
+// Steps until Ek per disc falls below the threshold, from the slope of ln Ek
+// against the step over the last `window` reports of the hold phase (least
+// squares): Ek there decays unevenly, and a slope from two reports made
+// the estimate swing tenfold from line to line.
+class EkTrend {
+ public:
+  void add(long step, double ek) {
+    if (ek > 0) samples_.push_back({static_cast<double>(step), std::log(ek)});
+    if (samples_.size() > window) samples_.erase(samples_.begin());
+  }
+  void clear() { samples_.clear(); }
+  // < 0 when Ek is not falling or there are too few reports to tell.
+  double steps_left(double threshold) const {
+    if (samples_.size() < window / 4) return -1;
+    double ms = 0, ml = 0;
+    for (const auto& s : samples_) ms += s.step, ml += s.log_ek;
+    ms /= samples_.size();
+    ml /= samples_.size();
+    double sxy = 0, sxx = 0;
+    for (const auto& s : samples_) sxy += (s.step - ms) * (s.log_ek - ml), sxx += (s.step - ms) * (s.step - ms);
+    const double slope = sxy / sxx;
+    if (!(slope < 0)) return -1;
+    return std::max(0.0, (samples_.back().log_ek - std::log(threshold)) / -slope);
+  }
+
+ private:
+  static constexpr std::size_t window = 40;
+  struct Sample {
+    double step, log_ek;
+  };
+  std::vector<Sample> samples_;
+};
 
 // The polish's part of the progress line: confirmation under way, last residual.
 std::string polish_status(const solver::CompressionState& state) {
@@ -202,8 +237,8 @@ int main(int argc, char** argv) {
     };
     auto last_checkpoint = t0;
     const long first_step = run->state().step;
-    long last_checkpoint_step = first_step, last_report_step = first_step;
-    double last_report_ek = 0;
+    long last_checkpoint_step = first_step;
+    EkTrend ek_trend;
     while (run->advance()) {
       const long step = run->state().step;
       if (!checkpoint_path.empty() &&
@@ -216,12 +251,13 @@ int main(int argc, char** argv) {
       if (step % 2000 == 0) {
         const double ek = run->ek_per_disc(), rate = (step - first_step) / std::max(1e-9, seconds_since(t0));
         std::string eta;
-        if (run->state().phase == solver::Phase::hold && last_report_ek > ek && ek > run->ek_threshold()) {
-          const double decay = std::log(last_report_ek / ek) / static_cast<double>(step - last_report_step);
-          eta = ", eta " + io::format_duration(std::log(ek / run->ek_threshold()) / decay / rate);
+        if (run->state().phase == solver::Phase::hold) {
+          ek_trend.add(step, ek);
+          const double steps_left = ek_trend.steps_left(run->ek_threshold());
+          if (steps_left >= 0) eta = ", eta " + io::format_duration(steps_left / rate);
+        } else {
+          ek_trend.clear();
         }
-        last_report_step = step;
-        last_report_ek = ek;
         progress.update(static_cast<double>(step),
                         solver::to_string(run->state().phase) + " phi " + fmt("%.5f", run->phi()) + " S/kn " +
                             fmt("%.3e", run->driven_stress() / params.kn) + " P/kn " +
