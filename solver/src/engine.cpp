@@ -349,10 +349,15 @@ void Engine::step(double scale_x, double scale_y) {
     for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads())
       drift_block(b, scale_x, scale_y, ax, ay);
 #pragma omp barrier
-    // Every thread reads the same displacements and takes the same branch.
+    // Every thread reads the same displacements and takes the same branch:
+    // the rebuild changes the reference box and the blocks only after the
+    // barrier below, which every thread reaches once it has decided (a
+    // thread still deciding would otherwise see the new reference, skip the
+    // single and leave its partner waiting at it).
     double max_d2 = 0;
     for (const auto& part : parts_) max_d2 = std::max(max_d2, part.max_d2);
     if (skin_used_up(max_d2, box_x, box_y)) {
+#pragma omp barrier
 #pragma omp single
       {
         lx = box_x;
