@@ -18,8 +18,6 @@ struct StaticPair {
   std::size_t p, i, j;
   double xi0;         // spring at the start
   bool had_contact;   // in contact at the start (otherwise its spring stays 0)
-  int flips = 0;      // changes between sticking and sliding so far
-  int frozen = 0;     // +1 / -1: held sliding in this direction (it kept flipping)
 };
 
 // What a pair does at the current trial positions.
@@ -89,8 +87,8 @@ class StaticProblem {
                             g.aj * at(sj, 2);
         s.xi = sp.xi0 + slip;
         s.ft = -law.kt * s.xi;
-        if (sp.frozen != 0 || std::fabs(s.ft) > law.mu * s.fn) {
-          s.sliding = sp.frozen != 0 ? sp.frozen : (s.ft > 0 ? 1 : -1);
+        if (std::fabs(s.ft) > law.mu * s.fn) {
+          s.sliding = s.ft > 0 ? 1 : -1;
           s.ft = s.sliding * law.mu * s.fn;
           s.xi = law.kt > 0 ? -s.ft / law.kt : 0.0;
         }
@@ -149,32 +147,6 @@ class StaticProblem {
       ci.push_back(static_cast<SuiteSparse_long>(k));
       v.push_back(shift * std::max(std::fabs(diag[k]), floor) + floor);
     }
-  }
-
-  std::vector<int> statuses() const {
-    std::vector<int> out(states_.size());
-    for (std::size_t c = 0; c < states_.size(); ++c) out[c] = states_[c].sliding;
-    return out;
-  }
-
-  // A contact at the Coulomb limit can make Newton's iterates flip it
-  // between sticking and sliding without end. Those whose status changed
-  // against `before` (the previous iterate) are counted; from their second
-  // change (or at once, `now`) they are held sliding in their direction: a
-  // force on the Coulomb limit is a valid static state (the engine at rest
-  // keeps it). Returns how many were newly held.
-  long hold_flipping(const std::vector<int>& before, bool now) {
-    long held = 0;
-    for (std::size_t c = 0; c < pairs_.size(); ++c) {
-      StaticPair& sp = pairs_[c];
-      const PairState& s = states_[c];
-      if (sp.frozen != 0 || !s.active || !sp.had_contact || s.sliding == before[c]) continue;
-      if (++sp.flips >= 2 || now) {
-        sp.frozen = s.sliding != 0 ? s.sliding : before[c];
-        ++held;
-      }
-    }
-    return held;
   }
 
   long sliding_contacts() const {
@@ -350,14 +322,21 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   double current = merit(residual, problem.rbar());
   double shift = 1e-10;
   constexpr double max_shift = 1e6;
-  constexpr int give_up_after = 5;
+  // Contacts at the Coulomb limit switch between sticking and sliding in the
+  // first iterates (hundreds of them at mu = 0.01), each switch changing the
+  // Jacobian: progress is slow until the sliding set settles, then quadratic
+  // (aniso mu = 0.01, N = 300: the merit fell by about 3 per ten iterations
+  // for the first 12, then to the tolerance in 10). A state whose merit has
+  // not halved in the last `stall_window` iterations is not near an
+  // equilibrium.
+  constexpr int stall_window = 10;
+  std::vector<double> merits{current};
   bool done = false;
   while (report.iterations < options.max_iterations) {
     if (below(problem.reduce(residual, mean_force), limit)) {
       done = true;
       break;
     }
-    const std::vector<int> status = problem.statuses();
     if (!solve_step(problem, shift, residual, step, session)) {
       shift *= 100;
       if (shift > max_shift) break;
@@ -365,13 +344,11 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     }
     // Halving line search on the residual.
     bool accepted = false;
-    std::vector<int> full_step_status;
     for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
       trial_q = q;
       for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
       const double trial_mean = problem.evaluate(trial_q, trial_residual);
       const double trial = merit(trial_residual, problem.rbar());
-      if (alpha == 1) full_step_status = problem.statuses();
       if (trial < current) {
         q.swap(trial_q);
         residual.swap(trial_residual);
@@ -384,27 +361,16 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     }
     if (accepted) {
       ++report.iterations;
-      // Newton from near an equilibrium gains orders of magnitude per step;
-      // a state that has not gained three in five steps is not near one
-      // (and each further step may cost a sparse QR).
-      if (report.iterations >= give_up_after && problem.reduce(residual, mean_force).force > 1e-3 * report.before.force) {
+      merits.push_back(current);
+      if (report.iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window]) {
         report.message = "not near an equilibrium";
         break;
       }
-      if (problem.hold_flipping(status, false) > 0) {
-        mean_force = problem.evaluate(q, residual);
-        current = merit(residual, problem.rbar());
-      }
       continue;
     }
-    // No progress. Contacts that the full step would flip are held sliding
-    // first; else the model is too far from the true Jacobian at this shift.
+    // No descent along this step: the model is too far from the true
+    // Jacobian at this shift. (The states of the contacts back to q's.)
     problem.evaluate(q, residual);
-    if (problem.hold_flipping(full_step_status, true) > 0) {
-      mean_force = problem.evaluate(q, residual);
-      current = merit(residual, problem.rbar());
-      continue;
-    }
     shift *= 100;
     if (shift > max_shift) break;
   }

@@ -296,12 +296,16 @@ TEST(Compression, PolishedStopIsBalancedAtRestAboveSigmaC) {
   }
 }
 
-// A resting state whose polish keeps failing (aniso mu = 0.01, N = 300,
-// seed 1: hundreds of contacts at the Coulomb limit, the Newton steps find
-// no equilibrium nearby) stops after polish_attempts_at_rest tries instead
-// of running on forever, with the failed polish on record and the Ek and
-// stress criteria met. About 10 s in Release; too slow under the sanitizers.
-TEST(Compression, AStateWhosePolishKeepsFailingStopsUnpolished) {
+// Hundreds of contacts at the Coulomb limit (aniso mu = 0.01, N = 300,
+// seed 1: about 200 of some 550 contacts end sliding). The packing creeps
+// along a soft mode while its mean Ek is below the threshold; its contacts
+// switch between sticking and sliding in the first Newton iterates, so the
+// polish needs some 20 iterations. It converges at the first try, and the
+// stop is the polished state: at rest, balanced, on the Coulomb limit.
+// (Holding flipping contacts sliding, and giving up after 5 iterations,
+// failed three times here and stopped unpolished.) About 10 s in Release;
+// too slow under the sanitizers.
+TEST(Compression, ManyContactsAtTheCoulombLimitArePolishedAtTheFirstTry) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "run by the Release tests";
 #endif
@@ -309,12 +313,24 @@ TEST(Compression, AStateWhosePolishKeepsFailingStopsUnpolished) {
   const Compression run = run_to_end(p);
   const CompressionState& s = run.state();
   ASSERT_EQ(s.stop_reason, "stable");
-  EXPECT_FALSE(s.last_polish.converged);
-  EXPECT_EQ(s.failed_polishes_at_rest, p.polish_attempts_at_rest);
-  EXPECT_EQ(s.polish_attempts, p.polish_attempts_at_rest);
-  EXPECT_LT(run.ek_per_disc(), run.ek_threshold());
+  EXPECT_TRUE(s.last_polish.converged) << s.last_polish.message;
+  EXPECT_EQ(s.polish_attempts, 1);
+  EXPECT_GT(s.last_polish.iterations, 5);
+  EXPECT_GT(s.last_polish.sliding, 100);
+  const EquilibriumResidual residual = engine_residual(run.engine());
+  EXPECT_LT(residual.force, std::max(p.polish_tolerance, s.last_polish.floor));
+  EXPECT_LT(residual.torque, std::max(p.polish_tolerance, s.last_polish.floor));
+  EXPECT_EQ(run.ek_per_disc(), 0.0);
   EXPECT_GE(run.driven_stress(), p.sigma_c());
-  EXPECT_GT(s.last_polish.after.force, std::max(p.polish_tolerance, s.last_polish.floor));
+  const Engine& e = run.engine();
+  long at_limit = 0;
+  for (std::size_t k = 0; k < e.pair_count(); ++k) {
+    if (!(e.pfn[k] > 0)) continue;
+    const double tangential = std::fabs(e.settings.law.kt * e.pxi[k]), limit = p.mu * e.pfn[k];
+    EXPECT_LE(tangential, limit * (1 + 1e-12));
+    at_limit += tangential >= limit * (1 - 1e-9);
+  }
+  EXPECT_GT(at_limit, 100);
 }
 
 // Without the polish the run stops earlier or at the same step, never

@@ -40,8 +40,8 @@ struct PolishOptions {
   // round-off floor when that is higher (see round_off_floor).
   double tolerance = 1e-9;
   // A state that needs more is not near an equilibrium; the polish also
-  // gives up after 5 iterations that did not lower the residual by 1e3.
-  int max_iterations = 15;
+  // gives up when the squared residual has not halved in 10 iterations.
+  int max_iterations = 50;
   int min_contacts = 2;  // rattler threshold of the backbone
 };
 
