@@ -190,21 +190,32 @@ long Compression::confirm_steps() const {
   return std::max(1L, static_cast<long>(std::ceil(params_.confirm_crossings * crossing / dt())));
 }
 
-bool Compression::try_polish() {
+bool Compression::try_polish(bool at_rest) {
   Engine before = engine_;
   PolishOptions options;
   options.tolerance = params_.polish_tolerance;
+  const double previous_residual = state_.polish_attempts > 0 ? state_.last_polish.before.force : INFINITY;
   state_.last_polish = polish_equilibrium(engine_, options);
   ++state_.polish_attempts;
   if (state_.last_polish.converged && driven_stress() >= params_.sigma_c()) return true;
   engine_ = std::move(before);
   state_.next_polish_step = state_.step + confirm_steps();
+  if (at_rest) {
+    // A packing settling towards an equilibrium the polish cannot reach has
+    // a static residual that falls from one try to the next; a growing one
+    // means something is moving away from equilibrium (a disc slipping out
+    // of place while the mean Ek is still below the threshold): the count
+    // starts again and the dynamics go on.
+    const bool settling = state_.last_polish.before.force <= previous_residual;
+    state_.failed_polishes_at_rest = settling ? state_.failed_polishes_at_rest + 1 : 1;
+  }
   return false;
 }
 
 void Compression::check_stop() {
   const bool loaded = state_.phase == Phase::hold && driven_stress() >= params_.sigma_c();
   const bool resting = ek_per_disc() < ek_threshold();
+  if (!resting) state_.failed_polishes_at_rest = 0;
   if (!params_.polish) {
     if (loaded && resting) state_.stop_reason = "stable";
   } else if (state_.confirm_until >= 0) {
@@ -215,14 +226,14 @@ void Compression::check_stop() {
       state_.next_polish_step = state_.step + confirm_steps();
     } else if (state_.step >= state_.confirm_until) {
       state_.confirm_until = -1;
-      if (try_polish()) state_.stop_reason = "stable";
+      if (try_polish(false)) state_.stop_reason = "stable";
     }
   } else if (loaded && state_.step >= state_.next_polish_step) {
     const bool early = params_.polish_at_ek_over_kn > 0 && ek_per_disc() < params_.polish_at_ek_over_kn * params_.kn;
     if (resting) {
-      if (try_polish() || ++state_.failed_polishes_at_rest >= params_.polish_attempts_at_rest)
+      if (try_polish(true) || state_.failed_polishes_at_rest >= params_.polish_attempts_at_rest)
         state_.stop_reason = "stable";
-    } else if (early && in_hold_band() && try_polish()) {
+    } else if (early && in_hold_band() && try_polish(false)) {
       state_.confirm_until = state_.step + confirm_steps();
     }
   }

@@ -27,11 +27,15 @@
 // Coulomb satisfied) with S still >= Sigma_c; otherwise the run goes
 // back to the state before the polish and the dynamics continue for one
 // confirmation window before the next try. A state that meets the Ek and
-// stress criteria but fails polish_attempts_at_rest polishes stops
-// "stable" unpolished (last_polish.converged false, recorded in the
-// packing): the dynamics alone will not balance it better. With polish_at_ek_over_kn > 0
-// the polish comes earlier: in the hold band, once Ek per disc falls below
-// that level, the state is polished (velocities zero) and must then stay
+// stress criteria but fails polish_attempts_at_rest polishes in a row, the
+// packing staying at rest and its static residual falling from try to try,
+// stops "stable" unpolished (last_polish.converged false, recorded in the
+// packing): it is settling towards an equilibrium the polish cannot reach.
+// A residual that grows between tries, or Ek above the threshold, starts
+// the count again: the packing is not at rest, whatever its mean Ek.
+// With polish_at_ek_over_kn > 0 the polish comes earlier: in the hold
+// band, once Ek per disc falls below that level, the state is polished
+// (velocities zero) and must then stay
 // below the Ek threshold and in the band for a confirmation window of
 // confirm_crossings sound-crossing times of the box (max(Lx, Ly) / c, c =
 // 2 rbar sqrt(kn / m_mean)); a last polish at its end gives the packing.
@@ -63,7 +67,8 @@ struct CompressionState {
   long next_polish_step = 0;         // no polish before this step (after a failed try)
   long polish_attempts = 0;
   long failed_confirmations = 0;
-  long failed_polishes_at_rest = 0;  // failed polishes of states that met the Ek and stress criteria
+  long failed_polishes_at_rest = 0;  // failed polishes in a row of states that met the Ek and stress
+                                     // criteria, each with a smaller static residual than the try before
   PolishReport last_polish;          // of the last attempt
 };
 
@@ -109,8 +114,10 @@ class Compression {
   void check_stop();
   bool in_hold_band() const;
   // Polishes the engine; true when converged with S in the band. Otherwise
-  // the engine is restored and the next try waits a confirmation window.
-  bool try_polish();
+  // the engine is restored and the next try waits a confirmation window;
+  // a failure at_rest (Ek and stress criteria met) is counted in
+  // failed_polishes_at_rest while the static residual falls from try to try.
+  bool try_polish(bool at_rest);
 
   Params params_;
   Engine engine_;
