@@ -194,19 +194,22 @@ bool Compression::try_polish(bool at_rest) {
   Engine before = engine_;
   PolishOptions options;
   options.tolerance = params_.polish_tolerance;
-  const double previous_residual = state_.polish_attempts > 0 ? state_.last_polish.before.force : INFINITY;
+  // A series of failed polishes at rest: a packing settling towards an
+  // equilibrium the polish cannot reach has a static residual that falls
+  // from one try to the next. A growing one means something is moving away
+  // from equilibrium (a disc slipping out of place while the mean Ek is
+  // still below the threshold): that state is not polished (at N = 5,000 a
+  // failed polish costs 12 s), the count starts again and the dynamics go on.
+  const bool series = at_rest && state_.failed_polishes_at_rest > 0;
+  const double previous_residual = state_.last_polish.before.force;
+  if (series) options.skip_above = previous_residual;
   state_.last_polish = polish_equilibrium(engine_, options);
   ++state_.polish_attempts;
   if (state_.last_polish.converged && driven_stress() >= params_.sigma_c()) return true;
   engine_ = std::move(before);
   state_.next_polish_step = state_.step + confirm_steps();
   if (at_rest) {
-    // A packing settling towards an equilibrium the polish cannot reach has
-    // a static residual that falls from one try to the next; a growing one
-    // means something is moving away from equilibrium (a disc slipping out
-    // of place while the mean Ek is still below the threshold): the count
-    // starts again and the dynamics go on.
-    const bool settling = state_.last_polish.before.force <= previous_residual;
+    const bool settling = series && state_.last_polish.before.force <= previous_residual;
     state_.failed_polishes_at_rest = settling ? state_.failed_polishes_at_rest + 1 : 1;
   }
   return false;

@@ -319,6 +319,13 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   report.before = problem.reduce(residual, mean_force);
   report.floor = round_off_floor(engine, mean_force);
   const double limit = std::max(options.tolerance, report.floor);
+  if (report.before.force > options.skip_above) {
+    report.after = report.before;
+    report.sliding = problem.sliding_contacts();
+    report.contacts = problem.active_contacts();
+    report.message = "residual grew since the last try";
+    return report;
+  }
   double current = merit(residual, problem.rbar());
   double shift = 1e-10;
   constexpr double max_shift = 1e6;

@@ -83,6 +83,31 @@ TEST(Equilibrium, ShakenFrictionalLatticeBalancesWithinCoulomb) {
   for (double v : e.vx) EXPECT_EQ(v, 0.0);
 }
 
+// skip_above: a state whose starting residual is above it is left as it
+// is, without a Newton step, and says why; the same state below the limit
+// is polished.
+TEST(Equilibrium, AStateWhoseResidualGrewIsNotPolished) {
+  Engine e = lattices::triangular(lattices::settings(0.5), 6, 6, 0.02);
+  shake(e, 2e-3, 4);
+  const Engine shaken = e;
+  PolishOptions options;
+  options.skip_above = 1e-3;
+  const PolishReport skipped = polish_equilibrium(e, options);
+  EXPECT_FALSE(skipped.converged);
+  EXPECT_EQ(skipped.message, "residual grew since the last try");
+  EXPECT_EQ(skipped.iterations, 0);
+  EXPECT_GT(skipped.before.force, options.skip_above);
+  EXPECT_EQ(skipped.after.force, skipped.before.force);
+  EXPECT_EQ(skipped.contacts, 36 * 3);
+  EXPECT_EQ(e.x, shaken.x);
+  EXPECT_EQ(e.y, shaken.y);
+  EXPECT_EQ(e.pxi, shaken.pxi);
+  options.skip_above = 2 * skipped.before.force;
+  const PolishReport polished = polish_equilibrium(e, options);
+  EXPECT_TRUE(polished.converged) << polished.message;
+  EXPECT_EQ(polished.before.force, skipped.before.force);
+}
+
 // Jammed packings of the protocol (without the polish in the stop) polished
 // to the round-off floor (below 1e-9 of the mean contact force; 1e-10 with
 // the ten times larger overlaps of Sigma_c = 1e-3 kn), within Coulomb, with

@@ -27,6 +27,7 @@
 // positions and springs, velocities zero, forces re-evaluated by the engine
 // (the residual after is measured on the engine's own forces).
 
+#include <cmath>
 #include <string>
 
 #include "cellstress/solver/engine.hpp"
@@ -43,6 +44,10 @@ struct PolishOptions {
   // gives up when the squared residual has not halved in 10 iterations.
   int max_iterations = 50;
   int min_contacts = 2;  // rattler threshold of the backbone
+  // A state whose starting residual (force) is above this is not polished
+  // (message "residual grew since the last try"): the caller knows it is
+  // moving away from equilibrium, and the Newton steps would be wasted.
+  double skip_above = INFINITY;
 };
 
 struct EquilibriumResidual {
