@@ -369,7 +369,9 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     if (accepted) {
       ++report.iterations;
       merits.push_back(current);
-      if (report.iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window]) {
+      const bool stalled =
+          report.iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window];
+      if (stalled && !below(problem.reduce(residual, mean_force), limit)) {
         report.message = "not near an equilibrium";
         break;
       }
