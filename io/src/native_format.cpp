@@ -9,6 +9,7 @@
 
 #include "packing_checks.hpp"
 #include "cellstress/io/atomic_file.hpp"
+#include "cellstress/io/number_text.hpp"
 #include "text_input.hpp"
 
 namespace cellstress::io {
@@ -269,8 +270,8 @@ class RowWriter {
     return put(buffer, std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17).ptr);
   }
   RowWriter& integer(std::int64_t value) {
-    char buffer[24];
-    return put(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+    char buffer[number_text_room];
+    return put(buffer, write_integer(buffer, value));
   }
   void end_row() {
     row_ += '\n';

@@ -15,6 +15,10 @@ namespace {
 // Below this many discs a parallel region costs more than it saves.
 constexpr std::size_t parallel_threshold = 2048;
 
+// Pairs of one chunk of the pair loop: what its two passes touch (key,
+// spring, outputs, about 90 bytes a pair) stays in a 512 KiB L2 cache.
+constexpr std::int64_t pair_chunk = 2048;
+
 // Threads of the parallel regions (one block of discs each).
 int team_size(std::size_t n) { return n >= parallel_threshold ? omp_get_max_threads() : 1; }
 
@@ -105,8 +109,8 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
 
 void Engine::derive_constants() {
   const std::size_t n = size();
-  disc_constants_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) disc_constants_[i] = {mass[i], inertia[i], 1 / mass[i], 1 / inertia[i]};
+  disc_masses_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) disc_masses_[i] = {mass[i], inertia[i]};
   pair_key_.resize(pair_count());
   for (std::size_t i = 0; i < n; ++i)
     for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
@@ -122,7 +126,8 @@ void Engine::derive_constants() {
 }
 
 void Engine::mirror_discs(std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) disc_view_[i] = DiscView{{x[i], y[i]}, {vx[i], vy[i]}, omega[i], r[i]};
+  for (std::size_t i = begin; i < end; ++i)
+    disc_view_[i] = DiscView{{x[i], y[i]}, {vx[i], vy[i]}, omega[i], r[i], 1 / mass[i], 1 / inertia[i]};
 }
 
 void Engine::prepare_blocks(int blocks) {
@@ -152,7 +157,8 @@ void Engine::prepare_blocks(int blocks) {
   }
   parts_.resize(blocks);
   for (int b = 0; b < blocks; ++b)
-    parts_[b].contacts.resize(static_cast<std::size_t>(row[block_begin_[b + 1]] - row[block_begin_[b]]) + 1);
+    parts_[b].contacts.resize(static_cast<std::size_t>(
+        std::min<std::int64_t>(pair_chunk, row[block_begin_[b + 1]] - row[block_begin_[b]])) + 1);
   blocks_valid_ = true;
 }
 
@@ -388,13 +394,15 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
   const double dt = settings.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
   for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
-    const DiscConstants& c = disc_constants_[i];
-    const double wx = vx[i] += fx[i] * half * c.inv_mass;
-    const double wy = vy[i] += fy[i] * half * c.inv_mass;
-    const double w = omega[i] += torque[i] * half * c.inv_inertia;
+    DiscView& view = disc_view_[i];  // radius and inverse masses stay
+    const double wx = vx[i] += fx[i] * half * view.inv_mass;
+    const double wy = vy[i] += fy[i] * half * view.inv_mass;
+    const double w = omega[i] += torque[i] * half * view.inv_inertia;
     const double px = x[i] = (x[i] + wx * dt) * scale_x;
     const double py = y[i] = (y[i] + wy * dt) * scale_y;
-    disc_view_[i] = DiscView{{px, py}, {wx, wy}, w, r[i]};
+    view.position = Vec2{px, py};
+    view.velocity = Vec2{wx, wy};
+    view.omega = w;
     const double dx = px - x_ref[i] * ax, dy = py - y_ref[i] * ay;
     max_d2 = std::max(max_d2, dx * dx + dy * dy);
   }
@@ -403,7 +411,7 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
 
 [[gnu::always_inline]] inline double Engine::finish_disc(std::size_t i, const DiscView& di, Vec2 F, double T,
                                                          const Damping& damping) {
-  const DiscConstants& c = disc_constants_[i];
+  const DiscMasses& c = disc_masses_[i];
   const double drag = damping.drag, alpha = damping.alpha, kick = damping.kick;
   if (drag > 0) {
     F -= drag * c.mass * di.velocity;
@@ -418,8 +426,8 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
   fx[i] = F[0];
   fy[i] = F[1];
   torque[i] = T;
-  const Vec2 v = di.velocity + F * kick * c.inv_mass;
-  const double w = di.omega + T * kick * c.inv_inertia;
+  const Vec2 v = di.velocity + F * kick * di.inv_mass;
+  const double w = di.omega + T * kick * di.inv_inertia;
   vx[i] = v[0];
   vy[i] = v[1];
   omega[i] = w;
@@ -441,64 +449,72 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
   const Vec2 box{pass.box_x, pass.box_y}, affine{pass.ex, pass.ey};
 
-  // First pass, without branches (whether a pair touches is a coin toss for
-  // the branch predictor): every pair is cleared, the touching ones keep
-  // their spring and are listed.
-  std::size_t touching = 0;
-  for (std::int64_t p = row[begin]; p < row[end]; ++p) {
-    const PairKey k = key[p];
-    const DiscView& di = disc[k.i];
-    const DiscView& dj = disc[k.j];
-    const Vec2 d = dj.position + k.shift * box - di.position;
-    const double rsum = di.r + dj.r, d2 = dot(d, d);
-    const bool touches = d2 < rsum * rsum;
-    contact[touching] = p;
-    touching += touches;
-    out[p] = PairOutput{};
-    normal[p] = 0;
-    spring[p] = kept_or_zero(spring[p], touches);
-  }
-
-  // Second pass, over the contacts in pair order: forces, both discs' sums.
+  // The block's pairs go in chunks that stay in the L2 cache between the
+  // first pass and the second; the contacts still come in pair order, so
+  // the sums are the same bits as in one sweep.
   for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
   // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), (overlap^2, xi^2), largest overlap.
   Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};
   double max_overlap = 0;
-  for (std::size_t c = 0; c < touching; ++c) {
-    const std::int64_t p = contact[c];
-    const PairKey k = key[p];
-    const DiscView& di = disc[k.i];
-    const DiscView& dj = disc[k.j];
-    const Vec2 d = dj.position + k.shift * box - di.position;
-    const double dist = std::sqrt(dot(d, d));
-    const Vec2 n = d * (1 / dist), t = perpendicular(n);
-    const double overlap = di.r + dj.r - dist;
-    const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
-    const Vec2 dv = di.velocity - dj.velocity;
-    PairMotion motion;
-    motion.overlap = overlap;
-    motion.vn = dot(dv, n);
-    motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
-    motion.gamma_n = k.gamma_n;
-    motion.gamma_t = k.gamma_n * tangential_ratio;
-    const double affine_t = -dot(affine * d, t);
-    double xi_p = spring[p];
-    const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
-    spring[p] = xi_p;
-    const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
-    const double ti = ai * f.ft, tj = aj * f.ft;
-    out[p] = PairOutput{fi[0], fi[1], ti, tj};
-    normal[p] = f.fn;
-    gathered[k.i].force += fi;
-    gathered[k.i].torque += ti;
-    if (static_cast<std::size_t>(k.j) < end) {
-      gathered[k.j].force -= fi;
-      gathered[k.j].torque += tj;
-    }  // else j is in a later block, which takes the pair from pout
-    stress_diagonal -= d * fi;
-    stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
-    squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
-    max_overlap = std::max(max_overlap, overlap);
+  long contacts = 0;
+  for (std::int64_t chunk_begin = row[begin]; chunk_begin < row[end]; chunk_begin += pair_chunk) {
+    const std::int64_t chunk_end = std::min(chunk_begin + pair_chunk, row[end]);
+    // First pass, without branches (whether a pair touches is a coin toss
+    // for the branch predictor): the touching pairs keep their spring and
+    // are listed; the others lose it and their normal force. (Their stored
+    // forces are left as they were: only contacts, pfn > 0, are read.)
+    std::size_t touching = 0;
+    for (std::int64_t p = chunk_begin; p < chunk_end; ++p) {
+      const PairKey k = key[p];
+      const DiscView& di = disc[k.i];
+      const DiscView& dj = disc[k.j];
+      const Vec2 d = dj.position + k.shift * box - di.position;
+      const double rsum = di.r + dj.r, d2 = dot(d, d);
+      const bool touches = d2 < rsum * rsum;
+      contact[touching] = p;
+      touching += touches;
+      normal[p] = 0;
+      spring[p] = kept_or_zero(spring[p], touches);
+    }
+    contacts += static_cast<long>(touching);
+
+    // Second pass, over the chunk's contacts in pair order: forces, both discs' sums.
+    for (std::size_t c = 0; c < touching; ++c) {
+      const std::int64_t p = contact[c];
+      const PairKey k = key[p];
+      const DiscView& di = disc[k.i];
+      const DiscView& dj = disc[k.j];
+      const Vec2 d = dj.position + k.shift * box - di.position;
+      const double dist = std::sqrt(dot(d, d));
+      const Vec2 n = d * (1 / dist), t = perpendicular(n);
+      const double overlap = di.r + dj.r - dist;
+      const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
+      const Vec2 dv = di.velocity - dj.velocity;
+      PairMotion motion;
+      motion.overlap = overlap;
+      motion.vn = dot(dv, n);
+      motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
+      motion.gamma_n = k.gamma_n;
+      motion.gamma_t = k.gamma_n * tangential_ratio;
+      const double affine_t = -dot(affine * d, t);
+      double xi_p = spring[p];
+      const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
+      spring[p] = xi_p;
+      const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
+      const double ti = ai * f.ft, tj = aj * f.ft;
+      out[p] = PairOutput{fi[0], fi[1], ti, tj};
+      normal[p] = f.fn;
+      gathered[k.i].force += fi;
+      gathered[k.i].torque += ti;
+      if (static_cast<std::size_t>(k.j) < end) {
+        gathered[k.j].force -= fi;
+        gathered[k.j].torque += tj;
+      }  // else j is in a later block, which takes the pair from pout
+      stress_diagonal -= d * fi;
+      stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
+      squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
+      max_overlap = std::max(max_overlap, overlap);
+    }
   }
 
   // Third pass: damping and kick of every disc whose sum is complete.
@@ -519,7 +535,7 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   t.syx = stress_off_diagonal[1];
   t.kinetic = kinetic;
   t.elastic = 0.5 * (law.kn * squares[0] + law.kt * squares[1]);
-  t.contacts = static_cast<long>(touching);
+  t.contacts = contacts;
   t.max_overlap = max_overlap;
 }
 
@@ -534,6 +550,7 @@ void Engine::finish_deferred(const ForcePass& pass) {
       Vec2 F = disc_sum_[j].force;
       double T = disc_sum_[j].torque;
       for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
+        if (!(pfn[col_pair[q]] > 0)) continue;  // not a contact: its stored forces are old
         const PairOutput& o = pout[col_pair[q]];
         F -= Vec2{o.fx, o.fy};
         T += o.tj;

@@ -202,6 +202,7 @@ TEST(Engine, ForcesAndTorquesBalanceNewtonsThirdLaw) {
   long sliding_or_sticking = 0;
   const auto first = e.pair_first();
   for (std::size_t p = 0; p < e.pair_count(); ++p) {
+    if (!(e.pfn[p] > 0)) continue;  // forces are stored for contacts only
     double dx, dy;
     e.branch(first[p], p, dx, dy);
     orbital -= dx * e.pout[p].fy - dy * e.pout[p].fx;  // the force on j is -F_i at offset d from i

@@ -16,11 +16,12 @@
 // - Forces: the discs are cut into one contiguous block per thread, balanced
 //   by pairs plus discs (half list: a pair's partner j >= i, so a block's
 //   pairs reach only its own and later blocks). The pair loop of a block
-//   makes three passes: every pair tested for contact without a branch (the
-//   outcome is random for a branch predictor) and the touching ones listed;
-//   their forces, stored per pair (pout) and added to disc i and, with the
-//   opposite sign, to disc j when j is in the block (Newton's third law);
-//   then damping and kick of each disc. Discs that are second members of
+//   makes three passes, the first two chunk by chunk of pairs (a chunk stays
+//   in cache between them): every pair tested for contact without a branch
+//   (the outcome is random for a branch predictor) and the touching ones
+//   listed; their forces, stored per pair (pout) and added to disc i and,
+//   with the opposite sign, to disc j when j is in the block (Newton's third
+//   law); then damping and kick of each disc. Discs that are second members of
 //   pairs of an earlier block take those from pout after the parallel
 //   region, in pair order. Sums over discs go block by block, in order.
 //   Together: the same state and the same number of threads give the same
@@ -70,8 +71,9 @@ class Engine {
   double lx = 0, ly = 0;
 
   // Half neighbour list in CSR form: pairs of disc i are [row[i], row[i+1]).
-  // For a pair p: partner j, image shift, tangential spring, last forces and
-  // normal force (> 0 for a contact).
+  // For a pair p: partner j, image shift, tangential spring, normal force
+  // (> 0 for a contact) and, for a contact only, its last forces (the pout
+  // of a pair not in contact is left from an earlier step: read pfn first).
   std::vector<std::int64_t> row;
   std::vector<std::int32_t> pj;
   std::vector<std::int8_t> psx, psy;
@@ -126,10 +128,13 @@ class Engine {
   // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
   using Vec2 = double __attribute__((vector_size(16)));
   // What the pair loop reads of a disc, in one cache line: a copy of the
-  // public arrays taken at the drift (mirror_discs after other changes).
+  // public arrays taken at the drift (mirror_discs after other changes),
+  // and the inverse mass and moment of inertia, which the drift and the kick
+  // then read from the same line.
   struct alignas(64) DiscView {
     Vec2 position, velocity;
     double omega, r;
+    double inv_mass, inv_inertia;
   };
   // What the pair loop reads of a pair besides its history.
   struct PairKey {
@@ -137,8 +142,8 @@ class Engine {
     double gamma_n;     // normal dashpot
     std::int32_t i, j;  // first member (its row), partner (pj)
   };
-  struct DiscConstants {
-    double mass, inertia, inv_mass, inv_inertia;
+  struct DiscMasses {
+    double mass, inertia;
   };
   // Force and torque gathered on a disc by the pair loop.
   struct DiscSum {
@@ -163,7 +168,7 @@ class Engine {
 
   void build_pairs();
   void rebuild_columns();
-  void derive_constants();  // disc constants, pair keys, disc views; blocks invalid
+  void derive_constants();  // disc masses, pair keys, disc views; blocks invalid
   void mirror_discs(std::size_t begin, std::size_t end);  // disc views from the public arrays
   // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
   void prepare_blocks(int blocks);
@@ -187,7 +192,7 @@ class Engine {
   void sum_totals();
 
   double r_max_ = 0;  // largest radius (radii never change)
-  std::vector<DiscConstants> disc_constants_;
+  std::vector<DiscMasses> disc_masses_;
   std::vector<DiscView> disc_view_;
   std::vector<PairKey> pair_key_;
   std::vector<DiscSum> disc_sum_;
