@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include <SuiteSparseQR.hpp>
+#include <umfpack.h>
 
 #include "cellstress/solver/backbone.hpp"
 #include "cholmod_session.hpp"
@@ -221,16 +222,27 @@ double merit(const std::vector<double>& residual, double rbar) {
   return sum;
 }
 
+// How a step with sliding contacts (an unsymmetric K) is solved: UMFPACK's
+// sparse LU, fast (the polish tries it first), or SuiteSparseQR's
+// rank-revealing QR, which drops the near-null directions of a network
+// with many sliding contacts (a step along them is huge) but took 12 s a
+// step at N = 5,000 and minutes at N = 50,000.
+enum class UnsymmetricSolver { lu, qr };
+
 // Solves (K + shift D) dq = residual. Without sliding contacts K is
 // symmetric: CHOLMOD, false when the shifted matrix is not positive
-// definite. With them it is not: SuiteSparseQR's sparse QR solve.
+// definite. With them: the solver chosen, false when it fails (LU: finds
+// the matrix singular). The LU needs the two translations of the whole
+// backbone on the torus (zero modes of K, tiny ones of the shifted matrix)
+// pinned: the first disc's dx, dy are held at zero, which changes a step
+// only by a translation.
 bool solve_step(const StaticProblem& problem, double shift, const std::vector<double>& residual,
-                std::vector<double>& step, CholmodSession& session) {
+                std::vector<double>& step, UnsymmetricSolver solver, CholmodSession& session) {
   cholmod_common* cc = session.get();
   std::vector<SuiteSparse_long> ri, ci;
   std::vector<double> v;
   const std::size_t n = problem.unknowns();
-  if (problem.sliding_contacts() > 0) {
+  if (problem.sliding_contacts() > 0 && solver == UnsymmetricSolver::qr) {
     problem.stiffness(ri, ci, v, shift, true);
     cholmod_sparse* a = sparse_from_triplets(n, n, ri, ci, v, 0, cc);
     cholmod_dense* b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, cc);
@@ -243,6 +255,38 @@ bool solve_step(const StaticProblem& problem, double shift, const std::vector<do
     }
     cholmod_l_free_dense(&x, cc);
     cholmod_l_free_dense(&b, cc);
+    cholmod_l_free_sparse(&a, cc);
+    return solved;
+  }
+  if (problem.sliding_contacts() > 0) {
+    problem.stiffness(ri, ci, v, shift, true);
+    constexpr SuiteSparse_long pinned = 2;  // dx, dy of the first backbone disc
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (ri[k] >= pinned && ci[k] >= pinned) ri[kept] = ri[k], ci[kept] = ci[k], v[kept] = v[k], ++kept;
+    ri.resize(kept), ci.resize(kept), v.resize(kept);
+    for (SuiteSparse_long k = 0; k < pinned && static_cast<std::size_t>(k) < n; ++k)
+      ri.push_back(k), ci.push_back(k), v.push_back(1);
+    std::vector<double> rhs = residual;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(pinned) && k < n; ++k) rhs[k] = 0;
+    cholmod_sparse* a = sparse_from_triplets(n, n, ri, ci, v, 0, cc);
+    const auto* ap = static_cast<const SuiteSparse_long*>(a->p);
+    const auto* ai = static_cast<const SuiteSparse_long*>(a->i);
+    const auto* ax = static_cast<const double*>(a->x);
+    const auto size = static_cast<SuiteSparse_long>(n);
+    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    umfpack_dl_defaults(control);
+    void* symbolic = nullptr;
+    void* numeric = nullptr;
+    bool solved = umfpack_dl_symbolic(size, size, ap, ai, ax, &symbolic, control, info) == UMFPACK_OK &&
+                  umfpack_dl_numeric(ap, ai, ax, symbolic, &numeric, control, info) == UMFPACK_OK;
+    if (solved) {
+      step.assign(n, 0);
+      solved = umfpack_dl_solve(UMFPACK_A, ap, ai, ax, step.data(), rhs.data(), numeric, control, info) == UMFPACK_OK;
+      solved = solved && std::all_of(step.begin(), step.end(), [](double x) { return std::isfinite(x); });
+    }
+    umfpack_dl_free_numeric(&numeric);
+    umfpack_dl_free_symbolic(&symbolic);
     cholmod_l_free_sparse(&a, cc);
     return solved;
   }
@@ -326,8 +370,6 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     report.message = "residual grew since the last try";
     return report;
   }
-  double current = merit(residual, problem.rbar());
-  double shift = 1e-10;
   constexpr double max_shift = 1e6;
   // Contacts at the Coulomb limit switch between sticking and sliding in the
   // first iterates (hundreds of them at mu = 0.01), each switch changing the
@@ -337,52 +379,63 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   // not halved in the last `stall_window` iterations is not near an
   // equilibrium.
   constexpr int stall_window = 10;
-  std::vector<double> merits{current};
-  bool done = false;
-  while (report.iterations < options.max_iterations) {
-    if (below(problem.reduce(residual, mean_force), limit)) {
-      done = true;
-      break;
-    }
-    if (!solve_step(problem, shift, residual, step, session)) {
+  bool sliding_seen = false;  // a step was solved with sliding contacts
+  // Newton iterations from the start q = 0; true when the residual is below the limit.
+  auto newton = [&](UnsymmetricSolver solver) {
+    std::fill(q.begin(), q.end(), 0.0);
+    mean_force = problem.evaluate(q, residual);
+    report.iterations = 0;
+    report.message.clear();
+    double current = merit(residual, problem.rbar());
+    double shift = 1e-10;
+    std::vector<double> merits{current};
+    while (report.iterations < options.max_iterations) {
+      if (below(problem.reduce(residual, mean_force), limit)) return true;
+      sliding_seen = sliding_seen || problem.sliding_contacts() > 0;
+      if (!solve_step(problem, shift, residual, step, solver, session)) {
+        shift *= 100;
+        if (shift > max_shift) return false;
+        continue;
+      }
+      // Halving line search on the residual.
+      bool accepted = false;
+      for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
+        trial_q = q;
+        for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
+        const double trial_mean = problem.evaluate(trial_q, trial_residual);
+        const double trial = merit(trial_residual, problem.rbar());
+        if (trial < current) {
+          q.swap(trial_q);
+          residual.swap(trial_residual);
+          mean_force = trial_mean;
+          current = trial;
+          accepted = true;
+          if (alpha == 1) shift = std::max(1e-14, shift / 10);
+          break;
+        }
+      }
+      if (accepted) {
+        ++report.iterations;
+        merits.push_back(current);
+        const bool stalled =
+            report.iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window];
+        if (stalled && !below(problem.reduce(residual, mean_force), limit)) {
+          report.message = "not near an equilibrium";
+          return false;
+        }
+        continue;
+      }
+      // No descent along this step: the model is too far from the true
+      // Jacobian at this shift. (The states of the contacts back to q's.)
+      problem.evaluate(q, residual);
       shift *= 100;
-      if (shift > max_shift) break;
-      continue;
+      if (shift > max_shift) return false;
     }
-    // Halving line search on the residual.
-    bool accepted = false;
-    for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
-      trial_q = q;
-      for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
-      const double trial_mean = problem.evaluate(trial_q, trial_residual);
-      const double trial = merit(trial_residual, problem.rbar());
-      if (trial < current) {
-        q.swap(trial_q);
-        residual.swap(trial_residual);
-        mean_force = trial_mean;
-        current = trial;
-        accepted = true;
-        if (alpha == 1) shift = std::max(1e-14, shift / 10);
-        break;
-      }
-    }
-    if (accepted) {
-      ++report.iterations;
-      merits.push_back(current);
-      const bool stalled =
-          report.iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window];
-      if (stalled && !below(problem.reduce(residual, mean_force), limit)) {
-        report.message = "not near an equilibrium";
-        break;
-      }
-      continue;
-    }
-    // No descent along this step: the model is too far from the true
-    // Jacobian at this shift. (The states of the contacts back to q's.)
-    problem.evaluate(q, residual);
-    shift *= 100;
-    if (shift > max_shift) break;
-  }
+    return below(problem.reduce(residual, mean_force), limit);
+  };
+  // The LU first; where it fails with sliding contacts, the QR from the start again.
+  bool done = newton(UnsymmetricSolver::lu);
+  if (!done && sliding_seen) done = newton(UnsymmetricSolver::qr);
   problem.evaluate(q, residual);  // states_ for q
   report.sliding = problem.sliding_contacts();
   report.contacts = problem.active_contacts();
