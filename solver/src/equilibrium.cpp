@@ -6,7 +6,6 @@
 #include <numeric>
 
 #include <SuiteSparseQR.hpp>
-#include <umfpack.h>
 
 #include "cellstress/solver/backbone.hpp"
 #include "cholmod_session.hpp"
@@ -222,27 +221,16 @@ double merit(const std::vector<double>& residual, double rbar) {
   return sum;
 }
 
-// How a step with sliding contacts (an unsymmetric K) is solved: UMFPACK's
-// sparse LU, fast (the polish tries it first), or SuiteSparseQR's
-// rank-revealing QR, which drops the near-null directions of a network
-// with many sliding contacts (a step along them is huge) but took 12 s a
-// step at N = 5,000 and minutes at N = 50,000.
-enum class UnsymmetricSolver { lu, qr };
-
 // Solves (K + shift D) dq = residual. Without sliding contacts K is
 // symmetric: CHOLMOD, false when the shifted matrix is not positive
-// definite. With them: the solver chosen, false when it fails (LU: finds
-// the matrix singular). The LU needs the two translations of the whole
-// backbone on the torus (zero modes of K, tiny ones of the shifted matrix)
-// pinned: the first disc's dx, dy are held at zero, which changes a step
-// only by a translation.
+// definite. With them it is not: SuiteSparseQR's sparse QR solve.
 bool solve_step(const StaticProblem& problem, double shift, const std::vector<double>& residual,
-                std::vector<double>& step, UnsymmetricSolver solver, CholmodSession& session) {
+                std::vector<double>& step, CholmodSession& session) {
   cholmod_common* cc = session.get();
   std::vector<SuiteSparse_long> ri, ci;
   std::vector<double> v;
   const std::size_t n = problem.unknowns();
-  if (problem.sliding_contacts() > 0 && solver == UnsymmetricSolver::qr) {
+  if (problem.sliding_contacts() > 0) {
     problem.stiffness(ri, ci, v, shift, true);
     cholmod_sparse* a = sparse_from_triplets(n, n, ri, ci, v, 0, cc);
     cholmod_dense* b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, cc);
@@ -255,38 +243,6 @@ bool solve_step(const StaticProblem& problem, double shift, const std::vector<do
     }
     cholmod_l_free_dense(&x, cc);
     cholmod_l_free_dense(&b, cc);
-    cholmod_l_free_sparse(&a, cc);
-    return solved;
-  }
-  if (problem.sliding_contacts() > 0) {
-    problem.stiffness(ri, ci, v, shift, true);
-    constexpr SuiteSparse_long pinned = 2;  // dx, dy of the first backbone disc
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < v.size(); ++k)
-      if (ri[k] >= pinned && ci[k] >= pinned) ri[kept] = ri[k], ci[kept] = ci[k], v[kept] = v[k], ++kept;
-    ri.resize(kept), ci.resize(kept), v.resize(kept);
-    for (SuiteSparse_long k = 0; k < pinned && static_cast<std::size_t>(k) < n; ++k)
-      ri.push_back(k), ci.push_back(k), v.push_back(1);
-    std::vector<double> rhs = residual;
-    for (std::size_t k = 0; k < static_cast<std::size_t>(pinned) && k < n; ++k) rhs[k] = 0;
-    cholmod_sparse* a = sparse_from_triplets(n, n, ri, ci, v, 0, cc);
-    const auto* ap = static_cast<const SuiteSparse_long*>(a->p);
-    const auto* ai = static_cast<const SuiteSparse_long*>(a->i);
-    const auto* ax = static_cast<const double*>(a->x);
-    const auto size = static_cast<SuiteSparse_long>(n);
-    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
-    umfpack_dl_defaults(control);
-    void* symbolic = nullptr;
-    void* numeric = nullptr;
-    bool solved = umfpack_dl_symbolic(size, size, ap, ai, ax, &symbolic, control, info) == UMFPACK_OK &&
-                  umfpack_dl_numeric(ap, ai, ax, symbolic, &numeric, control, info) == UMFPACK_OK;
-    if (solved) {
-      step.assign(n, 0);
-      solved = umfpack_dl_solve(UMFPACK_A, ap, ai, ax, step.data(), rhs.data(), numeric, control, info) == UMFPACK_OK;
-      solved = solved && std::all_of(step.begin(), step.end(), [](double x) { return std::isfinite(x); });
-    }
-    umfpack_dl_free_numeric(&numeric);
-    umfpack_dl_free_symbolic(&symbolic);
     cholmod_l_free_sparse(&a, cc);
     return solved;
   }
@@ -348,28 +304,19 @@ EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
   return out;
 }
 
-PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
-  PolishReport report;
-  const Backbone backbone = find_backbone(engine, options.min_contacts);
-  report.backbone = static_cast<long>(backbone.size);
-  if (backbone.size == 0) {
-    report.message = "no backbone";
-    return report;
-  }
-  StaticProblem problem(engine, backbone.member);
-  CholmodSession session;
-  std::vector<double> q(problem.unknowns(), 0), residual, trial_q, trial_residual, step;
-  double mean_force = problem.evaluate(q, residual);
-  report.before = problem.reduce(residual, mean_force);
-  report.floor = round_off_floor(engine, mean_force);
-  const double limit = std::max(options.tolerance, report.floor);
-  if (report.before.force > options.skip_above) {
-    report.after = report.before;
-    report.sliding = problem.sliding_contacts();
-    report.contacts = problem.active_contacts();
-    report.message = "residual grew since the last try";
-    return report;
-  }
+namespace {
+
+// Newton iterations on one static problem from q = 0 (the iteration of the
+// header comment). In: `residual` and `mean_force` of q = 0. Out: q, its
+// residual and mean force, `report.iterations` raised by the accepted
+// steps, `report.message` set on failure; true when the residual is below
+// `limit`.
+bool newton_iterations(StaticProblem& problem, double limit, int max_iterations, std::vector<double>& q,
+                       std::vector<double>& residual, double& mean_force, PolishReport& report,
+                       CholmodSession& session) {
+  std::vector<double> trial_q, trial_residual, step;
+  double current = merit(residual, problem.rbar());
+  double shift = 1e-10;
   constexpr double max_shift = 1e6;
   // Contacts at the Coulomb limit switch between sticking and sliding in the
   // first iterates (hundreds of them at mu = 0.01), each switch changing the
@@ -379,88 +326,135 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   // not halved in the last `stall_window` iterations is not near an
   // equilibrium.
   constexpr int stall_window = 10;
-  bool sliding_seen = false;  // a step was solved with sliding contacts
-  // Newton iterations from the start q = 0; true when the residual is below the limit.
-  auto newton = [&](UnsymmetricSolver solver) {
-    std::fill(q.begin(), q.end(), 0.0);
-    mean_force = problem.evaluate(q, residual);
-    report.iterations = 0;
-    report.message.clear();
-    double current = merit(residual, problem.rbar());
-    double shift = 1e-10;
-    std::vector<double> merits{current};
-    while (report.iterations < options.max_iterations) {
-      if (below(problem.reduce(residual, mean_force), limit)) return true;
-      sliding_seen = sliding_seen || problem.sliding_contacts() > 0;
-      if (!solve_step(problem, shift, residual, step, solver, session)) {
-        shift *= 100;
-        if (shift > max_shift) return false;
-        continue;
-      }
-      // Halving line search on the residual.
-      bool accepted = false;
-      for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
-        trial_q = q;
-        for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
-        const double trial_mean = problem.evaluate(trial_q, trial_residual);
-        const double trial = merit(trial_residual, problem.rbar());
-        if (trial < current) {
-          q.swap(trial_q);
-          residual.swap(trial_residual);
-          mean_force = trial_mean;
-          current = trial;
-          accepted = true;
-          if (alpha == 1) shift = std::max(1e-14, shift / 10);
-          break;
-        }
-      }
-      if (accepted) {
-        ++report.iterations;
-        merits.push_back(current);
-        const bool stalled =
-            report.iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window];
-        if (stalled && !below(problem.reduce(residual, mean_force), limit)) {
-          report.message = "not near an equilibrium";
-          return false;
-        }
-        continue;
-      }
-      // No descent along this step: the model is too far from the true
-      // Jacobian at this shift. (The states of the contacts back to q's.)
-      problem.evaluate(q, residual);
+  std::vector<double> merits{current};
+  int iterations = 0;
+  while (iterations < max_iterations) {
+    if (below(problem.reduce(residual, mean_force), limit)) return true;
+    if (!solve_step(problem, shift, residual, step, session)) {
       shift *= 100;
-      if (shift > max_shift) return false;
+      if (shift > max_shift) break;
+      continue;
     }
-    return below(problem.reduce(residual, mean_force), limit);
-  };
-  // The LU first; where it fails with sliding contacts, the QR from the start again.
-  bool done = newton(UnsymmetricSolver::lu);
-  if (!done && sliding_seen) done = newton(UnsymmetricSolver::qr);
-  problem.evaluate(q, residual);  // states_ for q
-  report.sliding = problem.sliding_contacts();
-  report.contacts = problem.active_contacts();
-  if (!done) {
-    report.after = problem.reduce(residual, mean_force);
-    if (report.message.empty())
-      report.message = report.iterations >= options.max_iterations ? "iteration limit" : "no descent";
+    // Halving line search on the residual.
+    bool accepted = false;
+    for (double alpha = 1; alpha >= 1.0 / 64; alpha /= 2) {
+      trial_q = q;
+      for (std::size_t k = 0; k < q.size(); ++k) trial_q[k] += alpha * step[k];
+      const double trial_mean = problem.evaluate(trial_q, trial_residual);
+      const double trial = merit(trial_residual, problem.rbar());
+      if (trial < current) {
+        q.swap(trial_q);
+        residual.swap(trial_residual);
+        mean_force = trial_mean;
+        current = trial;
+        accepted = true;
+        if (alpha == 1) shift = std::max(1e-14, shift / 10);
+        break;
+      }
+    }
+    if (accepted) {
+      ++iterations;
+      ++report.iterations;
+      merits.push_back(current);
+      const bool stalled = iterations >= stall_window && current > 0.5 * merits[merits.size() - 1 - stall_window];
+      if (stalled && !below(problem.reduce(residual, mean_force), limit)) {
+        report.message = "not near an equilibrium";
+        return false;
+      }
+      continue;
+    }
+    // No descent along this step: the model is too far from the true
+    // Jacobian at this shift. (The states of the contacts back to q's.)
+    problem.evaluate(q, residual);
+    shift *= 100;
+    if (shift > max_shift) break;
+  }
+  if (below(problem.reduce(residual, mean_force), limit)) return true;
+  report.message = iterations >= max_iterations ? "iteration limit" : "no descent";
+  return false;
+}
+
+// The ids of the backbone's discs, sorted (the engine may re-sort its discs).
+std::vector<std::int64_t> member_ids(const Engine& engine, const Backbone& backbone) {
+  std::vector<std::int64_t> ids;
+  for (std::size_t i = 0; i < engine.size(); ++i)
+    if (backbone.member[i]) ids.push_back(engine.id[i]);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+}  // namespace
+
+PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
+  PolishReport report;
+  Backbone backbone = find_backbone(engine, options.min_contacts);
+  report.backbone = static_cast<long>(backbone.size);
+  if (backbone.size == 0) {
+    report.message = "no backbone";
     return report;
   }
-
   const Engine saved = engine;
-  problem.write_back(engine, q);
-  std::fill(engine.vx.begin(), engine.vx.end(), 0.0);
-  std::fill(engine.vy.begin(), engine.vy.end(), 0.0);
-  std::fill(engine.omega.begin(), engine.omega.end(), 0.0);
-  engine.compute_forces(1, 1, 0);
-  // The engine's own forces are the judge (its backbone may differ if a contact opened).
-  report.after = engine_residual(engine, options.min_contacts);
+  CholmodSession session;
   const LinearCoulombLaw& law = engine.settings.law;
-  bool coulomb = true;
-  for (std::size_t p = 0; p < engine.pair_count(); ++p)
-    coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12);
-  report.converged = below(report.after, limit) && coulomb;
-  if (!report.converged) {
-    report.message = coulomb ? "the engine's forces disagree with the static model" : "Coulomb violated";
+  double limit = 0;
+  // Rounds: a pinned rattler that the polished backbone comes to touch joins
+  // the backbone with the force it was pinned under (at N = 50,000, five
+  // rattlers gained a second contact and kept 1.6e-4 of the mean force);
+  // the next round frees it. Each round starts from the last one's state.
+  constexpr int max_rounds = 4;
+  for (int round = 0; round < max_rounds; ++round) {
+    StaticProblem problem(engine, backbone.member);
+    const std::vector<std::int64_t> ids = member_ids(engine, backbone);
+    std::vector<double> q(problem.unknowns(), 0), residual;
+    double mean_force = problem.evaluate(q, residual);
+    if (round == 0) {
+      report.before = problem.reduce(residual, mean_force);
+      report.floor = round_off_floor(engine, mean_force);
+      limit = std::max(options.tolerance, report.floor);
+      if (report.before.force > options.skip_above) {
+        report.after = report.before;
+        report.sliding = problem.sliding_contacts();
+        report.contacts = problem.active_contacts();
+        report.message = "residual grew since the last try";
+        return report;
+      }
+    }
+    const bool done =
+        newton_iterations(problem, limit, options.max_iterations, q, residual, mean_force, report, session);
+    problem.evaluate(q, residual);  // states_ for q
+    report.sliding = problem.sliding_contacts();
+    report.contacts = problem.active_contacts();
+    if (!done) {
+      report.after = problem.reduce(residual, mean_force);
+      break;
+    }
+    problem.write_back(engine, q);
+    std::fill(engine.vx.begin(), engine.vx.end(), 0.0);
+    std::fill(engine.vy.begin(), engine.vy.end(), 0.0);
+    std::fill(engine.omega.begin(), engine.omega.end(), 0.0);
+    engine.compute_forces(1, 1, 0);
+    // The engine's own forces are the judge, on the backbone of the polished state.
+    report.after = engine_residual(engine, options.min_contacts);
+    bool coulomb = true;
+    for (std::size_t p = 0; p < engine.pair_count(); ++p)
+      coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12);
+    report.converged = below(report.after, limit) && coulomb;
+    if (report.converged || !coulomb) {
+      if (!coulomb) report.message = "Coulomb violated";
+      break;
+    }
+    Backbone polished = find_backbone(engine, options.min_contacts);
+    if (member_ids(engine, polished) == ids) {
+      report.message = "the engine's forces disagree with the static model";
+      break;
+    }
+    backbone = std::move(polished);
+    report.backbone = static_cast<long>(backbone.size);
+    report.message = "the backbone kept changing";
+  }
+  if (report.converged) {
+    report.message.clear();
+  } else {
     engine = saved;
   }
   return report;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "cellstress/solver/backbone.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "lattices.hpp"
 
@@ -143,5 +144,43 @@ TEST(Equilibrium, PolishesJammedPackingsToTheRoundOffFloor) {
     EXPECT_NEAR(e.totals.sxx, before.sxx, change * before.sxx);
     EXPECT_NEAR(e.totals.syy, before.syy, change * before.syy);
     std::printf("  stress change %.2e %.2e\n", e.totals.sxx / before.sxx - 1, e.totals.syy / before.syy - 1);
+  }
+}
+
+// Rattlers the polished backbone comes to touch: a compressed frictionless
+// lattice with two vacancies, whose six neighbours each close in, and in
+// each vacancy a smaller disc (radius 0.97: a gap of 0.01 all round), moved
+// off its centre by 0.01 in opposite directions (so that no global
+// translation centres both). At the start they touch nothing: rattlers,
+// pinned. Polished, the neighbours reach them; they join the backbone with
+// the forces they were pinned under, and a second round balances them.
+TEST(Equilibrium, RattlersThatTheBackboneComesToTouchAreBalancedInASecondRound) {
+  const EngineSettings s = lattices::settings(0.0, 0.0);
+  const Engine lattice = lattices::triangular(s, 6, 6, 0.02);
+  const std::int64_t small_a = 15, small_b = 24;
+  std::vector<double> x, y, r;
+  for (std::size_t i = 0; i < lattice.size(); ++i) {
+    const double shift = lattice.id[i] == small_a ? 0.01 : lattice.id[i] == small_b ? -0.01 : 0.0;
+    x.push_back(lattice.x[i] + shift), y.push_back(lattice.y[i]);
+    r.push_back(shift != 0 ? 0.97 : 1.0);
+  }
+  Engine e;
+  e.init(s, lattice.lx, lattice.ly, x, y, r, lattice.id);
+  ASSERT_EQ(find_backbone(e).size, 34u);
+  PolishOptions options;
+  options.tolerance = 1e-12;
+  const PolishReport report = polish_equilibrium(e, options);
+  ASSERT_TRUE(report.converged) << report.message;
+  EXPECT_EQ(report.backbone, 36);
+  EXPECT_GT(report.before.force, 0.5);
+  const EquilibriumResidual residual = engine_residual(e);
+  EXPECT_LT(residual.force, 1e-12);
+  EXPECT_LT(residual.torque, 1e-12);
+  const Backbone backbone = find_backbone(e);
+  EXPECT_EQ(backbone.size, 36u);
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (e.id[i] != small_a && e.id[i] != small_b) continue;
+    EXPECT_TRUE(backbone.member[i]) << e.id[i];
+    EXPECT_LT(std::hypot(e.fx[i], e.fy[i]), 1e-12 * 1e7 * 0.02) << e.id[i];
   }
 }

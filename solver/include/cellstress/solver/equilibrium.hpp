@@ -21,8 +21,11 @@
 // lambda raised while CHOLMOD finds the matrix not positive definite or the
 // step does not lower the residual; halving line search on the residual).
 // Sliding contacts add the unsymmetric -s mu kn b w^T (their tangential
-// force follows fn); then the step is solved by UMFPACK's sparse LU
-// instead, with the backbone's two global translations pinned.
+// force follows fn); then the step is solved by SuiteSparseQR instead.
+//
+// Rounds: a pinned rattler that the polished backbone comes to touch joins
+// the backbone; the polish then runs again from the polished state with
+// the new backbone (at most 4 rounds).
 //
 // Output: the report below; on success the engine holds the polished
 // positions and springs, velocities zero, forces re-evaluated by the engine
