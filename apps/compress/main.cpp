@@ -238,6 +238,7 @@ int main(int argc, char** argv) {
     };
     auto last_checkpoint = t0;
     const long first_step = run->state().step;
+    progress.start_from(static_cast<double>(first_step));
     long last_checkpoint_step = first_step;
     EkTrend ek_trend;
     while (run->advance()) {

@@ -41,6 +41,8 @@ double Progress::elapsed_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void Progress::start_from(double done) { first_done_ = last_done_ = done; }
+
 void Progress::update(double done, const std::string& detail) {
   auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_print_).count() < interval_) return;
@@ -66,11 +68,12 @@ void Progress::print(double done, const std::string& detail, bool final_line) {
     } else {
       line << " " << unit_;
     }
-    if (elapsed > 0 && done > 0) {
+    const double since_start = done - first_done_;
+    if (elapsed > 0 && since_start > 0) {
       char rate[32];
-      std::snprintf(rate, sizeof rate, "%.3g", done / elapsed);
+      std::snprintf(rate, sizeof rate, "%.3g", since_start / elapsed);
       line << ", " << rate << " " << unit_ << "/s";
-      if (total_ > 0) line << ", " << format_duration((total_ - done) * elapsed / done) << " left";
+      if (total_ > 0) line << ", " << format_duration((total_ - done) * elapsed / since_start) << " left";
     }
   }
   if (!detail.empty()) line << ", " << detail;

@@ -18,6 +18,20 @@ TEST(Progress, ShowsStageFractionRateAndTimeLeft) {
   EXPECT_NE(line.find("phi 0.80"), std::string::npos) << line;
 }
 
+TEST(Progress, AResumedRunCountsItsRateFromWhereItStarted) {
+  std::ostringstream out;
+  Progress progress("compress", 2000, "steps", out, 0.0);
+  progress.start_from(1000);
+  while (progress.elapsed_seconds() < 0.01) {
+  }
+  progress.update(1001);
+  const std::string line = out.str();
+  // One step in at least 10 ms: at most 100 steps/s (1001 / 0.01 s would be 1e5).
+  const auto rate_at = line.find(", ") + 2;
+  EXPECT_LE(std::stod(line.substr(rate_at)), 100.0) << line;
+  EXPECT_NE(line.find("1001/2000 steps"), std::string::npos) << line;
+}
+
 TEST(Progress, RespectsTheInterval) {
   std::ostringstream out;
   Progress progress("stage", 10, "items", out, 3600.0);

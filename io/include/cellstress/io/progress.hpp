@@ -16,6 +16,9 @@ class Progress {
   Progress(std::string stage, double total, std::string unit, std::ostream& out, double interval_seconds);
   Progress(std::string stage, double total, std::string unit);
 
+  // The count this run starts from (a resumed run): the rate and the time
+  // left count only the units done since.
+  void start_from(double done);
   // Reports that `done` units are finished; `detail` is appended (e.g. "phi 0.82").
   // Prints only when the interval has passed since the last line.
   void update(double done, const std::string& detail = "");
@@ -35,6 +38,7 @@ class Progress {
   bool terminal_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_print_;
+  double first_done_ = 0;
   double last_done_ = 0;
 };
 
