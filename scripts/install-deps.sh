@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev
   libboost-dev libboost-graph-dev libboost-program-options-dev
   nlohmann-json3-dev libfmt-dev
-  libsuitesparse-dev
+  libsuitesparse-dev libopenblas0-serial
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core
   clang libclang-rt-14-dev
