@@ -15,9 +15,9 @@ namespace {
 // Below this many discs a parallel region costs more than it saves.
 constexpr std::size_t parallel_threshold = 2048;
 
-// Pairs of one chunk of the pair loop: what its two passes touch (key,
-// spring, outputs, about 90 bytes a pair) stays in a 512 KiB L2 cache.
-constexpr std::int64_t pair_chunk = 2048;
+
+// Steps between two balances of the blocks' work against their threads' speed.
+constexpr long balance_interval = 50;
 
 // Threads of the parallel regions (one block of discs each).
 int team_size(std::size_t n) { return n >= parallel_threshold ? omp_get_max_threads() : 1; }
@@ -132,34 +132,73 @@ void Engine::mirror_discs(std::size_t begin, std::size_t end) {
 
 void Engine::prepare_blocks(int blocks) {
   if (blocks_valid_ && parts_.size() == static_cast<std::size_t>(blocks)) return;
-  const std::size_t n = size();
-  // Work of the discs before i: their pairs plus one unit per disc (drift and kick).
-  auto work_before = [&](std::size_t i) { return static_cast<double>(row[i]) + static_cast<double>(i); };
+  if (block_share_.size() != static_cast<std::size_t>(blocks)) block_share_.assign(blocks, 1.0 / blocks);
+  parts_.resize(blocks);
+  tile_totals_.resize((size() + tile_discs - 1) / tile_discs);
+  cut_blocks();
+  assign_ghosts();
+  steps_since_balance_ = 0;
+  blocks_valid_ = true;
+}
+
+void Engine::cut_blocks() {
+  const std::size_t n = size(), tiles = tile_totals_.size(), blocks = block_share_.size();
+  auto work_before_tile = [&](std::size_t t) {
+    const std::size_t i = std::min(n, t * tile_discs);
+    return static_cast<double>(row[i]) + static_cast<double>(i);
+  };
   block_begin_.assign(blocks + 1, n);
   block_begin_[0] = 0;
-  for (int b = 1; b < blocks; ++b) {
-    const double goal = work_before(n) * b / blocks;
-    std::size_t lo = block_begin_[b - 1], hi = n;  // first i with work_before(i) >= goal
-    while (lo < hi) {
-      const std::size_t mid = lo + (hi - lo) / 2;
-      if (work_before(mid) < goal)
-        lo = mid + 1;
-      else
-        hi = mid;
-    }
-    block_begin_[b] = lo;
+  double goal = 0;
+  std::size_t t = 0;
+  for (std::size_t b = 1; b < blocks; ++b) {
+    goal += work_before_tile(tiles) * block_share_[b - 1];
+    while (t < tiles && work_before_tile(t + 1) <= goal) ++t;  // the tile boundary nearest the goal
+    if (t < tiles && goal - work_before_tile(t) > work_before_tile(t + 1) - goal) ++t;
+    block_begin_[b] = std::min(n, t * tile_discs);
   }
-  deferred_disc_.assign(n, 0);
-  for (int b = 1; b < blocks; ++b) {
-    const std::int64_t own_pairs_begin = row[block_begin_[b]];
-    for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i)
-      deferred_disc_[i] = col[i] < col[i + 1] && col_pair[col[i]] < own_pairs_begin;
+}
+
+void Engine::assign_ghosts() {
+  for (std::size_t b = 0; b < parts_.size(); ++b) {
+    BlockPart& part = parts_[b];
+    const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
+    const std::int64_t own_pairs_begin = row[begin];
+    part.ghost_pairs.clear();
+    for (std::size_t j = begin; j < end; ++j)
+      for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q)
+        part.ghost_pairs.push_back(col_pair[q]);
+    std::sort(part.ghost_pairs.begin(), part.ghost_pairs.end());
+    part.ghost_springs.resize(part.ghost_pairs.size());
+    part.work = static_cast<double>(end - begin) + static_cast<double>(row[end] - own_pairs_begin) +
+                static_cast<double>(part.ghost_pairs.size());
+    std::int64_t tile_pairs = 0;
+    for (std::size_t i = begin; i < end; i += tile_discs)
+      tile_pairs = std::max(tile_pairs, row[std::min(end, i + tile_discs)] - row[i]);
+    part.contacts.resize(static_cast<std::size_t>(tile_pairs) + 1);
   }
-  parts_.resize(blocks);
-  for (int b = 0; b < blocks; ++b)
-    parts_[b].contacts.resize(static_cast<std::size_t>(
-        std::min<std::int64_t>(pair_chunk, row[block_begin_[b + 1]] - row[block_begin_[b]])) + 1);
-  blocks_valid_ = true;
+  copy_ghost_springs();
+}
+
+void Engine::balance_blocks() {
+  double speed_sum = 0;
+  std::vector<double> speed(parts_.size());
+  for (std::size_t b = 0; b < parts_.size(); ++b) {
+    speed[b] = parts_[b].seconds > 0 ? parts_[b].work_done / parts_[b].seconds : 0;
+    speed_sum += speed[b];
+  }
+  for (auto& part : parts_) part.work_done = part.seconds = 0;
+  steps_since_balance_ = 0;
+  if (!(speed_sum > 0) || std::any_of(speed.begin(), speed.end(), [](double v) { return !(v > 0); })) return;
+  for (std::size_t b = 0; b < parts_.size(); ++b) block_share_[b] = 0.5 * (block_share_[b] + speed[b] / speed_sum);
+  const std::vector<std::size_t> old_begin = block_begin_;
+  cut_blocks();
+  if (block_begin_ != old_begin) assign_ghosts();
+}
+
+void Engine::copy_ghost_springs() {
+  for (auto& part : parts_)
+    for (std::size_t g = 0; g < part.ghost_pairs.size(); ++g) part.ghost_springs[g] = pxi[part.ghost_pairs[g]];
 }
 
 bool Engine::skin_used_up(double max_d2, double box_x, double box_y) const {
@@ -346,14 +385,18 @@ void Engine::rebuild_columns() {
 void Engine::step(double scale_x, double scale_y) {
   const int threads = team_size(size());
   prepare_blocks(threads);
+  if (threads > 1 && ++steps_since_balance_ >= balance_interval) balance_blocks();
   // Affine image of the reference positions after this step's box change.
   const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
   const double box_x = lx * scale_x, box_y = ly * scale_y;
   const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, 0.5 * settings.dt, box_x, box_y};
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
-    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads())
+    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) {
+      const double start = omp_get_wtime();
       drift_block(b, scale_x, scale_y, ax, ay);
+      parts_[b].seconds += omp_get_wtime() - start;
+    }
 #pragma omp barrier
     // Every thread reads the same displacements and takes the same branch:
     // the rebuild changes the reference box and the blocks only after the
@@ -372,21 +415,28 @@ void Engine::step(double scale_x, double scale_y) {
         prepare_blocks(threads);
       }
     }
-    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) pair_block(b, pass);
+    for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) {
+      const double start = omp_get_wtime();
+      pair_block(b, pass);
+      BlockPart& part = parts_[b];
+      part.seconds += omp_get_wtime() - start;
+      part.work_done += part.work;
+    }
   }
   lx = box_x;
   ly = box_y;
-  finish_deferred(pass);
+  sum_totals();
 }
 
 void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   const int threads = team_size(size());
   prepare_blocks(threads);
   const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick, lx, ly};
-  mirror_discs(0, size());  // positions or velocities may have been set from outside
+  mirror_discs(0, size());  // positions, velocities or springs may have been set from outside
+  copy_ghost_springs();
 #pragma omp parallel num_threads(threads) if (threads > 1)
   for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) pair_block(b, pass);
-  finish_deferred(pass);
+  sum_totals();
 }
 
 __attribute__((target_clones("avx2", "default")))
@@ -434,6 +484,26 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
   return 0.5 * (c.mass * dot(v, v) + c.inertia * w * w);
 }
 
+[[gnu::always_inline]] inline Engine::PairEvaluation Engine::evaluate_pair(const PairKey& k, const DiscView& di,
+                                                                           const DiscView& dj, double& xi,
+                                                                           const PairConstants& c) {
+  const Vec2 d = dj.position + k.shift * c.box - di.position;
+  const double dist = std::sqrt(dot(d, d));
+  const Vec2 n = d * (1 / dist), t = perpendicular(n);
+  const double overlap = di.r + dj.r - dist;
+  const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
+  const Vec2 dv = di.velocity - dj.velocity;
+  PairMotion motion;
+  motion.overlap = overlap;
+  motion.vn = dot(dv, n);
+  motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
+  motion.gamma_n = k.gamma_n;
+  motion.gamma_t = k.gamma_n * c.tangential_ratio;
+  const double affine_t = -dot(c.affine * d, t);
+  const PairForce f = c.law.evaluate(motion, xi, c.dt, affine_t);
+  return PairEvaluation{d, f.ft * t - f.fn * n, ai * f.ft, aj * f.ft, f.fn, overlap};
+}
+
 __attribute__((target_clones("avx2", "default")))
 void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
@@ -446,25 +516,44 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   BlockPart& part = parts_[b];
   std::int64_t* contact = part.contacts.data();
   const LinearCoulombLaw law = settings.law;
-  const double dt = settings.dt, tangential_ratio = law.tangential_dashpot_ratio();
-  const Vec2 box{pass.box_x, pass.box_y}, affine{pass.ex, pass.ey};
+  const PairConstants constants{law, settings.dt, law.tangential_dashpot_ratio(), {pass.box_x, pass.box_y}, {pass.ex, pass.ey}};
+  const Vec2 box = constants.box;
 
-  // The block's pairs go in chunks that stay in the L2 cache between the
-  // first pass and the second; the contacts still come in pair order, so
-  // the sums are the same bits as in one sweep.
   for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
-  // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), (overlap^2, xi^2), largest overlap.
-  Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};
-  double max_overlap = 0;
-  long contacts = 0;
-  for (std::int64_t chunk_begin = row[begin]; chunk_begin < row[end]; chunk_begin += pair_chunk) {
-    const std::int64_t chunk_end = std::min(chunk_begin + pair_chunk, row[end]);
+  // Ghost pairs first: they come before the block's own pairs in pair order,
+  // so every disc sums its terms in pair order, as in one sweep over all
+  // pairs. Each ghost updates its own copy of the spring (the owner updates
+  // the pair's at the same time, to the same bits) and acts on j only.
+  for (std::size_t g = 0; g < part.ghost_pairs.size(); ++g) {
+    const PairKey k = key[part.ghost_pairs[g]];
+    const DiscView& di = disc[k.i];
+    const DiscView& dj = disc[k.j];
+    const Vec2 d = dj.position + k.shift * box - di.position;
+    const double rsum = di.r + dj.r;
+    if (!(dot(d, d) < rsum * rsum)) {
+      part.ghost_springs[g] = 0;
+      continue;
+    }
+    const PairEvaluation e = evaluate_pair(k, di, dj, part.ghost_springs[g], constants);
+    gathered[k.j].force -= e.fi;
+    gathered[k.j].torque += e.tj;
+  }
+
+  // Tile by tile: the pairs of the tile's discs in two passes (a tile's
+  // pairs stay in the L2 cache between them), then its discs, whose sums are
+  // complete (a disc's other pairs are in earlier tiles or are ghosts).
+  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
+  for (std::size_t tile_begin = begin; tile_begin < end;) {
+    const std::size_t tile_end = std::min(end, (tile_begin / tile_discs + 1) * tile_discs);
+    // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), (overlap^2, xi^2), largest overlap.
+    Vec2 stress_diagonal{0, 0}, stress_off_diagonal{0, 0}, squares{0, 0};
+    double max_overlap = 0;
     // First pass, without branches (whether a pair touches is a coin toss
     // for the branch predictor): the touching pairs keep their spring and
     // are listed; the others lose it and their normal force. (Their stored
     // forces are left as they were: only contacts, pfn > 0, are read.)
     std::size_t touching = 0;
-    for (std::int64_t p = chunk_begin; p < chunk_end; ++p) {
+    for (std::int64_t p = row[tile_begin]; p < row[tile_end]; ++p) {
       const PairKey k = key[p];
       const DiscView& di = disc[k.i];
       const DiscView& dj = disc[k.j];
@@ -476,95 +565,47 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
       normal[p] = 0;
       spring[p] = kept_or_zero(spring[p], touches);
     }
-    contacts += static_cast<long>(touching);
 
-    // Second pass, over the chunk's contacts in pair order: forces, both discs' sums.
+    // Second pass, over the contacts in pair order: forces, both discs' sums.
     for (std::size_t c = 0; c < touching; ++c) {
       const std::int64_t p = contact[c];
       const PairKey k = key[p];
-      const DiscView& di = disc[k.i];
-      const DiscView& dj = disc[k.j];
-      const Vec2 d = dj.position + k.shift * box - di.position;
-      const double dist = std::sqrt(dot(d, d));
-      const Vec2 n = d * (1 / dist), t = perpendicular(n);
-      const double overlap = di.r + dj.r - dist;
-      const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
-      const Vec2 dv = di.velocity - dj.velocity;
-      PairMotion motion;
-      motion.overlap = overlap;
-      motion.vn = dot(dv, n);
-      motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
-      motion.gamma_n = k.gamma_n;
-      motion.gamma_t = k.gamma_n * tangential_ratio;
-      const double affine_t = -dot(affine * d, t);
-      double xi_p = spring[p];
-      const PairForce f = law.evaluate(motion, xi_p, dt, affine_t);
-      spring[p] = xi_p;
-      const Vec2 fi = f.ft * t - f.fn * n;  // on i; on j: -fi
-      const double ti = ai * f.ft, tj = aj * f.ft;
-      out[p] = PairOutput{fi[0], fi[1], ti, tj};
-      normal[p] = f.fn;
-      gathered[k.i].force += fi;
-      gathered[k.i].torque += ti;
+      const PairEvaluation e = evaluate_pair(k, disc[k.i], disc[k.j], spring[p], constants);
+      out[p] = PairOutput{e.fi[0], e.fi[1], e.ti, e.tj};
+      normal[p] = e.fn;
+      gathered[k.i].force += e.fi;
+      gathered[k.i].torque += e.ti;
       if (static_cast<std::size_t>(k.j) < end) {
-        gathered[k.j].force -= fi;
-        gathered[k.j].torque += tj;
-      }  // else j is in a later block, which takes the pair from pout
-      stress_diagonal -= d * fi;
-      stress_off_diagonal -= d * Vec2{fi[1], fi[0]};
-      squares += Vec2{overlap, xi_p} * Vec2{overlap, xi_p};
-      max_overlap = std::max(max_overlap, overlap);
+        gathered[k.j].force -= e.fi;
+        gathered[k.j].torque += e.tj;
+      }  // else j is in a later block, whose ghost of the pair acts on it
+      stress_diagonal -= e.branch * e.fi;
+      stress_off_diagonal -= e.branch * Vec2{e.fi[1], e.fi[0]};
+      squares += Vec2{e.overlap, spring[p]} * Vec2{e.overlap, spring[p]};
+      max_overlap = std::max(max_overlap, e.overlap);
     }
-  }
 
-  // Third pass: damping and kick of every disc whose sum is complete.
-  part.deferred.clear();
-  double kinetic = 0;
-  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
-  for (std::size_t i = begin; i < end; ++i) {
-    if (deferred_disc_[i]) {  // finished after all blocks
-      part.deferred.push_back(static_cast<std::int32_t>(i));
-      continue;
-    }
-    kinetic += finish_disc(i, disc[i], gathered[i].force, gathered[i].torque, damping);
+    // Third pass: damping and kick of the tile's discs.
+    double kinetic = 0;
+    for (std::size_t i = tile_begin; i < tile_end; ++i)
+      kinetic += finish_disc(i, disc[i], gathered[i].force, gathered[i].torque, damping);
+    Totals& t = tile_totals_[tile_begin / tile_discs].totals;
+    t.sxx = stress_diagonal[0];
+    t.syy = stress_diagonal[1];
+    t.sxy = stress_off_diagonal[0];
+    t.syx = stress_off_diagonal[1];
+    t.kinetic = kinetic;
+    t.elastic = 0.5 * (constants.law.kn * squares[0] + constants.law.kt * squares[1]);
+    t.contacts = static_cast<long>(touching);
+    t.max_overlap = max_overlap;
+    tile_begin = tile_end;
   }
-  Totals& t = part.totals;
-  t.sxx = stress_diagonal[0];
-  t.syy = stress_diagonal[1];
-  t.sxy = stress_off_diagonal[0];
-  t.syx = stress_off_diagonal[1];
-  t.kinetic = kinetic;
-  t.elastic = 0.5 * (law.kn * squares[0] + law.kt * squares[1]);
-  t.contacts = contacts;
-  t.max_overlap = max_overlap;
-}
-
-void Engine::finish_deferred(const ForcePass& pass) {
-  // One thread, after every pair loop: few discs (bands along the block
-  // boundaries and along the periodic boundary in y), not worth a barrier.
-  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
-  for (std::size_t b = 0; b < parts_.size(); ++b) {
-    BlockPart& part = parts_[b];
-    const std::int64_t own_pairs_begin = row[block_begin_[b]];
-    for (const std::size_t j : part.deferred) {
-      Vec2 F = disc_sum_[j].force;
-      double T = disc_sum_[j].torque;
-      for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q) {
-        if (!(pfn[col_pair[q]] > 0)) continue;  // not a contact: its stored forces are old
-        const PairOutput& o = pout[col_pair[q]];
-        F -= Vec2{o.fx, o.fy};
-        T += o.tj;
-      }
-      part.totals.kinetic += finish_disc(j, disc_view_[j], F, T, damping);
-    }
-  }
-  sum_totals();
 }
 
 void Engine::sum_totals() {
   Totals sum;
-  for (const auto& part : parts_) {
-    const Totals& t = part.totals;
+  for (const auto& tile : tile_totals_) {
+    const Totals& t = tile.totals;
     sum.sxx += t.sxx;
     sum.syy += t.syy;
     sum.sxy += t.sxy;

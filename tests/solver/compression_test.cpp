@@ -11,6 +11,7 @@
 #include <map>
 #include <numeric>
 #include <string>
+#include <vector>
 
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/solver/checkpoint.hpp"
@@ -159,48 +160,30 @@ TEST(Compression, SameSeedGivesTheSameStateBitForBit) {
   EXPECT_NE(a.engine().x, c.engine().x);
 }
 
-TEST(Compression, SameThreadCountGivesTheSameStateBitForBit) {
-  // Large enough for the parallel region to run with two blocks.
+TEST(Compression, AnyThreadCountGivesTheSameStateBitForBit) {
+  // Large enough for the parallel regions to run with one block per thread;
+  // long enough for neighbour-list rebuilds and for the blocks to move with
+  // the threads' measured speeds (three threads on fewer cores are uneven).
   Params p = small(Protocol::iso, 0.5, 3000, 5);
-  p.max_steps = 300;
-  omp_set_num_threads(2);
-  const Compression two = run_to_end(p), again = run_to_end(p);
-  omp_set_num_threads(1);
-  expect_same_state(two.engine(), again.engine());
-}
-
-TEST(Compression, OneAndTwoThreadsAgreeToRounding) {
-  // One force evaluation of the same loaded state: the pair forces are the
-  // same bits, the per-disc sums differ only in the order of the terms.
-  Params p = small(Protocol::iso, 0.5, 3000, 5);
-  p.max_steps = 300;
-  omp_set_num_threads(1);
-  const Engine state = run_to_end(p).engine();
-  Engine one = state, two = state;
-  one.compute_forces(1, 1, 0.5 * one.settings.dt);
-  omp_set_num_threads(2);
-  two.compute_forces(1, 1, 0.5 * two.settings.dt);
-  omp_set_num_threads(1);
-  EXPECT_EQ(one.pxi, two.pxi);
-  EXPECT_EQ(one.pfn, two.pfn);
-  double force_scale = 0, speed_scale = 0;
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    force_scale = std::max({force_scale, std::fabs(one.fx[i]), std::fabs(one.fy[i])});
-    speed_scale = std::max({speed_scale, std::fabs(one.vx[i]), std::fabs(one.vy[i])});
+  p.max_steps = 700;
+  std::vector<Compression> runs;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    runs.push_back(run_to_end(p));
   }
-  ASSERT_GT(one.totals.contacts, 2000);
-  ASSERT_GT(force_scale, 0);
-  long differing = 0;
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    EXPECT_NEAR(one.fx[i], two.fx[i], 1e-12 * force_scale);
-    EXPECT_NEAR(one.fy[i], two.fy[i], 1e-12 * force_scale);
-    EXPECT_NEAR(one.vx[i], two.vx[i], 1e-12 * speed_scale);
-    differing += one.fx[i] != two.fx[i] || one.fy[i] != two.fy[i];
+  omp_set_num_threads(1);
+  ASSERT_GT(runs[0].engine().rebuilds, 1);
+  ASSERT_GT(runs[0].engine().totals.contacts, 1000);
+  for (int k : {1, 2}) {
+    SCOPED_TRACE(k + 1);
+    expect_same_state(runs[0].engine(), runs[k].engine());
+    const Totals &a = runs[0].engine().totals, &b = runs[k].engine().totals;
+    EXPECT_EQ(a.sxx, b.sxx);
+    EXPECT_EQ(a.sxy, b.sxy);
+    EXPECT_EQ(a.kinetic, b.kinetic);
+    EXPECT_EQ(a.elastic, b.elastic);
+    EXPECT_EQ(a.contacts, b.contacts);
   }
-  EXPECT_EQ(one.totals.contacts, two.totals.contacts);
-  EXPECT_NEAR(one.totals.sxx, two.totals.sxx, 1e-12 * std::fabs(one.totals.sxx));
-  EXPECT_NEAR(one.totals.kinetic, two.totals.kinetic, 1e-12 * one.totals.kinetic);
-  std::printf("discs whose force differs in the last bits between 1 and 2 threads: %ld\n", differing);
 }
 
 TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
@@ -221,9 +204,10 @@ TEST(Checkpoint, ResumedRunEqualsUninterruptedRun) {
   std::remove(path.c_str());
 }
 
-TEST(Checkpoint, ResumedTwoThreadRunEqualsUninterruptedRun) {
-  // Two blocks of discs: the per-block state (blocks, deferred discs) is
-  // derived again after loading and gives the same bits.
+TEST(Checkpoint, ARunResumedWithAnotherThreadCountEqualsTheUninterruptedRun) {
+  // Two blocks of discs before the checkpoint, one after it: the per-block
+  // state (blocks, ghost pairs and their springs) is derived again after
+  // loading and does not change the bits.
   Params p = small(Protocol::iso, 0.5, 3000, 4);
   p.max_steps = 1200;
   omp_set_num_threads(2);
@@ -232,10 +216,10 @@ TEST(Checkpoint, ResumedTwoThreadRunEqualsUninterruptedRun) {
   for (int k = 0; k < 500; ++k) first.advance();
   const std::string path = ::testing::TempDir() + "resume_two_threads_test.ckpt";
   save_checkpoint(first, path);
+  omp_set_num_threads(1);
   Compression resumed = load_checkpoint(path);
   while (resumed.advance()) {
   }
-  omp_set_num_threads(1);
   EXPECT_EQ(resumed.state().step, 1200);
   expect_same_state(whole.engine(), resumed.engine());
   std::remove(path.c_str());

@@ -13,19 +13,24 @@
 // - Velocity Verlet. step(fx, fy) multiplies the box lengths by (fx, fy) after
 //   the drift and rescales every centre affinely. One OpenMP parallel region
 //   per step: drift, barrier, forces and kick.
-// - Forces: the discs are cut into one contiguous block per thread, balanced
-//   by pairs plus discs (half list: a pair's partner j >= i, so a block's
-//   pairs reach only its own and later blocks). The pair loop of a block
-//   makes three passes, the first two chunk by chunk of pairs (a chunk stays
-//   in cache between them): every pair tested for contact without a branch
-//   (the outcome is random for a branch predictor) and the touching ones
-//   listed; their forces, stored per pair (pout) and added to disc i and,
-//   with the opposite sign, to disc j when j is in the block (Newton's third
-//   law); then damping and kick of each disc. Discs that are second members of
-//   pairs of an earlier block take those from pout after the parallel
-//   region, in pair order. Sums over discs go block by block, in order.
-//   Together: the same state and the same number of threads give the same
-//   result bit for bit; other thread counts agree to rounding.
+// - Forces: the discs (in index order) are grouped in tiles, and runs of
+//   whole tiles make one block per thread. The blocks' shares of the work
+//   (pairs plus discs) follow the speed each thread has shown, measured
+//   over the last steps: on a shared machine one core is often slower than
+//   the other. Half list: a pair's partner j >= i, so a block's pairs reach
+//   only its own and later blocks; a pair whose j is in a later block is
+//   computed there too, as that block's ghost (with its own copy of the
+//   spring, which stays the same bits), and acts there on j only. A block
+//   runs its ghosts first and then its tiles in order, each tile in three
+//   passes: every pair tested for contact without a branch (the outcome is
+//   random for a branch predictor) and the touching ones listed; their
+//   forces, stored per pair (pout) and added to disc i and, with the
+//   opposite sign, to disc j (Newton's third law); then damping and kick of
+//   the tile's discs, whose sums are complete. So every disc adds its terms
+//   in pair order, as one sweep over all pairs would, and sums over discs
+//   and pairs (stress, energies) go tile by tile, the tiles' sums in order.
+//   Together: the same state gives the same result bit for bit, whatever
+//   the number of threads and wherever the blocks' boundaries fall.
 // - Hot loops are compiled twice (plain x86-64 and AVX2, chosen at run
 //   time); no FMA, so both give the same bits.
 
@@ -150,14 +155,27 @@ class Engine {
     Vec2 force;
     double torque;
   };
-  // What one block of discs leaves after a step: its sums, its largest
-  // squared non-affine displacement, the discs whose force waits for pairs
-  // of earlier blocks. Own cache lines: each thread writes its own.
+  // What one block of discs (a run of whole tiles, one per thread) keeps:
+  // its largest squared non-affine displacement; its ghost pairs (pairs of
+  // earlier blocks whose partner j is in this block, ascending) with their
+  // own copy of the spring; its work (discs + pairs + ghosts) and the work
+  // and seconds of its drifts and pair loops since the last balance. Own
+  // cache lines: each thread writes its own.
   struct alignas(64) BlockPart {
-    Totals totals;
     double max_d2 = 0;
-    std::vector<std::int32_t> deferred;
+    std::vector<std::int64_t> ghost_pairs;
+    std::vector<double> ghost_springs;
+    double work = 0, work_done = 0, seconds = 0;
     std::vector<std::int64_t> contacts;  // scratch of the pair loop: the pairs in contact
+  };
+  // Discs in tiles of tile_discs (in index order; the last one shorter): the
+  // unit of the pair loop (what a tile's two passes touch, about 90 bytes a
+  // pair, stays in a 512 KiB L2 cache) and of the blocks' boundaries.
+  static constexpr std::size_t tile_discs = 256;
+  // Sums of one tile: over the pairs whose first member is in the tile and
+  // over its discs. Own cache lines: neighbouring tiles may be in two blocks.
+  struct alignas(64) TileTotals {
+    Totals totals;
   };
   // Constants of one force evaluation.
   struct ForcePass {
@@ -170,8 +188,16 @@ class Engine {
   void rebuild_columns();
   void derive_constants();  // disc masses, pair keys, disc views; blocks invalid
   void mirror_discs(std::size_t begin, std::size_t end);  // disc views from the public arrays
-  // Cuts the discs into `blocks` contiguous blocks of about equal pairs + discs.
+  // Cuts the tiles into `blocks` blocks, block b with about the share
+  // block_share_[b] of the pairs + discs (equal shares first), and lists
+  // their ghosts; nothing to do while the blocks are valid.
   void prepare_blocks(int blocks);
+  void cut_blocks();     // block_begin_ from block_share_
+  void assign_ghosts();  // ghost pairs, ghost springs and work of every block
+  // Shares in proportion to the speed (work per second) each block's thread
+  // has shown since the last balance, half way from the old shares; cuts
+  // again when a boundary moves.
+  void balance_blocks();
   // Whether displacements (largest squared non-affine one: max_d2) and the
   // box change since the rebuild (box now box_x, box_y) could have brought an
   // unlisted pair into contact.
@@ -179,8 +205,23 @@ class Engine {
   // Pieces of a step for block b, run by one thread inside a parallel region.
   void drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay);
   void pair_block(std::size_t b, const ForcePass& pass);
-  // The discs deferred by the pair loops, then the totals.
-  void finish_deferred(const ForcePass& pass);
+  // Constants of a pair loop, as values: the loop stores doubles, which
+  // could alias the settings.
+  struct PairConstants {
+    LinearCoulombLaw law;
+    double dt, tangential_ratio;
+    Vec2 box, affine;  // box lengths; affine relative displacement per unit branch component
+  };
+  // A touching pair's force, the same arithmetic (so the same bits) for the
+  // block owning the pair and for its ghost; updates the spring xi.
+  struct PairEvaluation {
+    Vec2 branch, fi;  // from i to the image of j; force on i (on j: -fi)
+    double ti, tj, fn, overlap;
+  };
+  static PairEvaluation evaluate_pair(const PairKey& k, const DiscView& di, const DiscView& dj, double& xi,
+                                      const PairConstants& c);
+  // Ghost springs from the pairs' springs (after these were set from outside).
+  void copy_ghost_springs();
   // Drag and local damping rates (settings) and the velocity kick, as
   // values: the loops store doubles, which could alias the settings.
   struct Damping {
@@ -196,10 +237,12 @@ class Engine {
   std::vector<DiscView> disc_view_;
   std::vector<PairKey> pair_key_;
   std::vector<DiscSum> disc_sum_;
-  std::vector<std::size_t> block_begin_;     // blocks: [block_begin_[b], block_begin_[b + 1])
-  std::vector<std::uint8_t> deferred_disc_;  // second member of a pair of an earlier block
+  std::vector<std::size_t> block_begin_;  // blocks: [block_begin_[b], block_begin_[b + 1])
+  std::vector<double> block_share_;       // fraction of the work for each block
   bool blocks_valid_ = false;
+  long steps_since_balance_ = 0;
   std::vector<BlockPart> parts_;  // one per block
+  std::vector<TileTotals> tile_totals_;
 };
 
 // Smallest binary-collision time pi sqrt(m_eff / kn) for discs of radius
