@@ -2,7 +2,7 @@
 # The same dense compression in compress's engine and in LAMMPS, one after
 # the other, on this machine: throughput in disc-steps/s for 1 and 2 cores
 # (LAMMPS: 1 and 2 MPI ranks, its Debian build has no OpenMP pair styles)
-# and the ratio (medians of REPEATS=3 alternating runs). Installs Debian's
+# and the ratios (medians of REPEATS=3 rounds of the four runs). Installs Debian's
 # lammps if missing.
 #
 # Usage: bench/solver_vs_lammps.sh [N] [STEPS] [BUILD_DIR]
@@ -36,23 +36,40 @@ lmp -h > /dev/null || { echo "lmp does not run" >&2; exit 1; }
 erate=1e-3
 repeats=${REPEATS:-3}
 median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
-declare -A rate
-for threads in 1 2; do
-  solver_runs="" lammps_runs=""
-  for ((k = 0; k < repeats; ++k)); do  # alternate the two programs, keep the medians
-    solver_runs+="$("$build/bin/solver_bench" "$work/start.packing" "$steps" "$erate" "$threads" | awk '{ print $2 }')"$'\n'
-    (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$threads" lmp -in "$here/examples/lammps/in.compress" \
-      -var data start.data -var erate "$erate" -var steps "$steps" -log lammps.log > /dev/null)
-    lammps_runs+="$(awk '/^Loop time of/ { print $9 * $12 / $4 }' "$work/lammps.log")"$'\n'
+solver_rate() { "$build/bin/solver_bench" "$work/start.packing" "$steps" "$erate" "$1" | awk '{ print $2 }'; }
+lammps_rate() {
+  (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in "$here/examples/lammps/in.compress" \
+    -var data start.data -var erate "$erate" -var steps "$steps" -log lammps.log > /dev/null)
+  awk '/^Loop time of/ { print $9 * $12 / $4 }' "$work/lammps.log"
+}
+# Each repeat runs the four cases back to back (the two programs alternate,
+# one core then two), so that the ratios compare runs seconds apart: the
+# speed of a shared machine drifts over minutes.
+# Also, in each repeat, two one-core runs of compress's engine at once, one
+# on each core: their summed rate over the one-core rate is the most that
+# two cores of this machine give for work that shares nothing.
+declare -A runs
+for ((k = 0; k < repeats; ++k)); do
+  for threads in 1 2; do
+    runs[solver$threads]+="$(solver_rate "$threads") "
+    runs[lammps$threads]+="$(lammps_rate "$threads") "
   done
-  rate[solver$threads]=$(printf "%s" "$solver_runs" | median)
-  rate[lammps$threads]=$(printf "%s" "$lammps_runs" | median)
+  solver_rate 1 > "$work/other.rate" &
+  other=$!
+  mine=$(solver_rate 1)
+  wait "$other"
+  runs[independent]+="$(awk -v a="$mine" '{ print a + $1 }' "$work/other.rate") "
 done
-printf "N %s, %s steps, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$steps" "${OMP_WAIT_POLICY:-default}" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
+column_median() { printf "%s\n" ${runs[$1]} | median; }
+ratio_median() {  # median over the repeats of the ratio of two cases
+  paste <(printf "%s\n" ${runs[$1]}) <(printf "%s\n" ${runs[$2]}) | awk '{ print $1 / $2 }' | median
+}
+printf "N %s, %s steps, %s repeats, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$steps" "$repeats" "${OMP_WAIT_POLICY:-default}" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
 printf "| cores | compress disc-steps/s | LAMMPS disc-steps/s | ratio |\n|---|---|---|---|\n"
 for threads in 1 2; do
-  awk -v t="$threads" -v s="${rate[solver$threads]}" -v l="${rate[lammps$threads]}" \
-    'BEGIN { printf "| %s | %.3g | %.3g | %.2f |\n", t, s, l, s / l }'
+  printf "| %s | %.3g | %.3g | %.2f |\n" "$threads" "$(column_median solver$threads)" "$(column_median lammps$threads)" \
+    "$(ratio_median solver$threads lammps$threads)"
 done
-awk -v s1="${rate[solver1]}" -v s2="${rate[solver2]}" -v l1="${rate[lammps1]}" -v l2="${rate[lammps2]}" \
-  'BEGIN { printf "speed-up on 2 cores: compress %.2f, LAMMPS %.2f\n", s2 / s1, l2 / l1 }'
+printf "speed-up on 2 cores: compress %.2f, LAMMPS %.2f; two independent one-core runs at once: %.2f\n" \
+  "$(ratio_median solver2 solver1)" "$(ratio_median lammps2 lammps1)" "$(ratio_median independent solver1)"
+printf "(medians over the repeats: rates, and ratios taken within each repeat)\n"

@@ -390,8 +390,12 @@ void Engine::step(double scale_x, double scale_y) {
   const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
   const double box_x = lx * scale_x, box_y = ly * scale_y;
   const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, 0.5 * settings.dt, box_x, box_y};
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
+  // What each thread of the team does. One thread calls it outside a
+  // parallel region, where the barriers and the single cost nothing (an
+  // inactive region and its barrier cost about 2 us per step in libgomp);
+  // inside a caller's region it needs a region of its own, or the barriers
+  // would bind to the caller's team.
+  auto phases = [&] {
     for (std::size_t b = omp_get_thread_num(); b < parts_.size(); b += omp_get_num_threads()) {
       const double start = omp_get_wtime();
       drift_block(b, scale_x, scale_y, ax, ay);
@@ -422,6 +426,12 @@ void Engine::step(double scale_x, double scale_y) {
       part.seconds += omp_get_wtime() - start;
       part.work_done += part.work;
     }
+  };
+  if (threads > 1 || omp_in_parallel()) {
+#pragma omp parallel num_threads(threads)
+    phases();
+  } else {
+    phases();
   }
   lx = box_x;
   ly = box_y;

@@ -11,4 +11,5 @@ target_compile_definitions(solver_tests PRIVATE
   COMPRESS_EXE="$<TARGET_FILE:compress>"
   SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(solver_tests compress)
-gtest_discover_tests(solver_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 30)
+# A timeout: a synchronisation bug in the engine shows as a hang.
+gtest_discover_tests(solver_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 900)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <vector>
 
 #include "cellstress/solver/compression.hpp"
 #include "cellstress/solver/engine.hpp"
@@ -286,4 +287,22 @@ TEST(Engine, TangentialSpringSurvivesWrapAndRebuild) {
   ASSERT_GT(spring(inside), 0.0);
   EXPECT_NEAR(spring(crossing), spring(inside), 1e-9 * spring(inside));
   EXPECT_NEAR(crossing.omega[find(crossing, 1)], inside.omega[find(inside, 1)], 1e-9);
+}
+
+TEST(Engine, StepsInsideACallersParallelRegionAsOutsideIt) {
+  // One engine per thread of the caller's team, each stepping on one
+  // thread: the step's barriers and its single (the rebuild) must stay
+  // with the engine, not bind to the caller's team.
+  const Engine start = random_dense(0.5, 0.5, 7, 200);
+  Engine alone = start;
+  for (int k = 0; k < 400; ++k) alone.step(1, 1);
+  ASSERT_GT(alone.rebuilds, start.rebuilds);
+  std::vector<Engine> copies(2, start);
+#pragma omp parallel num_threads(2)
+  for (int k = 0; k < 400; ++k) copies[omp_get_thread_num()].step(1, 1);
+  for (const Engine& copy : copies) {
+    EXPECT_EQ(copy.rebuilds, alone.rebuilds);
+    EXPECT_EQ(copy.x, alone.x);
+    EXPECT_EQ(copy.vx, alone.vx);
+  }
 }
