@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The same dense compression in compress's engine and in LAMMPS, one after
 # the other, on this machine: throughput in disc-steps/s for 1 and 2 cores
-# (LAMMPS: 1 and 2 MPI ranks, its Debian build has no OpenMP pair styles)
-# and the ratios (medians of REPEATS=3 rounds of the four runs). Installs Debian's
-# lammps if missing.
+# (LAMMPS: 1 and 2 MPI ranks, its Debian build has no OpenMP pair styles),
+# the ratios (medians of REPEATS=3 rounds of the four runs), and the
+# machine's own two-core ceiling: two independent one-core runs at once.
+# Installs Debian's lammps if missing.
 #
 # Usage: bench/solver_vs_lammps.sh [N] [STEPS] [BUILD_DIR]
 # The start: compress's random start at phi0 = 0.80 (N discs, mu 0.5) with

@@ -12,7 +12,7 @@
 //   consumed the skin.
 // - Velocity Verlet. step(fx, fy) multiplies the box lengths by (fx, fy) after
 //   the drift and rescales every centre affinely. One OpenMP parallel region
-//   per step: drift, barrier, forces and kick.
+//   per step (none on one thread): drift, barrier, forces and kick.
 // - Forces: the discs (in index order) are grouped in tiles, and runs of
 //   whole tiles make one block per thread. The blocks' shares of the work
 //   (pairs plus discs) follow the speed each thread has shown, measured
