@@ -15,7 +15,6 @@ namespace {
 // Below this many discs a parallel region costs more than it saves.
 constexpr std::size_t parallel_threshold = 2048;
 
-
 // Steps between two balances of the blocks' work against their threads' speed.
 constexpr long balance_interval = 50;
 
@@ -29,6 +28,15 @@ double dot(Vec2 a, Vec2 b) {
 }
 // The tangent t = (-ny, nx) of a normal n.
 Vec2 perpendicular(Vec2 n) { return Vec2{-n[1], n[0]}; }
+
+// Whether the discs di and dj of pair key k overlap (the pair loop's
+// contact test, for a pair and for its ghost alike).
+template <class Key, class View>
+[[gnu::always_inline]] inline bool touches(const Key& k, const View& di, const View& dj, Vec2 box) {
+  const Vec2 d = dj.position + k.shift * box - di.position;
+  const double rsum = di.r + dj.r;
+  return dot(d, d) < rsum * rsum;
+}
 
 // v if keep, else +0, without a branch.
 double kept_or_zero(double v, bool keep) {
@@ -538,9 +546,7 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
     const PairKey k = key[part.ghost_pairs[g]];
     const DiscView& di = disc[k.i];
     const DiscView& dj = disc[k.j];
-    const Vec2 d = dj.position + k.shift * box - di.position;
-    const double rsum = di.r + dj.r;
-    if (!(dot(d, d) < rsum * rsum)) {
+    if (!touches(k, di, dj, box)) {
       part.ghost_springs[g] = 0;
       continue;
     }
@@ -565,15 +571,11 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
     std::size_t touching = 0;
     for (std::int64_t p = row[tile_begin]; p < row[tile_end]; ++p) {
       const PairKey k = key[p];
-      const DiscView& di = disc[k.i];
-      const DiscView& dj = disc[k.j];
-      const Vec2 d = dj.position + k.shift * box - di.position;
-      const double rsum = di.r + dj.r, d2 = dot(d, d);
-      const bool touches = d2 < rsum * rsum;
+      const bool touch = touches(k, disc[k.i], disc[k.j], box);
       contact[touching] = p;
-      touching += touches;
+      touching += touch;
       normal[p] = 0;
-      spring[p] = kept_or_zero(spring[p], touches);
+      spring[p] = kept_or_zero(spring[p], touch);
     }
 
     // Second pass, over the contacts in pair order: forces, both discs' sums.

@@ -278,8 +278,10 @@ double round_off_floor(const Engine& engine, double mean_contact_force) {
   return 4 * engine.settings.law.kn * ulp / mean_contact_force;
 }
 
-EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
-  const Backbone backbone = find_backbone(engine, min_contacts);
+namespace {
+
+// engine_residual on a backbone already found.
+EquilibriumResidual residual_on(const Engine& engine, const Backbone& backbone) {
   const std::vector<std::int32_t> first = engine.pair_first();
   double force_sum = 0, rsum = 0;
   long count = 0;
@@ -302,6 +304,12 @@ EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
     out.torque /= mean_force * rbar;
   }
   return out;
+}
+
+}  // namespace
+
+EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
+  return residual_on(engine, find_backbone(engine, min_contacts));
 }
 
 namespace {
@@ -434,7 +442,8 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     std::fill(engine.omega.begin(), engine.omega.end(), 0.0);
     engine.compute_forces(1, 1, 0);
     // The engine's own forces are the judge, on the backbone of the polished state.
-    report.after = engine_residual(engine, options.min_contacts);
+    Backbone polished = find_backbone(engine, options.min_contacts);
+    report.after = residual_on(engine, polished);
     bool coulomb = true;
     for (std::size_t p = 0; p < engine.pair_count(); ++p)
       coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12);
@@ -443,7 +452,6 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
       if (!coulomb) report.message = "Coulomb violated";
       break;
     }
-    Backbone polished = find_backbone(engine, options.min_contacts);
     if (member_ids(engine, polished) == ids) {
       report.message = "the engine's forces disagree with the static model";
       break;
