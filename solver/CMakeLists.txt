@@ -15,6 +15,7 @@ add_library(cellstress::solver ALIAS cellstress_solver)
 add_library(cellstress_solver_io
   src/packing_adapter.cpp
   src/checkpoint.cpp
+  src/trace.cpp
 )
 target_link_libraries(cellstress_solver_io PUBLIC cellstress_solver cellstress::io cellstress_version)
 add_library(cellstress::solver_io ALIAS cellstress_solver_io)

@@ -23,6 +23,7 @@
 #include "cellstress/solver/checkpoint.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "cellstress/solver/packing_adapter.hpp"
+#include "cellstress/solver/trace.hpp"
 #include "cellstress/version.hpp"
 
 namespace po = boost::program_options;
@@ -106,7 +107,8 @@ std::string polish_status(const solver::CompressionState& state) {
 
 int main(int argc, char** argv) {
   Params p;
-  std::string protocol = "iso", output, params_file, from, checkpoint_path, interval_text = "300s";
+  std::string protocol = "iso", output, params_file, from, checkpoint_path, interval_text = "300s", trace_path;
+  long trace_interval = 10000;
   std::string polish = "on", rigidity = "on";
   int threads = 1;
   po::options_description run("Run");
@@ -126,7 +128,9 @@ int main(int argc, char** argv) {
       ("checkpoint", po::value(&checkpoint_path), "checkpoint file (written atomically at the interval)")
       ("checkpoint-interval", po::value(&interval_text)->default_value(interval_text),
        "'120s' (wall seconds) or '50000' (steps)")
-      ("resume", "continue the run saved in --checkpoint");
+      ("resume", "continue the run saved in --checkpoint")
+      ("trace", po::value(&trace_path), "CSV time series of the run (phase, phi, stresses, Ek, Ek/elastic, rate, inertial number, z)")
+      ("trace-interval", po::value(&trace_interval)->default_value(trace_interval), "steps between trace rows");
   po::options_description physics("Physical parameters (defaults and reasons in docs/solver.md)");
   physics.add_options()
       ("kn", po::value(&p.kn)->default_value(p.kn), "normal stiffness")
@@ -189,6 +193,7 @@ int main(int argc, char** argv) {
     po::notify(vm);
     if (output.empty()) throw std::invalid_argument("no output file: give -o PACKING");
     if (threads < 1) throw std::invalid_argument("--threads must be >= 1");
+    if (trace_interval < 1) throw std::invalid_argument("--trace-interval must be >= 1");
     p.protocol = solver::protocol_from_string(protocol);
     auto on_off = [](const std::string& name, const std::string& value) {
       if (value != "on" && value != "off") throw std::invalid_argument("--" + name + " must be on or off, got '" + value + "'");
@@ -241,8 +246,15 @@ int main(int argc, char** argv) {
     progress.start_from(static_cast<double>(first_step));
     long last_checkpoint_step = first_step;
     EkTrend ek_trend;
+    std::optional<solver::TraceFile> trace;
+    if (!trace_path.empty()) {
+      trace.emplace(trace_path, trace_interval, first_step);
+      trace->record(*run);
+    }
     while (run->advance()) {
       const long step = run->state().step;
+      // The trace first: a checkpoint never gets ahead of the trace's rows.
+      if (trace) trace->record(*run);
       if (!checkpoint_path.empty() &&
           ((interval.steps > 0 && step - last_checkpoint_step >= interval.steps) ||
            (interval.seconds > 0 && seconds_since(last_checkpoint) >= interval.seconds))) {
@@ -268,6 +280,7 @@ int main(int argc, char** argv) {
                             polish_status(run->state()));
       }
     }
+    if (trace) trace->record(*run);
     if (!checkpoint_path.empty()) solver::save_checkpoint(*run, checkpoint_path);
     const double wall = seconds_since(t0);
     solver::RunRecord record;

@@ -5,6 +5,7 @@ add_executable(solver_tests
   compress_app_test.cpp
   equilibrium_test.cpp
   rigidity_test.cpp
+  trace_test.cpp
 )
 target_link_libraries(solver_tests PRIVATE cellstress::solver_io Eigen3::Eigen GTest::gtest_main)
 target_compile_definitions(solver_tests PRIVATE

@@ -52,12 +52,12 @@ TEST(CompressApp, ImpossibleParametersFailWithoutTouchingTheOutput) {
   for (const std::string bad : {"--kn -1", "--mu -0.5", "--phi0 1", "-N 0", "--dt-fraction 0.5",
                                 "--protocol diagonal", "--restitution 0.1", "--polish maybe", "--rigidity 1",
                                 "--polish-tolerance 0", "--confirm-crossings -1", "--polish-at-ek-over-kn 1e-20",
-                                "--checkpoint-interval 5x"}) {
+                                "--checkpoint-interval 5x", "--trace-interval 0"}) {
     put(out, "previous content\n");
     EXPECT_NE(compress(bad + " -o " + out), 0) << bad;
     EXPECT_EQ(slurp(out), "previous content\n") << bad;
   }
-  EXPECT_NE(slurp(log_path()).find("checkpoint-interval"), std::string::npos);
+  EXPECT_NE(slurp(log_path()).find("trace-interval"), std::string::npos);
 }
 
 TEST(CompressApp, WritesAPackingThatSaysHowItWasMade) {
@@ -115,10 +115,18 @@ TEST(CompressApp, ResumeEndsWithTheSamePackingAsAnUninterruptedRun) {
   const std::string checkpoint = dir + "resume.ckpt";
   std::remove(checkpoint.c_str());
   const std::string run = "--protocol iso --mu 0.5 -N 60 --seed 4 ";
-  ASSERT_EQ(compress(run + "--max-steps 6000 -o " + whole), 0);
-  ASSERT_EQ(compress(run + "--max-steps 2500 --checkpoint " + checkpoint + " --checkpoint-interval 1000 -o " + part), 0);
-  ASSERT_EQ(compress("--resume --checkpoint " + checkpoint + " --max-steps 6000 -o " + resumed), 0);
+  const std::string whole_trace = dir + "whole.csv", resumed_trace = dir + "resumed.csv";
+  ASSERT_EQ(compress(run + "--max-steps 6000 --trace " + whole_trace + " --trace-interval 1000 -o " + whole), 0);
+  ASSERT_EQ(compress(run + "--max-steps 2500 --checkpoint " + checkpoint + " --checkpoint-interval 1000 --trace " +
+                     resumed_trace + " --trace-interval 1000 -o " + part),
+            0);
+  ASSERT_EQ(compress("--resume --checkpoint " + checkpoint + " --max-steps 6000 --trace " + resumed_trace +
+                     " --trace-interval 1000 -o " + resumed),
+            0);
   EXPECT_EQ(physics_only(resumed), physics_only(whole));
+  // The trace too, though the first run wrote a stop row at step 2500.
+  EXPECT_NE(slurp(whole_trace).find("\n6000,"), std::string::npos);
+  EXPECT_EQ(slurp(resumed_trace), slurp(whole_trace));
   // A resumed run must not silently change the physics.
   put(resumed, "previous content\n");
   EXPECT_NE(compress("--resume --checkpoint " + checkpoint + " --mu 0.2 -o " + resumed), 0);
