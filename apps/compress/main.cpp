@@ -164,8 +164,8 @@ int main(int argc, char** argv) {
       ("confirm-crossings", po::value(&p.confirm_crossings)->default_value(p.confirm_crossings),
        "confirmation window after an early polish, in sound-crossing times of the box")
       ("polish-attempts-at-rest", po::value(&p.polish_attempts_at_rest)->default_value(p.polish_attempts_at_rest),
-       "failed polishes in a row of a state at rest above Sigma_c, its static residual falling from try to try, "
-       "after which the run stops unpolished (recorded)");
+       "confirmation windows at rest above Sigma_c from a failed polish on, the static residual falling, after "
+       "which the run stops unpolished (recorded); a retry polishes once the residual has fallen 4x");
   run.add_options()("rigidity", po::value(&rigidity)->default_value(rigidity),
                     "on: rank of the final equilibrium matrix (SPQR): floppy modes, self-stress, isostatic");
   po::options_description all("compress " + std::string(cellstress::version) +

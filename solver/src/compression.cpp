@@ -194,23 +194,34 @@ bool Compression::try_polish(bool at_rest) {
   Engine before = engine_;
   PolishOptions options;
   options.tolerance = params_.polish_tolerance;
-  // A series of failed polishes at rest: a packing settling towards an
-  // equilibrium the polish cannot reach has a static residual that falls
-  // from one try to the next. A growing one means something is moving away
-  // from equilibrium (a disc slipping out of place while the mean Ek is
-  // still below the threshold): that state is not polished (at N = 5,000 a
-  // failed polish costs 12 s), the count starts again and the dynamics go on.
+  // A series of windows at rest after a failed polish: a packing settling
+  // towards an equilibrium has a static residual that falls from window to
+  // window (about 2x per window at iso mu 0.5, N = 5,000, where the polish
+  // converged 2-8 windows after a first failure). A failed polish costs
+  // far more than a window (10 s at N = 5,000, 100 s at N = 50,000, against
+  // 0.7 s and 22 s), so the next polish runs only once the residual has
+  // fallen 4x below that of the last one that ran; in between the window
+  // only measures the residual (one force evaluation). A growing residual
+  // means something is moving away from equilibrium (a disc slipping out
+  // of place while the mean Ek is still below the threshold): the count
+  // starts again from that residual.
+  constexpr double settled_factor = 4;
   const bool series = at_rest && state_.failed_polishes_at_rest > 0;
-  const double previous_residual = state_.last_polish.before.force;
-  if (series) options.skip_above = previous_residual;
-  state_.last_polish = polish_equilibrium(engine_, options);
-  ++state_.polish_attempts;
-  if (state_.last_polish.converged && driven_stress() >= params_.sigma_c()) return true;
+  const PolishReport previous = state_.last_polish;
+  if (series) options.skip_above = previous.before.force / settled_factor;
+  const PolishReport report = polish_equilibrium(engine_, options);
+  const bool ran = !(report.before.force > options.skip_above);
+  if (ran) {
+    ++state_.polish_attempts;
+    state_.last_polish = report;
+    if (report.converged && driven_stress() >= params_.sigma_c()) return true;
+  }
   engine_ = std::move(before);
   state_.next_polish_step = state_.step + confirm_steps();
   if (at_rest) {
-    const bool settling = series && state_.last_polish.before.force <= previous_residual;
-    state_.failed_polishes_at_rest = settling ? state_.failed_polishes_at_rest + 1 : 1;
+    const bool grew = series && report.before.force > previous.before.force;
+    if (grew) state_.last_polish = report;  // the residual to fall from, the polish not run
+    state_.failed_polishes_at_rest = series && !grew ? state_.failed_polishes_at_rest + 1 : 1;
   }
   return false;
 }

@@ -26,13 +26,16 @@
 // converged (residual below polish_tolerance or the round-off floor,
 // Coulomb satisfied) with S still >= Sigma_c; otherwise the run goes
 // back to the state before the polish and the dynamics continue for one
-// confirmation window before the next try. A state that meets the Ek and
-// stress criteria but fails polish_attempts_at_rest polishes in a row, the
-// packing staying at rest and its static residual falling from try to try,
-// stops "stable" unpolished (last_polish.converged false, recorded in the
-// packing): it is settling towards an equilibrium the polish cannot reach.
-// A residual that grows between tries, or Ek above the threshold, starts
-// the count again: the packing is not at rest, whatever its mean Ek.
+// confirmation window before the next try. After a failed polish of a
+// state that meets the Ek and stress criteria, each window at rest
+// measures the static residual, and polishes again only once it has
+// fallen 4x below that of the last polish that ran (a failed polish costs
+// far more than a window). polish_attempts_at_rest windows at rest from
+// that failure on, the residual falling, stop "stable" unpolished
+// (last_polish.converged false, recorded in the packing): it is settling
+// towards an equilibrium the polish cannot reach. A residual that grows
+// between windows, or Ek above the threshold, starts the count again: the
+// packing is not at rest, whatever its mean Ek.
 // With polish_at_ek_over_kn > 0 the polish comes earlier: in the hold
 // band, once Ek per disc falls below that level, the state is polished
 // (velocities zero) and must then stay

@@ -55,7 +55,7 @@ struct Params {
   double polish_tolerance = 1e-9;    // residual (net force / mean contact force) to reach
   double polish_at_ek_over_kn = 0;   // > 0: polish early, once Ek per disc < this * kn, then confirm
   double confirm_crossings = 5;      // confirmation window, in sound-crossing times of the box
-  long polish_attempts_at_rest = 3;  // failed polishes of a resting, loaded state before it stops unpolished
+  long polish_attempts_at_rest = 12;  // windows at rest from a failed polish on before it stops unpolished
 
   double kt() const { return kt_over_kn * kn; }
   double sigma_c() const { return sigma_c_over_kn * kn; }
