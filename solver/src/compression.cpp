@@ -197,7 +197,7 @@ bool Compression::try_polish(bool at_rest) {
   // A series of windows at rest after a failed polish: a packing settling
   // towards an equilibrium has a static residual that falls from window to
   // window (about 2x per window at iso mu 0.5, N = 5,000, where the polish
-  // converged 2-8 windows after a first failure). A failed polish costs
+  // converged 6-8 windows after a first failure). A failed polish costs
   // far more than a window (10 s at N = 5,000, 100 s at N = 50,000, against
   // 0.7 s and 22 s), so the next polish runs only once the residual has
   // fallen 4x below that of the last one that ran; in between the window
