@@ -117,7 +117,7 @@ void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
   }
   f(p.polish), f(p.polish_tolerance), f(p.polish_at_ek_over_kn), f(p.confirm_crossings), f(p.polish_attempts_at_rest);
   f(s.confirm_until), f(s.next_polish_step), f(s.polish_attempts), f(s.failed_confirmations);
-  f(s.failed_polishes_at_rest);
+  f(s.windows_at_rest);
   auto& r = s.last_polish;
   f(r.before.force), f(r.before.torque), f(r.after.force), f(r.after.torque), f(r.floor), f(r.iterations);
   f(r.sliding), f(r.contacts), f(r.backbone), f(r.converged), f(r.message);

@@ -206,7 +206,7 @@ bool Compression::try_polish(bool at_rest) {
   // of place while the mean Ek is still below the threshold): the count
   // starts again from that residual.
   constexpr double settled_factor = 4;
-  const bool series = at_rest && state_.failed_polishes_at_rest > 0;
+  const bool series = at_rest && state_.windows_at_rest > 0;
   const PolishReport previous = state_.last_polish;
   if (series) options.skip_above = previous.before.force / settled_factor;
   const PolishReport report = polish_equilibrium(engine_, options);
@@ -221,7 +221,7 @@ bool Compression::try_polish(bool at_rest) {
   if (at_rest) {
     const bool grew = series && report.before.force > previous.before.force;
     if (grew) state_.last_polish = report;  // the residual to fall from, the polish not run
-    state_.failed_polishes_at_rest = series && !grew ? state_.failed_polishes_at_rest + 1 : 1;
+    state_.windows_at_rest = series && !grew ? state_.windows_at_rest + 1 : 1;
   }
   return false;
 }
@@ -229,7 +229,7 @@ bool Compression::try_polish(bool at_rest) {
 void Compression::check_stop() {
   const bool loaded = state_.phase == Phase::hold && driven_stress() >= params_.sigma_c();
   const bool resting = ek_per_disc() < ek_threshold();
-  if (!resting) state_.failed_polishes_at_rest = 0;
+  if (!resting) state_.windows_at_rest = 0;
   if (!params_.polish) {
     if (loaded && resting) state_.stop_reason = "stable";
   } else if (state_.confirm_until >= 0) {
@@ -245,7 +245,7 @@ void Compression::check_stop() {
   } else if (loaded && state_.step >= state_.next_polish_step) {
     const bool early = params_.polish_at_ek_over_kn > 0 && ek_per_disc() < params_.polish_at_ek_over_kn * params_.kn;
     if (resting) {
-      if (try_polish(true) || state_.failed_polishes_at_rest >= params_.polish_attempts_at_rest)
+      if (try_polish(true) || state_.windows_at_rest >= params_.polish_attempts_at_rest)
         state_.stop_reason = "stable";
     } else if (early && in_hold_band() && try_polish(false)) {
       state_.confirm_until = state_.step + confirm_steps();

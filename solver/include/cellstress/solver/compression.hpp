@@ -68,11 +68,11 @@ struct CompressionState {
   // Polish bookkeeping (params.polish).
   long confirm_until = -1;           // step at which the confirmation window ends (-1: not confirming)
   long next_polish_step = 0;         // no polish before this step (after a failed try)
-  long polish_attempts = 0;
+  long polish_attempts = 0;          // polishes that ran
   long failed_confirmations = 0;
-  long failed_polishes_at_rest = 0;  // failed polishes in a row of states that met the Ek and stress
-                                     // criteria, each with a smaller static residual than the try before
-  PolishReport last_polish;          // of the last attempt
+  long windows_at_rest = 0;          // windows at rest since a failed polish of a state that met the
+                                     // Ek and stress criteria, the static residual falling (0: none)
+  PolishReport last_polish;          // of the last polish that ran (or the residual it grew to)
 };
 
 // Discs for a start given from outside (--from): box, centres, radii, velocities.
@@ -117,9 +117,10 @@ class Compression {
   void check_stop();
   bool in_hold_band() const;
   // Polishes the engine; true when converged with S in the band. Otherwise
-  // the engine is restored and the next try waits a confirmation window;
-  // a failure at_rest (Ek and stress criteria met) is counted in
-  // failed_polishes_at_rest while the static residual falls from try to try.
+  // the engine is restored and the next try waits a confirmation window.
+  // at_rest (Ek and stress criteria met), after a failure: polishes only
+  // once the static residual has fallen 4x since the last polish that ran,
+  // and counts the window in windows_at_rest while the residual falls.
   bool try_polish(bool at_rest);
 
   Params params_;
