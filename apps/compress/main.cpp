@@ -165,7 +165,9 @@ int main(int argc, char** argv) {
        "confirmation window after an early polish, in sound-crossing times of the box")
       ("polish-attempts-at-rest", po::value(&p.polish_attempts_at_rest)->default_value(p.polish_attempts_at_rest),
        "confirmation windows at rest above Sigma_c from a failed polish on, the static residual falling, after "
-       "which the run stops unpolished (recorded); a retry polishes once the residual has fallen 4x");
+       "which the run stops unpolished (recorded); a retry polishes once the residual has fallen 4x")
+      ("polish-max-iterations", po::value(&p.polish_max_iterations)->default_value(p.polish_max_iterations),
+       "Newton iterations of one polish before it gives up (it also gives up when the residual stalls)");
   run.add_options()("rigidity", po::value(&rigidity)->default_value(rigidity),
                     "on: rank of the final equilibrium matrix (SPQR): floppy modes, self-stress, isostatic");
   po::options_description all("compress " + std::string(cellstress::version) +

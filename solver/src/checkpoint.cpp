@@ -90,8 +90,8 @@ class Reader {
 
 // Parameters, state and engine in one fixed order, for both directions.
 // Version 1 ends with the engine's totals; version 2 adds the polish
-// parameters and bookkeeping. A version-1 run was made without the polish
-// and continues without it.
+// parameters and bookkeeping, version 3 the polish's iteration limit. A
+// version-1 run was made without the polish and continues without it.
 template <class Io, class P, class S, class E>
 void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
   auto& f = io;
@@ -121,6 +121,8 @@ void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
   auto& r = s.last_polish;
   f(r.before.force), f(r.before.torque), f(r.after.force), f(r.after.torque), f(r.floor), f(r.iterations);
   f(r.sliding), f(r.contacts), f(r.backbone), f(r.converged), f(r.message);
+  if (version < 3) return;
+  f(p.polish_max_iterations);
 }
 
 }  // namespace
@@ -158,7 +160,7 @@ Compression load_checkpoint(const std::string& path) {
   std::memcpy(&version, bytes.data() + sizeof magic + 4, 4);
   std::memcpy(&size, bytes.data() + sizeof magic + 8, 8);
   if (marker != endian_marker) throw io::InputError(path, "checkpoint written on a machine of other byte order");
-  if (version != checkpoint_version && version != 1)
+  if (version < 1 || version > checkpoint_version)
     throw io::InputError(path, "checkpoint version " + std::to_string(version) + ", this program reads versions 1 to " +
                                    std::to_string(checkpoint_version));
   if (size != bytes.size() - header - 8) throw io::InputError(path, "corrupt checkpoint: truncated or padded");

@@ -194,6 +194,7 @@ bool Compression::try_polish(bool at_rest) {
   Engine before = engine_;
   PolishOptions options;
   options.tolerance = params_.polish_tolerance;
+  options.max_iterations = params_.polish_max_iterations;
   // A series of windows at rest after a failed polish: a packing settling
   // towards an equilibrium has a static residual that falls from window to
   // window (about 2x per window at iso mu 0.5, N = 5,000, where the polish

@@ -48,6 +48,7 @@ std::vector<std::pair<std::string, std::string>> parameter_records(const Params&
       {"polish-at-ek-over-kn", text(p.polish_at_ek_over_kn)},
       {"confirm-crossings", text(p.confirm_crossings)},
       {"polish-attempts-at-rest", std::to_string(p.polish_attempts_at_rest)},
+      {"polish-max-iterations", std::to_string(p.polish_max_iterations)},
   };
 }
 

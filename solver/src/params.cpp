@@ -59,6 +59,7 @@ void validate(const Params& p) {
           "polish at Ek/kn", p.polish_at_ek_over_kn, "0 (off) or above the stability threshold Ek/kn");
   require(finite(p.confirm_crossings) && p.confirm_crossings > 0, "confirm crossings", p.confirm_crossings, "> 0");
   require(p.polish_attempts_at_rest >= 1, "polish attempts at rest", p.polish_attempts_at_rest, ">= 1");
+  require(p.polish_max_iterations >= 1, "polish max iterations", p.polish_max_iterations, ">= 1");
   require(p.max_steps >= 0, "max steps", static_cast<double>(p.max_steps), ">= 0 (0: no limit)");
 }
 

@@ -52,7 +52,7 @@ TEST(CompressApp, ImpossibleParametersFailWithoutTouchingTheOutput) {
   for (const std::string bad : {"--kn -1", "--mu -0.5", "--phi0 1", "-N 0", "--dt-fraction 0.5",
                                 "--protocol diagonal", "--restitution 0.1", "--polish maybe", "--rigidity 1",
                                 "--polish-tolerance 0", "--confirm-crossings -1", "--polish-at-ek-over-kn 1e-20",
-                                "--checkpoint-interval 5x", "--trace-interval 0"}) {
+                                "--checkpoint-interval 5x", "--polish-max-iterations 0", "--trace-interval 0"}) {
     put(out, "previous content\n");
     EXPECT_NE(compress(bad + " -o " + out), 0) << bad;
     EXPECT_EQ(slurp(out), "previous content\n") << bad;

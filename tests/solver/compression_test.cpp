@@ -136,6 +136,7 @@ TEST(Params, ImpossibleValuesAreRejectedWithTheirName) {
   rejects([](Params& p) { p.polish_tolerance = 1; }, "polish tolerance");
   rejects([](Params& p) { p.polish_at_ek_over_kn = 1e-18; }, "polish at Ek/kn");
   rejects([](Params& p) { p.polish_at_ek_over_kn = -1; }, "polish at Ek/kn");
+  rejects([](Params& p) { p.polish_max_iterations = 0; }, "polish max iterations");
   rejects([](Params& p) { p.confirm_crossings = 0; }, "confirm crossings");
   EXPECT_NO_THROW(validate(Params{}));
 }
@@ -317,6 +318,96 @@ TEST(Compression, ManyContactsAtTheCoulombLimitArePolishedAtTheFirstTry) {
   EXPECT_GT(at_limit, 100);
 }
 
+// The windows at rest after a failed polish (compression.hpp), on a run
+// whose polish is cut to one Newton iteration so that it fails at first
+// (iso mu 0.5, N = 160, seed 1: with the default 50 iterations it converges
+// at the first try, at step 339,319). Each window at rest is checked
+// against the rule: within a series the polish runs again exactly when the
+// static residual has fallen 4x below the last reference; a residual above
+// the reference starts the series again from it; otherwise the window
+// only counts.
+struct WindowsAtRest {
+  long windows = 0;  // windows at rest seen
+  long skipped = 0;  // of which the polish did not run
+  long rerun = 0;    // polishes that ran inside a series
+};
+
+// The residual a polish starts from (the static model's, without the
+// damping forces of the engine's velocities), measured without polishing.
+double static_residual(const Engine& engine) {
+  Engine copy = engine;
+  PolishOptions measure_only;
+  measure_only.skip_above = -1;
+  return polish_equilibrium(copy, measure_only).before.force;
+}
+
+WindowsAtRest check_windows_at_rest(Compression& run) {
+  WindowsAtRest seen;
+  while (!run.done()) {
+    const CompressionState before = run.state();
+    run.advance();
+    const CompressionState& now = run.state();
+    // A window at rest that did not end in a converged polish moves the
+    // next try on by a window (the defaults have no early polish).
+    if (now.next_polish_step == before.next_polish_step || now.last_polish.converged) continue;
+    ++seen.windows;
+    const bool ran = now.polish_attempts > before.polish_attempts;
+    const double residual = static_residual(run.engine());
+    const double reference = before.last_polish.before.force;
+    if (before.windows_at_rest == 0) {
+      EXPECT_TRUE(ran) << "step " << now.step << ": the first failure starts the series";
+      EXPECT_EQ(now.windows_at_rest, 1);
+    } else if (residual <= reference / 4) {
+      EXPECT_TRUE(ran) << "step " << now.step << ": residual " << residual << " fell 4x below " << reference;
+      EXPECT_EQ(now.windows_at_rest, before.windows_at_rest + 1);
+      ++seen.rerun;
+    } else if (residual > reference) {
+      EXPECT_FALSE(ran) << "step " << now.step;
+      EXPECT_EQ(now.windows_at_rest, 1) << "step " << now.step << ": a growing residual starts again";
+      EXPECT_EQ(now.last_polish.before.force, residual);
+      ++seen.skipped;
+    } else {
+      EXPECT_FALSE(ran) << "step " << now.step << ": residual " << residual << " not 4x below " << reference;
+      EXPECT_EQ(now.windows_at_rest, before.windows_at_rest + 1);
+      ++seen.skipped;
+    }
+  }
+  return seen;
+}
+
+TEST(Compression, AfterAFailedPolishAtRestThePolishRunsAgainOnceTheResidualFell4x) {
+  Params p = small(Protocol::iso, 0.5, 160, 1);
+  p.polish_max_iterations = 1;
+  Compression run(p);
+  const WindowsAtRest seen = check_windows_at_rest(run);
+  const CompressionState& s = run.state();
+  ASSERT_EQ(s.stop_reason, "stable");
+  EXPECT_TRUE(s.last_polish.converged) << s.last_polish.message;
+  EXPECT_GT(seen.skipped, 0);
+  EXPECT_GT(seen.rerun, 0);
+  EXPECT_LT(s.polish_attempts, seen.windows) << "every window polished";
+  EXPECT_EQ(run.ek_per_disc(), 0.0);
+  EXPECT_LT(engine_residual(run.engine()).force, std::max(p.polish_tolerance, s.last_polish.floor));
+}
+
+TEST(Compression, AfterPolishAttemptsAtRestWindowsTheRunStopsUnpolished) {
+  Params p = small(Protocol::iso, 0.5, 160, 1);
+  p.polish_max_iterations = 1;
+  p.polish_attempts_at_rest = 3;
+  Compression run(p);
+  const WindowsAtRest seen = check_windows_at_rest(run);
+  const CompressionState& s = run.state();
+  ASSERT_EQ(s.stop_reason, "stable");
+  EXPECT_FALSE(s.last_polish.converged);
+  EXPECT_EQ(s.windows_at_rest, 3);
+  EXPECT_GT(seen.skipped, 0);
+  // The state left is the dynamics' own, at rest and loaded, not a polish's.
+  EXPECT_GT(run.ek_per_disc(), 0.0);
+  EXPECT_LT(run.ek_per_disc(), run.ek_threshold());
+  EXPECT_GE(run.driven_stress(), p.sigma_c());
+  EXPECT_GT(engine_residual(run.engine()).force, std::max(p.polish_tolerance, s.last_polish.floor));
+}
+
 // Without the polish the run stops earlier or at the same step, never
 // balanced as well: the polish is what brings the residual down.
 TEST(Compression, WithoutPolishTheResidualIsThatOfTheDynamics) {
@@ -352,8 +443,33 @@ TEST(Checkpoint, ResumeInsideTheConfirmationWindowEqualsUninterruptedRun) {
   std::remove(path.c_str());
 }
 
-// A version-1 checkpoint (before the polish) is the version-2 payload
-// without its trailing polish fields; it resumes, without the polish.
+// An older checkpoint is the current payload without the fields added
+// since; rewrites the file at path as that version.
+void rewrite_as_older_version(const std::string& path, std::uint32_t version, std::size_t newer_fields) {
+  const std::string bytes = read_bytes(path);
+  const std::size_t magic = sizeof("cellstress-compress-checkpoint"), header = magic + 4 + 4 + 8;
+  std::uint64_t size = 0;
+  std::memcpy(&size, bytes.data() + magic + 8, 8);
+  ASSERT_EQ(bytes.size(), header + size + 8);
+  const std::string payload = bytes.substr(header, size - newer_fields);
+  std::uint64_t sum = 1469598103934665603ull;
+  for (unsigned char c : payload) sum = (sum ^ c) * 1099511628211ull;
+  const std::uint64_t new_size = payload.size();
+  std::string older = bytes.substr(0, magic + 4);
+  older.append(reinterpret_cast<const char*>(&version), 4);
+  older.append(reinterpret_cast<const char*>(&new_size), 8);
+  older += payload;
+  older.append(reinterpret_cast<const char*>(&sum), 8);
+  write_bytes(path, older);
+}
+
+constexpr std::size_t version_3_fields = 4;  // the polish's iteration limit
+// Polish, tolerance, early level, crossings, attempts at rest; five state
+// counters; the report: five doubles, iterations, three counts, converged,
+// empty message.
+constexpr std::size_t version_2_fields = 1 + 4 * 8 + 5 * 8 + 5 * 8 + 4 + 3 * 8 + 1 + 8;
+
+// A version-1 checkpoint (before the polish) resumes, without the polish.
 TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
   Params p = small(Protocol::iso, 0.5, 50, 3);
   p.polish = false;
@@ -363,31 +479,31 @@ TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
   for (int k = 0; k < 200; ++k) first.advance();
   const std::string path = ::testing::TempDir() + "version1_test.ckpt";
   save_checkpoint(first, path);
-  const std::string bytes = read_bytes(path);
-  const std::size_t magic = sizeof("cellstress-compress-checkpoint"), header = magic + 4 + 4 + 8;
-  // polish, tolerance, early level, crossings, attempts at rest; five state
-  // counters; the report: five doubles, iterations, three counts, converged,
-  // empty message.
-  const std::size_t polish_fields = 1 + 4 * 8 + 5 * 8 + 5 * 8 + 4 + 3 * 8 + 1 + 8;
-  std::uint64_t size = 0;
-  std::memcpy(&size, bytes.data() + magic + 8, 8);
-  ASSERT_EQ(bytes.size(), header + size + 8);
-  const std::string payload = bytes.substr(header, size - polish_fields);
-  std::uint64_t sum = 1469598103934665603ull;
-  for (unsigned char c : payload) sum = (sum ^ c) * 1099511628211ull;
-  const std::uint32_t version = 1;
-  const std::uint64_t new_size = payload.size();
-  std::string v1 = bytes.substr(0, magic + 4);
-  v1.append(reinterpret_cast<const char*>(&version), 4);
-  v1.append(reinterpret_cast<const char*>(&new_size), 8);
-  v1 += payload;
-  v1.append(reinterpret_cast<const char*>(&sum), 8);
-  write_bytes(path, v1);
+  rewrite_as_older_version(path, 1, version_2_fields + version_3_fields);
   Compression resumed = load_checkpoint(path);
   EXPECT_FALSE(resumed.params().polish);
   EXPECT_EQ(resumed.state().step, 200);
   while (resumed.advance()) {
   }
+  expect_same_state(whole.engine(), resumed.engine());
+  std::remove(path.c_str());
+}
+
+// A version-2 checkpoint resumes with the polish's iteration limit of then.
+TEST(Checkpoint, VersionTwoFilesResumeWithTheirIterationLimit) {
+  Params p = small(Protocol::iso, 0.5, 160, 1);
+  const Compression whole = run_to_end(p);
+  ASSERT_EQ(whole.state().stop_reason, "stable");
+  Compression first(p);
+  for (long k = 0; k < whole.state().step / 2; ++k) first.advance();
+  const std::string path = ::testing::TempDir() + "version2_test.ckpt";
+  save_checkpoint(first, path);
+  rewrite_as_older_version(path, 2, version_3_fields);
+  Compression resumed = load_checkpoint(path);
+  EXPECT_EQ(resumed.params().polish_max_iterations, 50);
+  while (resumed.advance()) {
+  }
+  EXPECT_EQ(resumed.state().step, whole.state().step);
   expect_same_state(whole.engine(), resumed.engine());
   std::remove(path.c_str());
 }

@@ -16,9 +16,10 @@
 
 namespace cellstress::solver {
 
-// 2: polish parameters and state; version-1 files are still read (their
-// run continues without the polish, as it was made).
-inline constexpr unsigned checkpoint_version = 2;
+// 2: polish parameters and state; 3: the polish's iteration limit. Older
+// files are still read: a version-1 run continues without the polish, as it
+// was made; a version-2 run with the limit it was made with (50).
+inline constexpr unsigned checkpoint_version = 3;
 
 void save_checkpoint(const Compression& run, const std::string& path);
 Compression load_checkpoint(const std::string& path);

@@ -56,6 +56,7 @@ struct Params {
   double polish_at_ek_over_kn = 0;   // > 0: polish early, once Ek per disc < this * kn, then confirm
   double confirm_crossings = 5;      // confirmation window, in sound-crossing times of the box
   long polish_attempts_at_rest = 12;  // windows at rest from a failed polish on before it stops unpolished
+  int polish_max_iterations = 50;    // Newton iterations of one polish before it gives up
 
   double kt() const { return kt_over_kn * kn; }
   double sigma_c() const { return sigma_c_over_kn * kn; }
