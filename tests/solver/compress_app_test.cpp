@@ -81,7 +81,8 @@ TEST(CompressApp, WritesAPackingThatSaysHowItWasMade) {
 
 TEST(CompressApp, StableRunRecordsThePolishAndTheRigidity) {
   const std::string out = dir + "polished.packing";
-  ASSERT_EQ(compress("--mu 0.5 -N 100 --seed 2 -o " + out), 0);
+  // The drag of 0.01 leaves the polish work to do (compression_test.cpp, needs_polish).
+  ASSERT_EQ(compress("--mu 0.5 -N 100 --seed 2 --drag 0.01 -o " + out), 0);
   std::ifstream in(out);
   const auto packing = cellstress::io::read_native_packing(in, out);
   auto meta = [&](const char* key) {

@@ -31,6 +31,17 @@ Params small(Protocol protocol, double mu, long n, std::uint64_t seed) {
   return p;
 }
 
+// A run whose state at the stop criteria is a polish's work: with the
+// drag of 0.01 (ten times the default) the packing reaches Ek < 1e-17 kn
+// with a static residual of 1e-5-1e-4 of the mean contact force, where the
+// default drag's dynamics come down to about 1e-9 by themselves (iso mu
+// 0.5, N = 160, seed 1: 7e-10, no Newton step needed).
+Params needs_polish(Protocol protocol, double mu, long n, std::uint64_t seed) {
+  Params p = small(protocol, mu, n, seed);
+  p.drag = 0.01;
+  return p;
+}
+
 void expect_same_state(const Engine& a, const Engine& b) {
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.pair_count(), b.pair_count());
@@ -261,7 +272,7 @@ TEST(Checkpoint, CorruptOrForeignFilesAreRefused) {
 // or the round-off floor, stress at least Sigma_c, not above the band).
 TEST(Compression, PolishedStopIsBalancedAtRestAboveSigmaC) {
   for (const double early : {0.0, 1e-13}) {
-    Params p = small(Protocol::iso, 0.5, 160, 1);
+    Params p = needs_polish(Protocol::iso, 0.5, 160, 1);
     p.polish_at_ek_over_kn = early;
     const Compression run = run_to_end(p);
     const CompressionState& s = run.state();
@@ -282,7 +293,7 @@ TEST(Compression, PolishedStopIsBalancedAtRestAboveSigmaC) {
 }
 
 // Hundreds of contacts at the Coulomb limit (aniso mu = 0.01, N = 300,
-// seed 1: about 200 of some 550 contacts end sliding). The packing creeps
+// seed 1, drag 0.01: about 200 of some 550 contacts end sliding). The packing creeps
 // along a soft mode while its mean Ek is below the threshold; its contacts
 // switch between sticking and sliding in the first Newton iterates, so the
 // polish needs some 20 iterations. It converges at the first try, and the
@@ -294,7 +305,7 @@ TEST(Compression, ManyContactsAtTheCoulombLimitArePolishedAtTheFirstTry) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "run by the Release tests";
 #endif
-  Params p = small(Protocol::aniso, 0.01, 300, 1);
+  Params p = needs_polish(Protocol::aniso, 0.01, 300, 1);
   const Compression run = run_to_end(p);
   const CompressionState& s = run.state();
   ASSERT_EQ(s.stop_reason, "stable");
@@ -320,8 +331,8 @@ TEST(Compression, ManyContactsAtTheCoulombLimitArePolishedAtTheFirstTry) {
 
 // The windows at rest after a failed polish (compression.hpp), on a run
 // whose polish is cut to one Newton iteration so that it fails at first
-// (iso mu 0.5, N = 160, seed 1: with the default 50 iterations it converges
-// at the first try, at step 339,319). Each window at rest is checked
+// (iso mu 0.5, N = 160, seed 1, drag 0.01: with the default 50 iterations it
+// converges at the first try, at step 339,319). Each window at rest is checked
 // against the rule: within a series the polish runs again exactly when the
 // static residual has fallen 4x below the last reference; a residual above
 // the reference starts the series again from it; otherwise the window
@@ -376,7 +387,7 @@ WindowsAtRest check_windows_at_rest(Compression& run) {
 }
 
 TEST(Compression, AfterAFailedPolishAtRestThePolishRunsAgainOnceTheResidualFell4x) {
-  Params p = small(Protocol::iso, 0.5, 160, 1);
+  Params p = needs_polish(Protocol::iso, 0.5, 160, 1);
   p.polish_max_iterations = 1;
   Compression run(p);
   const WindowsAtRest seen = check_windows_at_rest(run);
@@ -391,7 +402,7 @@ TEST(Compression, AfterAFailedPolishAtRestThePolishRunsAgainOnceTheResidualFell4
 }
 
 TEST(Compression, AfterPolishAttemptsAtRestWindowsTheRunStopsUnpolished) {
-  Params p = small(Protocol::iso, 0.5, 160, 1);
+  Params p = needs_polish(Protocol::iso, 0.5, 160, 1);
   p.polish_max_iterations = 1;
   p.polish_attempts_at_rest = 3;
   Compression run(p);
@@ -411,7 +422,7 @@ TEST(Compression, AfterPolishAttemptsAtRestWindowsTheRunStopsUnpolished) {
 // Without the polish the run stops earlier or at the same step, never
 // balanced as well: the polish is what brings the residual down.
 TEST(Compression, WithoutPolishTheResidualIsThatOfTheDynamics) {
-  Params p = small(Protocol::iso, 0.5, 160, 1);
+  Params p = needs_polish(Protocol::iso, 0.5, 160, 1);
   p.polish = false;
   const Compression run = run_to_end(p);
   ASSERT_EQ(run.state().stop_reason, "stable");

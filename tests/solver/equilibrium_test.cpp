@@ -123,6 +123,7 @@ TEST(Equilibrium, PolishesJammedPackingsToTheRoundOffFloor) {
     p.mu = mu;
     p.n_discs = 160;
     p.seed = 1;
+    p.drag = 0.01;  // further from equilibrium at the stop than with the default drag: work for the polish
     p.polish = false;
     p.sigma_c_over_kn = c.sigma_c_over_kn;
     Compression run(p);

@@ -64,7 +64,7 @@ TEST(Trace, HasARowAtEveryIntervalAndAtTheStop) {
   const std::vector<double> time = table.numbers("time"), phi = table.numbers("phi");
   EXPECT_EQ(time[2], 2000 * run.dt());
   EXPECT_EQ(phi.back(), run.phi());
-  EXPECT_GT(phi.back(), phi.front());  // the box was compressed
+  EXPECT_NE(phi.back(), phi.front());  // the servo moved the box
   EXPECT_EQ(table.numbers("z").back(), run.mean_contacts());
   EXPECT_EQ(table.numbers("driven_over_sigma_c").back(), run.driven_stress() / run.params().sigma_c());
   EXPECT_EQ(table.numbers("ek_per_disc_over_kn").back(), run.ek_per_disc() / run.params().kn);

@@ -27,7 +27,7 @@ struct Params {
   double kt_over_kn = 2.0 / 7;  // tangential spring stiffness kt = kt_over_kn * kn
   double restitution = 0.2;     // normal restitution of a binary collision (sets the dashpot)
   double local_damping = 0.0;   // Cundall non-viscous damping coefficient alpha in [0, 1)
-  double drag = 0.01;           // background viscous drag rate, in units of sqrt(kn / m_mean)
+  double drag = 0.001;          // background viscous drag rate, in units of sqrt(kn / m_mean)
   double density = 1.0;         // mass per unit area (2D discs: m = density * pi r^2)
 
   // Start.
