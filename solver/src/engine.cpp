@@ -26,8 +26,6 @@ double dot(Vec2 a, Vec2 b) {
   const Vec2 p = a * b;
   return p[0] + p[1];
 }
-// The tangent t = (-ny, nx) of a normal n.
-Vec2 perpendicular(Vec2 n) { return Vec2{-n[1], n[0]}; }
 
 // Whether the discs di and dj of pair key k overlap (the pair loop's
 // contact test, for a pair and for its ghost alike).
@@ -502,24 +500,46 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
   return 0.5 * (c.mass * dot(v, v) + c.inertia * w * w);
 }
 
-[[gnu::always_inline]] inline Engine::PairEvaluation Engine::evaluate_pair(const PairKey& k, const DiscView& di,
-                                                                           const DiscView& dj, double& xi,
-                                                                           const PairConstants& c) {
-  const Vec2 d = dj.position + k.shift * c.box - di.position;
-  const double dist = std::sqrt(dot(d, d));
-  const Vec2 n = d * (1 / dist), t = perpendicular(n);
-  const double overlap = di.r + dj.r - dist;
-  const double ai = di.r - 0.5 * overlap, aj = dj.r - 0.5 * overlap;
-  const Vec2 dv = di.velocity - dj.velocity;
-  PairMotion motion;
+[[gnu::always_inline]] inline Engine::PairBatch Engine::evaluate_pairs(const PairKey (&k)[4], const DiscView* disc,
+                                                                         Vec4 xi, const PairConstants& c) {
+  // Four (x, y) pairs to the vector of the x and the vector of the y.
+  auto transpose = [](Vec2 a0, Vec2 a1, Vec2 a2, Vec2 a3, Vec4& first, Vec4& second) {
+    const Vec4 even = __builtin_shufflevector(a0, a2, 0, 1, 2, 3), odd = __builtin_shufflevector(a1, a3, 0, 1, 2, 3);
+    first = __builtin_shufflevector(even, odd, 0, 4, 2, 6);
+    second = __builtin_shufflevector(even, odd, 1, 5, 3, 7);
+  };
+  const DiscView &i0 = disc[k[0].i], &i1 = disc[k[1].i], &i2 = disc[k[2].i], &i3 = disc[k[3].i];
+  const DiscView &j0 = disc[k[0].j], &j1 = disc[k[1].j], &j2 = disc[k[2].j], &j3 = disc[k[3].j];
+  Vec4 pix, piy, vix, viy, wi, ri, pjx, pjy, vjx, vjy, wj, rj, sx, sy;
+  transpose(i0.position, i1.position, i2.position, i3.position, pix, piy);
+  transpose(i0.velocity, i1.velocity, i2.velocity, i3.velocity, vix, viy);
+  transpose(Vec2{i0.omega, i0.r}, Vec2{i1.omega, i1.r}, Vec2{i2.omega, i2.r}, Vec2{i3.omega, i3.r}, wi, ri);
+  transpose(j0.position, j1.position, j2.position, j3.position, pjx, pjy);
+  transpose(j0.velocity, j1.velocity, j2.velocity, j3.velocity, vjx, vjy);
+  transpose(Vec2{j0.omega, j0.r}, Vec2{j1.omega, j1.r}, Vec2{j2.omega, j2.r}, Vec2{j3.omega, j3.r}, wj, rj);
+  transpose(k[0].shift, k[1].shift, k[2].shift, k[3].shift, sx, sy);
+  const Vec4 gamma_n{k[0].gamma_n, k[1].gamma_n, k[2].gamma_n, k[3].gamma_n};
+
+  const Vec4 dx = (pjx + sx * c.box[0]) - pix, dy = (pjy + sy * c.box[1]) - piy;
+  const Vec4 d2 = dx * dx + dy * dy;
+  // Two SSE2 square roots (baseline x86-64): std::sqrt would set errno.
+  const Vec2 root_low = __builtin_ia32_sqrtpd(Vec2{d2[0], d2[1]}), root_high = __builtin_ia32_sqrtpd(Vec2{d2[2], d2[3]});
+  const Vec4 dist{root_low[0], root_low[1], root_high[0], root_high[1]};
+  const Vec4 inverse = 1 / dist;
+  const Vec4 nx = dx * inverse, ny = dy * inverse;  // normal, from i to j
+  const Vec4 tx = -ny, ty = nx;                     // tangent
+  const Vec4 overlap = ri + rj - dist;
+  const Vec4 ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;  // lever arms to the contact point
+  const Vec4 dvx = vix - vjx, dvy = viy - vjy;
+  PairMotionOf<Vec4> motion;
   motion.overlap = overlap;
-  motion.vn = dot(dv, n);
-  motion.vt = dot(dv, t) + di.omega * ai + dj.omega * aj;
-  motion.gamma_n = k.gamma_n;
-  motion.gamma_t = k.gamma_n * c.tangential_ratio;
-  const double affine_t = -dot(c.affine * d, t);
-  const PairForce f = c.law.evaluate(motion, xi, c.dt, affine_t);
-  return PairEvaluation{d, f.ft * t - f.fn * n, ai * f.ft, aj * f.ft, f.fn, overlap};
+  motion.vn = dvx * nx + dvy * ny;
+  motion.vt = (dvx * tx + dvy * ty) + wi * ai + wj * aj;
+  motion.gamma_n = gamma_n;
+  motion.gamma_t = gamma_n * c.tangential_ratio;
+  const Vec4 affine_t = -((c.affine[0] * dx) * tx + (c.affine[1] * dy) * ty);
+  const PairForceOf<Vec4> f = c.law.evaluate(motion, xi, c.dt, affine_t);
+  return PairBatch{dx, dy, f.ft * tx - f.fn * nx, f.ft * ty - f.fn * ny, ai * f.ft, aj * f.ft, f.fn, overlap, xi};
 }
 
 __attribute__((target_clones("avx2", "default")))
@@ -542,18 +562,34 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   // so every disc sums its terms in pair order, as in one sweep over all
   // pairs. Each ghost updates its own copy of the spring (the owner updates
   // the pair's at the same time, to the same bits) and acts on j only.
+  // In batches of four touching ghosts, applied in ghost order.
+  PairKey batch[4];
+  std::size_t batch_ghost[4], batched = 0;
+  auto apply_ghosts = [&] {
+    Vec4 xi;
+    for (std::size_t l = 0; l < 4; ++l) {
+      if (l >= batched) batch[l] = batch[0];
+      xi[l] = part.ghost_springs[batch_ghost[l < batched ? l : 0]];
+    }
+    const PairBatch e = evaluate_pairs(batch, disc, xi, constants);
+    for (std::size_t l = 0; l < batched; ++l) {
+      part.ghost_springs[batch_ghost[l]] = e.xi[l];
+      gathered[batch[l].j].force -= Vec2{e.fi_x[l], e.fi_y[l]};
+      gathered[batch[l].j].torque += e.tj[l];
+    }
+    batched = 0;
+  };
   for (std::size_t g = 0; g < part.ghost_pairs.size(); ++g) {
-    const PairKey k = key[part.ghost_pairs[g]];
-    const DiscView& di = disc[k.i];
-    const DiscView& dj = disc[k.j];
-    if (!touches(k, di, dj, box)) {
+    const PairKey& k = key[part.ghost_pairs[g]];
+    if (!touches(k, disc[k.i], disc[k.j], box)) {
       part.ghost_springs[g] = 0;
       continue;
     }
-    const PairEvaluation e = evaluate_pair(k, di, dj, part.ghost_springs[g], constants);
-    gathered[k.j].force -= e.fi;
-    gathered[k.j].torque += e.tj;
+    batch[batched] = k;
+    batch_ghost[batched++] = g;
+    if (batched == 4) apply_ghosts();
   }
+  if (batched > 0) apply_ghosts();
 
   // Tile by tile: the pairs of the tile's discs in two passes (a tile's
   // pairs stay in the L2 cache between them), then its discs, whose sums are
@@ -578,23 +614,35 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
       spring[p] = kept_or_zero(spring[p], touch);
     }
 
-    // Second pass, over the contacts in pair order: forces, both discs' sums.
-    for (std::size_t c = 0; c < touching; ++c) {
-      const std::int64_t p = contact[c];
-      const PairKey k = key[p];
-      const PairEvaluation e = evaluate_pair(k, disc[k.i], disc[k.j], spring[p], constants);
-      out[p] = PairOutput{e.fi[0], e.fi[1], e.ti, e.tj};
-      normal[p] = e.fn;
-      gathered[k.i].force += e.fi;
-      gathered[k.i].torque += e.ti;
-      if (static_cast<std::size_t>(k.j) < end) {
-        gathered[k.j].force -= e.fi;
-        gathered[k.j].torque += e.tj;
-      }  // else j is in a later block, whose ghost of the pair acts on it
-      stress_diagonal -= e.branch * e.fi;
-      stress_off_diagonal -= e.branch * Vec2{e.fi[1], e.fi[0]};
-      squares += Vec2{e.overlap, spring[p]} * Vec2{e.overlap, spring[p]};
-      max_overlap = std::max(max_overlap, e.overlap);
+    // Second pass, over the contacts in batches of four: forces, then both
+    // discs' sums in pair order.
+    for (std::size_t c = 0; c < touching; c += 4) {
+      const std::size_t lanes = std::min<std::size_t>(4, touching - c);
+      Vec4 xi;
+      for (std::size_t l = 0; l < 4; ++l) {
+        const std::int64_t p = contact[c + (l < lanes ? l : 0)];
+        batch[l] = key[p];
+        xi[l] = spring[p];
+      }
+      const PairBatch e = evaluate_pairs(batch, disc, xi, constants);
+      for (std::size_t l = 0; l < lanes; ++l) {
+        const std::int64_t p = contact[c + l];
+        const PairKey& k = batch[l];
+        const Vec2 fi{e.fi_x[l], e.fi_y[l]}, branch{e.branch_x[l], e.branch_y[l]};
+        spring[p] = e.xi[l];
+        out[p] = PairOutput{fi[0], fi[1], e.ti[l], e.tj[l]};
+        normal[p] = e.fn[l];
+        gathered[k.i].force += fi;
+        gathered[k.i].torque += e.ti[l];
+        if (static_cast<std::size_t>(k.j) < end) {
+          gathered[k.j].force -= fi;
+          gathered[k.j].torque += e.tj[l];
+        }  // else j is in a later block, whose ghost of the pair acts on it
+        stress_diagonal -= branch * fi;
+        stress_off_diagonal -= branch * Vec2{fi[1], fi[0]};
+        squares += Vec2{e.overlap[l], e.xi[l]} * Vec2{e.overlap[l], e.xi[l]};
+        max_overlap = std::max(max_overlap, e.overlap[l]);
+      }
     }
 
     // Third pass: damping and kick of the tile's discs.

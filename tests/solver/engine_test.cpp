@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -108,6 +110,37 @@ TEST(ContactLaw, TangentialLoadBelowCoulombLimitSticksAboveItSlides) {
   // Reversing sticks again: unloading is elastic.
   f = law.evaluate(m, xi, 1.0, -0.5 * law.mu * fn / law.kt);
   EXPECT_DOUBLE_EQ(f.ft, -0.5 * law.mu * fn);
+}
+
+// The engine evaluates four contacts at once, one per lane of a vector:
+// each lane must give the bits of the scalar law (a sticking, two sliding
+// and a separating contact here).
+TEST(ContactLaw, EveryLaneOfAVectorEvaluationGivesTheScalarLawsBits) {
+  using Vec4 = double __attribute__((vector_size(32)));
+  LinearCoulombLaw law;
+  law.kn = 1e7;
+  law.kt = 2.5e6;
+  law.mu = 0.3;
+  law.zeta = 0.45;
+  const double gamma_n = law.normal_dashpot(0.7), gamma_t = gamma_n * law.tangential_dashpot_ratio();
+  const double dt = 3e-5;
+  const Vec4 overlap{1e-4, 2e-4, 3e-5, 1e-6}, vn{0.01, -0.02, 0.003, -50.0}, vt{0.01, -4.0, 7.0, 0.1};
+  const Vec4 xi_before{1e-6, -2e-5, 3e-5, 4e-6}, affine{-1e-9, 2e-9, 0.0, 1e-9};
+  PairMotionOf<Vec4> lanes{overlap, vn, vt, Vec4{} + gamma_n, Vec4{} + gamma_t};
+  Vec4 xi = xi_before;
+  const PairForceOf<Vec4> f = law.evaluate(lanes, xi, dt, affine);
+  int sliding = 0, apart = 0;
+  for (int l = 0; l < 4; ++l) {
+    double xi_l = xi_before[l];
+    const PairForce g = law.evaluate(PairMotion{overlap[l], vn[l], vt[l], gamma_n, gamma_t}, xi_l, dt, affine[l]);
+    EXPECT_EQ(std::memcmp(&g.fn, &f.fn[l], sizeof(double)), 0) << "lane " << l;
+    EXPECT_EQ(std::memcmp(&g.ft, &f.ft[l], sizeof(double)), 0) << "lane " << l;
+    EXPECT_EQ(std::memcmp(&xi_l, &xi[l], sizeof(double)), 0) << "lane " << l;
+    sliding += g.fn > 0 && std::fabs(g.ft) == law.mu * g.fn;
+    apart += g.fn == 0;
+  }
+  EXPECT_EQ(sliding, 2);  // the cases the lanes were chosen to cover
+  EXPECT_EQ(apart, 1);
 }
 
 // Restitution of a head-on collision of two unit discs at timestep dt_fraction t_c.

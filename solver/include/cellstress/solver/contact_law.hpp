@@ -1,7 +1,7 @@
 #pragma once
 // The contact law between two discs, kept apart from the pair loop: the loop
-// computes the geometry and relative motion of a pair and calls evaluate();
-// the law returns the force and updates the pair's history. No virtual call:
+// computes the geometry and relative motion of pairs and calls evaluate();
+// the law returns the forces and updates the pairs' history. No virtual call:
 // the engine is written for this one law and the compiler inlines it.
 //
 // Linear spring-dashpot in the normal direction, Cundall-Strack tangential
@@ -9,23 +9,32 @@
 // elongation xi along the current tangent t = (-ny, nx); keeping it as a
 // scalar rotates it with the contact as the pair rolls (the Cundall-Strack
 // rotation) and keeps it in the tangent line (the projection).
+//
+// Real is double (one pair) or a GCC vector of doubles (one pair per lane,
+// as the engine evaluates four contacts at once): the law has no branches,
+// only per-lane selects, so every lane does the arithmetic of the scalar
+// law and gets its bits.
 
 #include <cmath>
 
 namespace cellstress::solver {
 
-struct PairMotion {
-  double overlap;  // delta = ri + rj - |d| > 0
-  double vn;       // approach speed along n (n points from i to j), > 0 when closing
-  double vt;       // tangential slip speed of i's contact point relative to j's, along t
-  double gamma_n;  // normal dashpot coefficient of the pair (normal_dashpot)
-  double gamma_t;  // tangential dashpot coefficient (gamma_n * tangential_dashpot_ratio)
+template <class Real>
+struct PairMotionOf {
+  Real overlap;  // delta = ri + rj - |d| > 0
+  Real vn;       // approach speed along n (n points from i to j), > 0 when closing
+  Real vt;       // tangential slip speed of i's contact point relative to j's, along t
+  Real gamma_n;  // normal dashpot coefficient of the pair (normal_dashpot)
+  Real gamma_t;  // tangential dashpot coefficient (gamma_n * tangential_dashpot_ratio)
 };
+using PairMotion = PairMotionOf<double>;
 
-struct PairForce {
-  double fn;  // normal force on i, along -n (> 0 repulsive)
-  double ft;  // tangential force on i, along t
+template <class Real>
+struct PairForceOf {
+  Real fn;  // normal force on i, along -n (> 0 repulsive)
+  Real ft;  // tangential force on i, along t
 };
+using PairForce = PairForceOf<double>;
 
 struct LinearCoulombLaw {
   double kn = 0, kt = 0, mu = 0;
@@ -67,26 +76,23 @@ struct LinearCoulombLaw {
   // xi: tangential spring elongation of the pair, updated in place.
   // dt: timestep; affine_t: tangential relative displacement of i from the
   // box deformation during this step (not seen in the velocities).
-  PairForce evaluate(const PairMotion& m, double& xi, double dt, double affine_t) const {
-    const double gamma_t = m.gamma_t;
-    PairForce f;
-    f.fn = kn * m.overlap + m.gamma_n * m.vn;
-    if (f.fn <= 0) {
-      // Separating faster than the spring pushes: no attraction, no friction.
-      f.fn = f.ft = 0;
-      xi = 0;
-      return f;
-    }
-    xi += m.vt * dt + affine_t;
-    f.ft = -kt * xi - gamma_t * m.vt;
-    const double f_max = mu * f.fn;
-    if (std::fabs(f.ft) > f_max) {
-      // Slip: the force sits on the Coulomb cone; the spring keeps only the
-      // elongation consistent with it.
-      f.ft = std::copysign(f_max, f.ft);
-      xi = kt > 0 ? -(f.ft + gamma_t * m.vt) / kt : 0.0;
-    }
-    return f;
+  template <class Real>
+  PairForceOf<Real> evaluate(const PairMotionOf<Real>& m, Real& xi, double dt, Real affine_t) const {
+    const Real zero{};
+    const Real fn = kn * m.overlap + m.gamma_n * m.vn;
+    const Real xi_stick = xi + (m.vt * dt + affine_t);
+    const Real ft_stick = -kt * xi_stick - m.gamma_t * m.vt;
+    // Slip: the force sits on the Coulomb cone; the spring keeps only the
+    // elongation consistent with it.
+    const Real f_max = mu * fn;
+    const auto slip = (ft_stick < zero ? -ft_stick : ft_stick) > f_max;
+    const Real ft_slip = ft_stick > zero ? f_max : -f_max;
+    const Real xi_slip = kt > 0 ? -(ft_slip + m.gamma_t * m.vt) / kt : zero;
+    // Separating faster than the spring pushes (fn <= 0): no attraction, no
+    // friction, no spring.
+    const auto apart = fn <= zero;
+    xi = apart ? zero : (slip ? xi_slip : xi_stick);
+    return PairForceOf<Real>{apart ? zero : fn, apart ? zero : (slip ? ft_slip : ft_stick)};
   }
 };
 

@@ -212,14 +212,17 @@ class Engine {
     double dt, tangential_ratio;
     Vec2 box, affine;  // box lengths; affine relative displacement per unit branch component
   };
-  // A touching pair's force, the same arithmetic (so the same bits) for the
-  // block owning the pair and for its ghost; updates the spring xi.
-  struct PairEvaluation {
-    Vec2 branch, fi;  // from i to the image of j; force on i (on j: -fi)
-    double ti, tj, fn, overlap;
+  // Four touching pairs' forces at once, one pair per lane: the same
+  // arithmetic (so the same bits) for the block owning a pair and for its
+  // ghost, whatever lane the pair falls in. k: the pairs; xi: their springs
+  // (returned updated). A batch of fewer pairs repeats one of them.
+  using Vec4 = double __attribute__((vector_size(32)));
+  struct PairBatch {
+    Vec4 branch_x, branch_y;  // from i to the image of j
+    Vec4 fi_x, fi_y;          // force on i (on j: -fi)
+    Vec4 ti, tj, fn, overlap, xi;
   };
-  static PairEvaluation evaluate_pair(const PairKey& k, const DiscView& di, const DiscView& dj, double& xi,
-                                      const PairConstants& c);
+  static PairBatch evaluate_pairs(const PairKey (&k)[4], const DiscView* disc, Vec4 xi, const PairConstants& c);
   // Ghost springs from the pairs' springs (after these were set from outside).
   void copy_ghost_springs();
   // Drag and local damping rates (settings) and the velocity kick, as
