@@ -6,11 +6,14 @@
 # machine's own two-core ceiling: two independent one-core runs at once.
 # Installs Debian's lammps if missing.
 #
-# Usage: bench/solver_vs_lammps.sh [N] [STEPS] [BUILD_DIR]
+# Usage: bench/solver_vs_lammps.sh [N] [STEPS] [BUILD_DIR] [START]
 # The start: compress's random start at phi0 = 0.80 (N discs, mu 0.5) with
-# its overlaps relaxed for 20000 steps; then STEPS steps of iso compression
-# at true strain rate 1e-3 per time unit, kn 1e7, compress's default
-# timestep and damping (examples/lammps/in.compress).
+# its overlaps relaxed for 20000 steps with the drag of 0.01 (the start of
+# every measurement in bench/solver.md: a dense gas, about 0.26 contacts
+# per disc at N = 10,000), or the packing START (N is then its size; for
+# example a jammed packing of compress, 1.3 contacts per disc); then STEPS
+# steps of iso compression at true strain rate 1e-3 per time unit, kn 1e7,
+# compress's default timestep and damping (examples/lammps/in.compress).
 set -euo pipefail
 # OpenMP threads wait at barriers as libgomp does by default (spin briefly,
 # then sleep) unless OMP_WAIT_POLICY is set. On a machine whose cores are
@@ -30,14 +33,18 @@ if ! command -v lmp > /dev/null; then
 fi
 lmp -h > /dev/null || { echo "lmp does not run" >&2; exit 1; }
 
-"$build/bin/compress" --protocol iso --mu 0.5 -N "$n" --seed 1 --phi0 0.80 --max-steps 20000 \
-  -o "$work/start.packing" 2> /dev/null
+if [ -n "${4:-}" ]; then
+  cp "$4" "$work/start.packing"
+else
+  "$build/bin/compress" --protocol iso --mu 0.5 -N "$n" --seed 1 --phi0 0.80 --max-steps 20000 --drag 0.01 \
+    -o "$work/start.packing" 2> /dev/null
+fi
 "$build/bin/solver_bench" --lammps-data "$work/start.packing" "$work/start.data"
 
 erate=1e-3
 repeats=${REPEATS:-3}
 median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
-solver_rate() { "$build/bin/solver_bench" "$work/start.packing" "$steps" "$erate" "$1" | awk '{ print $2 }'; }
+solver_rate() { "$build/bin/solver_bench" "$work/start.packing" "$steps" "$erate" "$1" | tee "$work/solver.$BASHPID" | awk '{ print $2 }'; }
 lammps_rate() {
   (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in "$here/examples/lammps/in.compress" \
     -var data start.data -var erate "$erate" -var steps "$steps" -log lammps.log > /dev/null)
@@ -65,7 +72,10 @@ column_median() { printf "%s\n" ${runs[$1]} | median; }
 ratio_median() {  # median over the repeats of the ratio of two cases
   paste <(printf "%s\n" ${runs[$1]}) <(printf "%s\n" ${runs[$2]}) | awk '{ print $1 / $2 }' | median
 }
-printf "N %s, %s steps, %s repeats, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$steps" "$repeats" "${OMP_WAIT_POLICY:-default}" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
+# N and the contacts per disc at the end of the last run
+n=$(cat "$work"/solver.* | awk '{ for (k = 1; k < NF; ++k) if ($k == "N") print $(k + 1) }' | head -n 1)
+contacts=$(cat "$work"/solver.* | awk '{ for (k = 1; k < NF; ++k) if ($k == "contacts/disc") print $(k + 1) }' | head -n 1)
+printf "N %s (%s contacts per disc), %s steps, %s repeats, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$contacts" "$steps" "$repeats" "${OMP_WAIT_POLICY:-default}" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
 printf "| cores | compress disc-steps/s | LAMMPS disc-steps/s | ratio |\n|---|---|---|---|\n"
 for threads in 1 2; do
   printf "| %s | %.3g | %.3g | %.2f |\n" "$threads" "$(column_median solver$threads)" "$(column_median lammps$threads)" \
