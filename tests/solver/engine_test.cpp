@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 
 #include <cmath>
@@ -129,13 +130,18 @@ TEST(ContactLaw, EveryLaneOfAVectorEvaluationGivesTheScalarLawsBits) {
   PairMotionOf<Vec4> lanes{overlap, vn, vt, Vec4{} + gamma_n, Vec4{} + gamma_t};
   Vec4 xi = xi_before;
   const PairForceOf<Vec4> f = law.evaluate(lanes, xi, dt, affine);
+  auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
   int sliding = 0, apart = 0;
   for (int l = 0; l < 4; ++l) {
     double xi_l = xi_before[l];
     const PairForce g = law.evaluate(PairMotion{overlap[l], vn[l], vt[l], gamma_n, gamma_t}, xi_l, dt, affine[l]);
-    EXPECT_EQ(std::memcmp(&g.fn, &f.fn[l], sizeof(double)), 0) << "lane " << l;
-    EXPECT_EQ(std::memcmp(&g.ft, &f.ft[l], sizeof(double)), 0) << "lane " << l;
-    EXPECT_EQ(std::memcmp(&xi_l, &xi[l], sizeof(double)), 0) << "lane " << l;
+    EXPECT_EQ(bits(g.fn), bits(f.fn[l])) << "lane " << l;
+    EXPECT_EQ(bits(g.ft), bits(f.ft[l])) << "lane " << l;
+    EXPECT_EQ(bits(xi_l), bits(xi[l])) << "lane " << l;
     sliding += g.fn > 0 && std::fabs(g.ft) == law.mu * g.fn;
     apart += g.fn == 0;
   }
