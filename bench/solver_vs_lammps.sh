@@ -72,9 +72,9 @@ column_median() { printf "%s\n" ${runs[$1]} | median; }
 ratio_median() {  # median over the repeats of the ratio of two cases
   paste <(printf "%s\n" ${runs[$1]}) <(printf "%s\n" ${runs[$2]}) | awk '{ print $1 / $2 }' | median
 }
-# N and the contacts per disc at the end of the last run
-n=$(cat "$work"/solver.* | awk '{ for (k = 1; k < NF; ++k) if ($k == "N") print $(k + 1) }' | head -n 1)
-contacts=$(cat "$work"/solver.* | awk '{ for (k = 1; k < NF; ++k) if ($k == "contacts/disc") print $(k + 1) }' | head -n 1)
+# N and the contacts per disc after the steps (the same in every run: the
+# same bits on any thread count)
+read -r n contacts < <(awk '{ for (k = 1; k < NF; ++k) v[$k] = $(k + 1) } END { print v["N"], v["contacts/disc"] }' "$work"/solver.*)
 printf "N %s (%s contacts per disc), %s steps, %s repeats, OMP_WAIT_POLICY %s, machine: %s (%s cores), load average %s\n" "$n" "$contacts" "$steps" "$repeats" "${OMP_WAIT_POLICY:-default}" "$(lscpu | awk -F: '/Model name/ { gsub(/^ +/, "", $2); print $2 }')" "$(nproc)" "$(cut -d" " -f1 /proc/loadavg)"
 printf "| cores | compress disc-steps/s | LAMMPS disc-steps/s | ratio |\n|---|---|---|---|\n"
 for threads in 1 2; do

@@ -117,7 +117,6 @@ TEST(ContactLaw, TangentialLoadBelowCoulombLimitSticksAboveItSlides) {
 // each lane must give the bits of the scalar law (a sticking, two sliding
 // and a separating contact here).
 TEST(ContactLaw, EveryLaneOfAVectorEvaluationGivesTheScalarLawsBits) {
-  using Vec4 = double __attribute__((vector_size(32)));
   LinearCoulombLaw law;
   law.kn = 1e7;
   law.kt = 2.5e6;

@@ -19,6 +19,9 @@
 
 namespace cellstress::solver {
 
+// Four doubles, one pair per lane: the lane type of the engine's batches.
+using Vec4 = double __attribute__((vector_size(32)));
+
 template <class Real>
 struct PairMotionOf {
   Real overlap;  // delta = ri + rj - |d| > 0

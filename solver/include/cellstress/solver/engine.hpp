@@ -215,8 +215,8 @@ class Engine {
   // Four touching pairs' forces at once, one pair per lane: the same
   // arithmetic (so the same bits) for the block owning a pair and for its
   // ghost, whatever lane the pair falls in. k: the pairs; xi: their springs
-  // (returned updated). A batch of fewer pairs repeats one of them.
-  using Vec4 = double __attribute__((vector_size(32)));
+  // (returned updated). A batch of fewer pairs repeats one of them. Vec4:
+  // contact_law.hpp.
   struct PairBatch {
     Vec4 branch_x, branch_y;  // from i to the image of j
     Vec4 fi_x, fi_y;          // force on i (on j: -fi)
