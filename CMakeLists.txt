@@ -34,6 +34,13 @@ if(CELLSTRESS_TESTS)
   include(GoogleTest)
 endif()
 
+# mechanics: the core of the method shared by every stage (box and images,
+# pair geometry, the contact law, backbone, equilibrium residual, cell grid).
+add_subdirectory(mechanics)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/mechanics)
+endif()
+
 # io: the files between stages (packing formats, LAMMPS dumps, atomic writes, progress).
 add_subdirectory(io)
 if(CELLSTRESS_TESTS)

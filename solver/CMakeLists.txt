@@ -7,7 +7,7 @@ add_library(cellstress_solver
   src/rigidity.cpp
 )
 target_include_directories(cellstress_solver PUBLIC include)
-target_link_libraries(cellstress_solver PUBLIC OpenMP::OpenMP_CXX PRIVATE cellstress_suitesparse)
+target_link_libraries(cellstress_solver PUBLIC cellstress::mechanics OpenMP::OpenMP_CXX PRIVATE cellstress_suitesparse)
 target_compile_options(cellstress_solver PRIVATE -O3)
 add_library(cellstress::solver ALIAS cellstress_solver)
 

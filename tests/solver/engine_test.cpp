@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstring>
 
 #include <cmath>
 #include <numeric>
@@ -70,83 +69,6 @@ Engine random_dense(double mu, double restitution, unsigned seed, std::size_t n 
 }
 
 }  // namespace
-
-TEST(ContactLaw, RestitutionFormulaInvertsDampingRatio) {
-  for (double e : {0.14, 0.2, 0.5, 0.9}) {
-    EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(LinearCoulombLaw::zeta_from_restitution(e)), e, 1e-12);
-  }
-  EXPECT_EQ(LinearCoulombLaw::zeta_from_restitution(1.0), 0.0);
-  // Critical damping is the most a spring-dashpot cut at zero force can dissipate.
-  EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(1 - 1e-9), std::exp(-2.0), 1e-4);
-  // Weak damping: the force cut hardly matters, e -> exp(-pi z).
-  EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(1e-3), std::exp(-M_PI * 1e-3), 1e-5);
-  // Continuous across the two branches at z = 1/sqrt(2).
-  EXPECT_NEAR(LinearCoulombLaw::restitution_from_zeta(std::sqrt(0.5) - 1e-9),
-              LinearCoulombLaw::restitution_from_zeta(std::sqrt(0.5) + 1e-9), 1e-6);
-}
-
-TEST(ContactLaw, TangentialLoadBelowCoulombLimitSticksAboveItSlides) {
-  LinearCoulombLaw law;
-  law.kn = 1e7;
-  law.kt = 2e6;
-  law.mu = 0.5;
-  const double overlap = 1e-4, fn = law.kn * overlap;  // 1000
-  PairMotion m{overlap, 0.0, 0.0, law.normal_dashpot(1.0), law.normal_dashpot(1.0) * law.tangential_dashpot_ratio()};
-  // Tangential displacement giving kt * xi = 0.8 mu fn: sticks, elastic force.
-  double xi = 0;
-  const double stick = 0.8 * law.mu * fn / law.kt;
-  PairForce f = law.evaluate(m, xi, 1.0, stick);
-  EXPECT_DOUBLE_EQ(f.fn, fn);
-  EXPECT_DOUBLE_EQ(f.ft, -law.kt * stick);
-  EXPECT_DOUBLE_EQ(xi, stick);
-  // 1.5 mu fn: slides, force on the cone, spring cut back to it.
-  xi = 0;
-  const double slide = 1.5 * law.mu * fn / law.kt;
-  f = law.evaluate(m, xi, 1.0, slide);
-  EXPECT_DOUBLE_EQ(f.ft, -law.mu * fn);
-  EXPECT_DOUBLE_EQ(xi, law.mu * fn / law.kt);
-  // Further slip in the same direction keeps the force on the cone.
-  f = law.evaluate(m, xi, 1.0, slide);
-  EXPECT_DOUBLE_EQ(f.ft, -law.mu * fn);
-  // Reversing sticks again: unloading is elastic.
-  f = law.evaluate(m, xi, 1.0, -0.5 * law.mu * fn / law.kt);
-  EXPECT_DOUBLE_EQ(f.ft, -0.5 * law.mu * fn);
-}
-
-// The engine evaluates four contacts at once, one per lane of a vector:
-// each lane must give the bits of the scalar law (a sticking, two sliding
-// and a separating contact here).
-TEST(ContactLaw, EveryLaneOfAVectorEvaluationGivesTheScalarLawsBits) {
-  LinearCoulombLaw law;
-  law.kn = 1e7;
-  law.kt = 2.5e6;
-  law.mu = 0.3;
-  law.zeta = 0.45;
-  const double gamma_n = law.normal_dashpot(0.7), gamma_t = gamma_n * law.tangential_dashpot_ratio();
-  const double dt = 3e-5;
-  const Vec4 overlap{1e-4, 2e-4, 3e-5, 1e-6}, vn{0.01, -0.02, 0.003, -50.0}, vt{0.01, -4.0, 7.0, 0.1};
-  const Vec4 xi_before{1e-6, -2e-5, 3e-5, 4e-6}, affine{-1e-9, 2e-9, 0.0, 1e-9};
-  PairMotionOf<Vec4> lanes{overlap, vn, vt, Vec4{} + gamma_n, Vec4{} + gamma_t};
-  Vec4 xi = xi_before;
-  const PairForceOf<Vec4> f = law.evaluate(lanes, xi, dt, affine);
-  auto bits = [](double v) {
-    std::uint64_t b;
-    std::memcpy(&b, &v, sizeof b);
-    return b;
-  };
-  int sliding = 0, apart = 0;
-  for (int l = 0; l < 4; ++l) {
-    double xi_l = xi_before[l];
-    const PairForce g = law.evaluate(PairMotion{overlap[l], vn[l], vt[l], gamma_n, gamma_t}, xi_l, dt, affine[l]);
-    EXPECT_EQ(bits(g.fn), bits(f.fn[l])) << "lane " << l;
-    EXPECT_EQ(bits(g.ft), bits(f.ft[l])) << "lane " << l;
-    EXPECT_EQ(bits(xi_l), bits(xi[l])) << "lane " << l;
-    sliding += g.fn > 0 && std::fabs(g.ft) == law.mu * g.fn;
-    apart += g.fn == 0;
-  }
-  EXPECT_EQ(sliding, 2);  // the cases the lanes were chosen to cover
-  EXPECT_EQ(apart, 1);
-}
 
 // Restitution of a head-on collision of two unit discs at timestep dt_fraction t_c.
 double measured_restitution(double e, double dt_fraction) {

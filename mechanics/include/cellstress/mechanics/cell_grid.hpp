@@ -1,0 +1,81 @@
+#pragma once
+// PeriodicCellGrid: points of the periodic box binned into a grid of cells,
+// to find every pair closer than a reach in linear time.
+//
+// Inputs: the box, the reach, and the points (n of them, position(k) for
+// k < n, wrapped into the box).
+// The cells are at least `reach` wide (a box narrower than the reach has
+// one cell along that side; at most max_cells_per_side cells a side, which
+// makes them narrower in a very large box), so two points closer than the
+// reach lie in cells at most reach_cells() apart. for_each_neighbour(cell,
+// visit) calls visit(point, image) for every point of every cell within
+// that many cells of `cell`, with the image of the box the neighbour cell
+// was reached through: rows (y) outer, columns (x) inner, from -reach to
+// +reach, each cell's points in index order. A cell met through several
+// images (a small box) is visited once per image.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "cellstress/mechanics/box.hpp"
+
+namespace cellstress::mechanics {
+
+class PeriodicCellGrid {
+ public:
+  static constexpr long max_cells_per_side = 2048;
+
+  template <class PositionOf>
+  PeriodicCellGrid(const PeriodicBox& box, double reach, std::size_t n, PositionOf position)
+      : nx_(cells_along(box.lx(), reach)), ny_(cells_along(box.ly(), reach)) {
+    reach_x_ = static_cast<long>(std::ceil(reach / (box.lx() / static_cast<double>(nx_))));
+    reach_y_ = static_cast<long>(std::ceil(reach / (box.ly() / static_cast<double>(ny_))));
+    cell_of_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vector2 at = position(k);
+      cell_of_[k] = static_cast<std::size_t>(index_along(at.y, box.ly(), ny_) * nx_ + index_along(at.x, box.lx(), nx_));
+    }
+    sort_into_cells();
+  }
+
+  std::size_t cell_count() const { return start_.size() - 1; }
+  std::size_t cell_of(std::size_t point) const { return cell_of_[point]; }
+
+  template <class Visit>
+  void for_each_neighbour(std::size_t cell, Visit visit) const {
+    const long cx = static_cast<long>(cell) % nx_, cy = static_cast<long>(cell) / nx_;
+    for (long oy = -reach_y_; oy <= reach_y_; ++oy) {
+      const long uy = cy + oy;
+      const int image_y = static_cast<int>(floor_div(uy, ny_));
+      const long wy = uy - image_y * ny_;
+      for (long ox = -reach_x_; ox <= reach_x_; ++ox) {
+        const long ux = cx + ox;
+        const int image_x = static_cast<int>(floor_div(ux, nx_));
+        const long wx = ux - image_x * nx_;
+        const auto neighbour = static_cast<std::size_t>(wy * nx_ + wx);
+        const Image image{image_x, image_y};
+        for (std::size_t m = start_[neighbour]; m < start_[neighbour + 1]; ++m) visit(members_[m], image);
+      }
+    }
+  }
+
+ private:
+  static long cells_along(double length, double reach) {
+    return static_cast<long>(std::clamp(std::floor(length / reach), 1.0, static_cast<double>(max_cells_per_side)));
+  }
+  static long index_along(double x, double length, long count) {
+    return std::clamp(static_cast<long>(x / length * static_cast<double>(count)), 0L, count - 1);
+  }
+  static long floor_div(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+  void sort_into_cells();  // start_ and members_ from cell_of_ (counting sort, stable)
+
+  long nx_, ny_;
+  long reach_x_ = 1, reach_y_ = 1;
+  std::vector<std::size_t> cell_of_;
+  std::vector<std::size_t> start_;    // points of cell c: members_[start_[c] .. start_[c + 1])
+  std::vector<std::size_t> members_;  // points in cell order
+};
+
+}  // namespace cellstress::mechanics
