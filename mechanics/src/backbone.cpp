@@ -96,7 +96,7 @@ Backbone find_backbone(std::size_t n_discs, const std::vector<DiscPair>& contact
     for (std::size_t d = 0; d < n_discs; ++d)
       if (!removed[d] && sets.find(d) == best_root) {
         result.member[d] = 1;
-        ++result.size;
+        ++result.n_discs;
       }
     result.edges.reserve(contacts.size());
     for (std::size_t k = 0; k < contacts.size(); ++k)

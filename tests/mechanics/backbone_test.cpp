@@ -23,13 +23,13 @@ TEST(Backbone, RemovalRepeatsUntilNoDiscIsBelowTheThreshold) {
   const std::vector<DiscPair> contacts{{0, 1}, {1, 2}, {2, 0}, {2, 3}, {3, 4}};
   const Backbone b = find_backbone(5, contacts, 2);
   EXPECT_EQ(members(b), (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(b.size, 3u);
+  EXPECT_EQ(b.n_discs, 3u);
   EXPECT_EQ(b.edges, (std::vector<std::size_t>{0, 1, 2}));
   // Backbone discs count their backbone contacts, rattlers all of theirs.
   EXPECT_EQ(b.z, (std::vector<int>{2, 2, 2, 2, 1}));
   // At threshold 3 nothing survives.
   const Backbone none = find_backbone(5, contacts, 3);
-  EXPECT_EQ(none.size, 0u);
+  EXPECT_EQ(none.n_discs, 0u);
   EXPECT_TRUE(none.edges.empty());
   EXPECT_EQ(none.z, (std::vector<int>{2, 2, 3, 2, 1}));
 }
@@ -47,7 +47,7 @@ TEST(Backbone, ASelfContactCountsTwo) {
   EXPECT_EQ(b.edges, (std::vector<std::size_t>{1}));
   EXPECT_EQ(b.z, (std::vector<int>{2, 2, 1}));
   // At threshold 3 the self-contact alone is not enough.
-  EXPECT_EQ(find_backbone(3, contacts, 3).size, 0u);
+  EXPECT_EQ(find_backbone(3, contacts, 3).n_discs, 0u);
 }
 
 // Two triangles of the same size: the one holding the lowest-index disc is
@@ -69,16 +69,16 @@ TEST(Backbone, TieGoesToTheComponentWithTheLowestIndexDisc) {
 // Two discs touching through two images are two contacts: each disc has z 2.
 TEST(Backbone, ContactsThroughTwoImagesCountSeparately) {
   const Backbone b = find_backbone(2, {{0, 1}, {0, 1}}, 2);
-  EXPECT_EQ(b.size, 2u);
+  EXPECT_EQ(b.n_discs, 2u);
   EXPECT_EQ(b.z, (std::vector<int>{2, 2}));
   EXPECT_EQ(b.edges.size(), 2u);
 }
 
 TEST(Backbone, NoDiscsNoContacts) {
   const Backbone b = find_backbone(0, {}, 2);
-  EXPECT_EQ(b.size, 0u);
+  EXPECT_EQ(b.n_discs, 0u);
   EXPECT_TRUE(b.member.empty());
   const Backbone lonely = find_backbone(3, {}, 2);
-  EXPECT_EQ(lonely.size, 0u);
+  EXPECT_EQ(lonely.n_discs, 0u);
   EXPECT_EQ(lonely.z, (std::vector<int>{0, 0, 0}));
 }

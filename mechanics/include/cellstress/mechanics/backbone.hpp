@@ -26,7 +26,7 @@ struct Backbone {
   std::vector<std::size_t> edges;  // indices of the contacts between backbone discs, ascending
   std::vector<int> z;              // per disc: its contacts within the backbone (backbone discs),
                                    // all its contacts (rattlers)
-  std::size_t size = 0;            // number of backbone discs
+  std::size_t n_discs = 0;         // number of backbone discs
 };
 
 Backbone find_backbone(std::size_t n_discs, const std::vector<DiscPair>& contacts, int min_contacts);
