@@ -6,11 +6,10 @@ add_library(cellstress_geometry_exact OBJECT
   src/check_planarity.cpp
 )
 target_include_directories(cellstress_geometry_exact PUBLIC include)
-target_link_libraries(cellstress_geometry_exact PUBLIC cellstress::io Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
+target_link_libraries(cellstress_geometry_exact PUBLIC cellstress::io cellstress::mechanics Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
 add_library(cellstress_geometry
   src/analyse_packing.cpp
-  src/backbone.cpp
   src/contact_network.cpp
   src/measure_cells.cpp
   src/tensor_measures.cpp
@@ -20,6 +19,6 @@ add_library(cellstress_geometry
 )
 target_include_directories(cellstress_geometry PUBLIC include)
 target_link_libraries(cellstress_geometry
-  PUBLIC cellstress::io Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE cellstress_geometry_exact Boost::boost cellstress_version OpenMP::OpenMP_CXX)
+  PUBLIC cellstress::io cellstress::mechanics Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE cellstress_geometry_exact cellstress_version OpenMP::OpenMP_CXX)
 add_library(cellstress::geometry ALIAS cellstress_geometry)

@@ -12,5 +12,5 @@ add_library(cellstress_io
   src/number_text.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
-target_link_libraries(cellstress_io PUBLIC cellstress_version PRIVATE fmt::fmt-header-only)
+target_link_libraries(cellstress_io PUBLIC cellstress::mechanics cellstress_version PRIVATE fmt::fmt-header-only)
 add_library(cellstress::io ALIAS cellstress_io)

@@ -68,8 +68,7 @@ void add_listed_contacts(io::Packing& p) {
     io::Contact c;
     c.i = e.i;
     c.j = e.j;
-    c.sx = e.sx;
-    c.sy = e.sy;
+    c.image = e.image;
     c.fx = e.force.x();
     c.fy = e.force.y();
     p.contacts.push_back(c);
@@ -154,7 +153,7 @@ int main(int argc, char** argv) {
       t["read"] = seconds_of([&] { p = io::read_packing_file(file, io::ReadOptions{}); }, cpu);
       t["contacts"] = seconds_of([&] { d.network = geometry::build_contact_network(p, options); }, cpu);
       t["rattlers"] = seconds_of([&] {
-        d.backbone = geometry::find_backbone(p.discs.size(), d.network.edges, options.rattler_threshold);
+        d.backbone = mechanics::find_backbone(p.discs.size(), geometry::disc_pairs(d.network.edges), options.rattler_threshold);
       }, cpu);
       t["planarity"] = seconds_of([&] { geometry::check_planarity(p, d.network.edges, d.backbone.edges); }, cpu);
       t["faces"] = seconds_of([&] {

@@ -53,7 +53,7 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
                         " listed contacts left out because their normal force is not repulsive");
   progress.update(1, "contacts");
 
-  out.backbone = find_backbone(packing.discs.size(), net.edges, options.rattler_threshold);
+  out.backbone = mechanics::find_backbone(packing.discs.size(), disc_pairs(net.edges), options.rattler_threshold);
   if (out.backbone.n_discs == 0) {
     std::string why = "no load-bearing backbone: all " + std::to_string(packing.discs.size()) +
                       " discs are rattlers (fewer than " + std::to_string(options.rattler_threshold) +

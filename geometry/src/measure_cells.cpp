@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cellstress/mechanics/net_force.hpp"
+#include "cellstress/mechanics/pair_geometry.hpp"
+
 namespace cellstress::geometry {
 namespace {
 
@@ -19,24 +22,15 @@ HalfEdgeView view(const io::Packing& p, const ContactNetwork& net, const Embeddi
   const ContactEdge& e = em.edge(net.edges, h);
   const bool at_j = Embedding::reversed(h);
   const Eigen::Vector2d branch = at_j ? Eigen::Vector2d(-e.branch) : e.branch;
-  const Eigen::Vector2d unit = branch / branch.norm();
-  return {branch, contact_arm(p, e, at_j) * unit, at_j ? Eigen::Vector2d(-e.force) : e.force};
+  const mechanics::PairGeometry g =
+      mechanics::pair_geometry(branch.x(), branch.y(), p.discs[em.source[h]].r, p.discs[em.target(h)].r);
+  return {branch, {g.contact_x, g.contact_y}, at_j ? Eigen::Vector2d(-e.force) : e.force};
 }
 
-Eigen::Vector2d position(const io::Packing& p, std::size_t disc, Image image) {
-  return {p.discs[disc].x + image.x * p.lx, p.discs[disc].y + image.y * p.ly};
-}
-
-// x wrapped into [0, length), and the number of lengths taken off.
-double wrap(double x, double length, int& lengths) {
-  const double turns = std::floor(x / length);
-  double w = x - length * turns;
-  lengths = static_cast<int>(turns);
-  if (w >= length) {
-    w = 0.0;
-    ++lengths;
-  }
-  return w;
+Eigen::Vector2d position(const io::Packing& p, const mechanics::PeriodicBox& box, std::size_t disc,
+                         mechanics::Image image) {
+  const mechanics::Vector2 t = box.translation(image);
+  return {p.discs[disc].x + t.x, p.discs[disc].y + t.y};
 }
 
 // -(sum over contacts of branch (x) force), the moment whose ratio to the
@@ -81,10 +75,11 @@ ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options,
   return choose(cell, options, options.cell_stress == CellStress::discs ? discs : boundary);
 }
 
-Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Backbone& backbone,
+Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const mechanics::Backbone& backbone,
                        const Embedding& em, const Faces& faces, const Options& options) {
   Measures out;
   const std::size_t n_faces = faces.n_faces();
+  const mechanics::PeriodicBox box = box_of(p);
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);
@@ -104,7 +99,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
         const std::size_t h = faces.walk[w];
         const HalfEdgeView v = view(p, net, em, h);
-        const Eigen::Vector2d at = position(p, em.source[h], faces.source_image[h]);
+        const Eigen::Vector2d at = position(p, box, em.source[h], faces.source_image[h]);
         centres_polygon.push_back(at);
         contacts_polygon.push_back(at + v.arm);
         boundary_moment -= v.branch * v.force.transpose();
@@ -113,12 +108,14 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       Eigen::Vector2d sum{0, 0};
       for (const Eigen::Vector2d& c : contacts_polygon) sum += c;
       walk_centre[f] = sum / static_cast<double>(cell.order);
-      cell.centre = {wrap(walk_centre[f].x(), p.lx, cell.walk_frame.x), wrap(walk_centre[f].y(), p.ly, cell.walk_frame.y)};
+      const mechanics::WrappedPoint centre = box.wrap(walk_centre[f].x(), walk_centre[f].y());
+      cell.centre = {centre.position.x, centre.position.y};
+      cell.walk_frame = centre.image;
       cell.area = signed_area(centres_polygon);
       // A topological disc: the walk closes on the torus and goes around the
       // face counterclockwise. The walk around the outside of a backbone that
       // does not wrap the box closes too, but clockwise (or with zero area).
-      cell.contractible = faces.net_image[f] == Image{} && cell.area > 0;
+      cell.contractible = faces.net_image[f] == mechanics::Image{} && cell.area > 0;
       cell.shape_centres = second_moment_ellipse(centres_polygon);
       cell.shape_contacts = second_moment_ellipse(contacts_polygon);
       if (options.cell_shape == CellShape::conic)
@@ -140,7 +137,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       const auto g = static_cast<std::size_t>(gi);
       DiscMeasures& disc = out.discs[g];
       disc.z = backbone.z[g];
-      disc.rattler = !backbone.in_backbone[g];
+      disc.rattler = !backbone.member[g];
       if (disc.rattler) continue;
       disc_polygon.clear();
       Eigen::Vector2d net_force{0, 0};
@@ -151,7 +148,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
         // The cell to the left of h lies between h and the next contact
         // counterclockwise.
         disc_polygon.push_back(v.arm);
-        disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, g, faces.source_image[h]));
+        disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, box, g, faces.source_image[h]));
         disc.moment -= v.arm * v.force.transpose();
         net_force += v.force;
         torque += v.arm.x() * v.force.y() - v.arm.y() * v.force.x();
@@ -162,11 +159,10 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
       disc.net_force = net_force.norm();
     }
   }
-  double area_sum = 0, max_net_force = 0;
+  double area_sum = 0;
   for (const DiscMeasures& disc : out.discs) {
     if (disc.rattler) continue;
     area_sum += disc.area;
-    max_net_force = std::max(max_net_force, disc.net_force);
     if (disc.torque_residual > out.invariants.max_torque_residual)
       out.invariants.max_torque_residual = disc.torque_residual;
   }
@@ -212,7 +208,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
   }
 
   // System stresses and invariants.
-  const double box_area = p.lx * p.ly;
+  const double box_area = box.area();
   out.system_stress = contact_moment(net, nullptr) / box_area;
   const Eigen::Matrix2d backbone_moment = contact_moment(net, &backbone.edges);
   out.system_stress_backbone = backbone_moment / box_area;
@@ -225,14 +221,14 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Ba
   inv.twice_edges = 2 * backbone.edges.size();
   inv.area_sum_residual = std::abs(area_sum - box_area) / box_area;
   inv.stress_sum_residual = (disc_moment_sum - backbone_moment).norm() / backbone_moment.norm();
-  double force_sum = 0;
-  for (std::size_t k : backbone.edges) force_sum += net.edges[k].force.norm();
-  inv.max_net_force_ratio =
-      backbone.edges.empty() ? NAN : max_net_force / (force_sum / static_cast<double>(backbone.edges.size()));
+  std::vector<double> net_force(out.discs.size()), contact_force(net.edges.size());
+  for (std::size_t g = 0; g < out.discs.size(); ++g) net_force[g] = out.discs[g].net_force;
+  for (std::size_t k : backbone.edges) contact_force[k] = net.edges[k].force.norm();
+  inv.max_net_force_ratio = mechanics::max_net_force_over_mean_force_on_backbone(backbone, net_force, contact_force);
 
   double z_sum = 0, z2_sum = 0;
   for (std::size_t g = 0; g < p.discs.size(); ++g)
-    if (backbone.in_backbone[g]) {
+    if (backbone.member[g]) {
       z_sum += backbone.z[g];
       z2_sum += static_cast<double>(backbone.z[g]) * backbone.z[g];
     }

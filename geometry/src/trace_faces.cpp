@@ -16,7 +16,7 @@ Faces trace_faces(const Embedding& em, const std::vector<ContactEdge>& edges) {
   for (std::size_t first = 0; first < n_half; ++first) {
     if (faces.face_of[first] != unvisited) continue;
     const std::size_t f = faces.n_faces();
-    Image image;
+    mechanics::Image image;
     std::size_t h = first;
     do {
       faces.face_of[h] = f;

@@ -43,8 +43,12 @@ std::vector<Eigen::Vector2d> images_in_box(const io::Packing& p, Eigen::Vector2d
   std::vector<Eigen::Vector2d> shifts;
   const int x0 = static_cast<int>(std::ceil(-hi.x() / p.lx)), x1 = static_cast<int>(std::floor((p.lx - lo.x()) / p.lx));
   const int y0 = static_cast<int>(std::ceil(-hi.y() / p.ly)), y1 = static_cast<int>(std::floor((p.ly - lo.y()) / p.ly));
+  const mechanics::PeriodicBox box = box_of(p);
   for (int ix = x0; ix <= x1; ++ix)
-    for (int iy = y0; iy <= y1; ++iy) shifts.emplace_back(ix * p.lx, iy * p.ly);
+    for (int iy = y0; iy <= y1; ++iy) {
+      const mechanics::Vector2 t = box.translation(mechanics::Image{ix, iy});
+      shifts.emplace_back(t.x, t.y);
+    }
   return shifts;
 }
 
@@ -53,6 +57,7 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
   for (const io::Disc& disc : p.discs) mean_r += disc.r;
   mean_r /= static_cast<double>(p.discs.size());
   const double stroke = 0.06 * mean_r;
+  const mechanics::PeriodicBox box = box_of(p);
   // The legend keeps a readable size however many discs the box holds.
   const double unit = std::max(mean_r, 0.025 * std::max(p.lx, p.ly));
   const double margin = 2 * unit, size = 1.5 * unit, font = 1.2 * unit;
@@ -78,12 +83,13 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
     const CellMeasures& cell = d.measures.cells[c];
     if (!cell.contractible) continue;
     polygon.clear();
-    const Eigen::Vector2d to_box(-cell.walk_frame.x * p.lx, -cell.walk_frame.y * p.ly);
+    const mechanics::Vector2 frame = box.translation(cell.walk_frame);
+    const Eigen::Vector2d to_box(-frame.x, -frame.y);
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
     for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w) {
       const std::size_t g = d.embedding.source[d.faces.walk[w]];
-      const Image im = d.faces.source_image[d.faces.walk[w]];
-      const Eigen::Vector2d v = Eigen::Vector2d(p.discs[g].x + im.x * p.lx, p.discs[g].y + im.y * p.ly) + to_box;
+      const mechanics::Vector2 t = box.translation(d.faces.source_image[d.faces.walk[w]]);
+      const Eigen::Vector2d v = Eigen::Vector2d(p.discs[g].x + t.x, p.discs[g].y + t.y) + to_box;
       polygon.push_back(v);
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);

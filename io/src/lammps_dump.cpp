@@ -328,20 +328,23 @@ bool nearest_shift(double target, double offset, double length, int& shift) {
 // Shifts s (in box lengths) for which |offset + (sx lx, sy ly)| < reach;
 // for a disc and its own images (`self`, offset zero) s != 0, one of each
 // pair +-s. Fails when reach exceeds 10 box lengths.
-std::vector<std::pair<int, int>> images_within(double offset_x, double offset_y, double reach, bool self,
+std::vector<mechanics::Image> images_within(double offset_x, double offset_y, double reach, bool self,
                                                const Packing& packing, const LineReader& reader,
                                                const std::string& what) {
   if (reach > 10 * packing.lx || reach > 10 * packing.ly)
     reader.fail(what + " span more than 10 box lengths: map dx,dy in the contact columns");
-  std::vector<std::pair<int, int>> images;
+  const mechanics::PeriodicBox box(packing.lx, packing.ly);
+  std::vector<mechanics::Image> images;
   const int lo_x = static_cast<int>(std::ceil((-reach - offset_x) / packing.lx));
   const int hi_x = static_cast<int>(std::floor((reach - offset_x) / packing.lx));
   const int lo_y = static_cast<int>(std::ceil((-reach - offset_y) / packing.ly));
   const int hi_y = static_cast<int>(std::floor((reach - offset_y) / packing.ly));
   for (int sx = lo_x; sx <= hi_x; ++sx)
     for (int sy = lo_y; sy <= hi_y; ++sy) {
-      if (self && std::make_pair(sx, sy) <= std::make_pair(0, 0)) continue;
-      if (std::hypot(offset_x + sx * packing.lx, offset_y + sy * packing.ly) < reach) images.emplace_back(sx, sy);
+      const mechanics::Image image{sx, sy};
+      if (self && !(mechanics::Image{} < image)) continue;
+      const mechanics::Vector2 t = box.translation(image);
+      if (std::hypot(offset_x + t.x, offset_y + t.y) < reach) images.push_back(image);
     }
   return images;
 }
@@ -358,8 +361,8 @@ void image_without_branch(const Packing& packing, Contact& contact, const LineRe
   const double reach = a.r + b.r;
   const double offset_x = b.x - a.x, offset_y = b.y - a.y;
   if (contact.i != contact.j) {
-    contact.sx = static_cast<int>(std::round(-offset_x / packing.lx));
-    contact.sy = static_cast<int>(std::round(-offset_y / packing.ly));
+    contact.image.x = static_cast<int>(std::round(-offset_x / packing.lx));
+    contact.image.y = static_cast<int>(std::round(-offset_y / packing.ly));
     // Beyond half a box no second image can be within reach.
     if (2 * reach < packing.lx && 2 * reach < packing.ly) return;
     const std::string pair = "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id);
@@ -375,10 +378,9 @@ void image_without_branch(const Packing& packing, Contact& contact, const LineRe
   if (images.size() > 1)
     reader.fail(atom + " overlaps " + std::to_string(images.size()) +
                 " of its own periodic images: map dx,dy in the contact columns to tell which one each row is");
-  auto [sx, sy] = images[0];
-  const bool repulsive = contact.fx * sx * packing.lx + contact.fy * sy * packing.ly < 0;
-  contact.sx = repulsive ? sx : -sx;
-  contact.sy = repulsive ? sy : -sy;
+  const mechanics::Vector2 t = mechanics::PeriodicBox(packing.lx, packing.ly).translation(images[0]);
+  const bool repulsive = contact.fx * t.x + contact.fy * t.y < 0;
+  contact.image = repulsive ? images[0] : -images[0];
 }
 
 ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const ContactColumns& columns,
@@ -430,9 +432,10 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
     if (has_branch) {
       const double dx = evaluate(dx_sum, fields, header, reader, "dx");
       const double dy = evaluate(dy_sum, fields, header, reader, "dy");
-      if (!nearest_shift(dx, offset_x, packing.lx, contact.sx) || !nearest_shift(dy, offset_y, packing.ly, contact.sy))
+      if (!nearest_shift(dx, offset_x, packing.lx, contact.image.x) || !nearest_shift(dy, offset_y, packing.ly, contact.image.y))
         reader.fail("branch vector of " + pair() + " is far beyond the box");
-      const double miss = std::hypot(offset_x + contact.sx * packing.lx - dx, offset_y + contact.sy * packing.ly - dy);
+      const mechanics::Vector2 t = mechanics::PeriodicBox(packing.lx, packing.ly).translation(contact.image);
+      const double miss = std::hypot(offset_x + t.x - dx, offset_y + t.y - dy);
       if (miss > 0.1 * (a.r + b.r))
         reader.fail("branch vector (" + std::to_string(dx) + ", " + std::to_string(dy) + ") matches no periodic image of " +
                     pair() + " (off by " + std::to_string(miss) +
@@ -440,7 +443,7 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
     } else {
       image_without_branch(packing, contact, reader);
     }
-    if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
+    if (contact.i == contact.j && contact.image == mechanics::Image{})
       reader.fail("atom " + std::to_string(a.id) + " is paired with itself with a zero branch vector");
     snapshot.contacts.push_back(contact);
   }

@@ -149,8 +149,8 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
     contact.line = reader.line_number();
     contact.i = disc_index(fields[at[c_i]], "i");
     contact.j = disc_index(fields[at[c_j]], "j");
-    contact.sx = static_cast<int>(parse_image_shift(reader, fields[at[c_sx]], "contact sx"));
-    contact.sy = static_cast<int>(parse_image_shift(reader, fields[at[c_sy]], "contact sy"));
+    contact.image.x = static_cast<int>(parse_image_shift(reader, fields[at[c_sx]], "contact sx"));
+    contact.image.y = static_cast<int>(parse_image_shift(reader, fields[at[c_sy]], "contact sy"));
     contact.fx = detail::parse_real(reader, fields[at[c_fx]], "contact fx");
     contact.fy = detail::parse_real(reader, fields[at[c_fy]], "contact fy");
     if (has_points) {
@@ -158,7 +158,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
       contact.px = detail::parse_real(reader, fields[at[c_px]], "contact px");
       contact.py = detail::parse_real(reader, fields[at[c_py]], "contact py");
     }
-    if (contact.i == contact.j && contact.sx == 0 && contact.sy == 0)
+    if (contact.i == contact.j && contact.image == mechanics::Image{})
       reader.fail(detail::describe_contact(packing, contact) + " joins a disc to itself without an image shift");
     packing.contacts.push_back(contact);
   }
@@ -338,7 +338,7 @@ void write_native_packing(const Packing& packing, std::ostream& out) {
     for (const Contact& c : packing.contacts) all_points = all_points && c.has_point;
     out << "contacts " << packing.contacts.size() << " i j sx sy fx fy" << (all_points ? " px py" : "") << '\n';
     for (const Contact& c : packing.contacts) {
-      row.integer(packing.discs[c.i].id).integer(packing.discs[c.j].id).integer(c.sx).integer(c.sy);
+      row.integer(packing.discs[c.i].id).integer(packing.discs[c.j].id).integer(c.image.x).integer(c.image.y);
       row.real(c.fx).real(c.fy);
       if (all_points) row.real(c.px).real(c.py);
       row.end_row();

@@ -10,46 +10,35 @@
 namespace cellstress::io::detail {
 namespace {
 
-// Moves x into [0, length) by a whole number of lengths and returns that
-// number (x_new = x_old - shift * length), or false if it is too large.
-bool wrap_coordinate(double& x, double length, int& shift) {
-  double k = std::floor(x / length);
-  if (!(std::fabs(k) <= max_wrap_box_lengths)) return false;
-  x -= k * length;
-  // Rounding can leave x just outside [0, length).
-  if (x < 0) {
-    x += length;
-    k -= 1;
-  }
-  if (x >= length) {
-    x -= length;
-    k += 1;
-  }
-  shift = static_cast<int>(k);
-  return true;
-}
+// Whether a centre at x is close enough to the box to be wrapped.
+bool within_wrap_range(double x, double length) { return std::fabs(std::floor(x / length)) <= max_wrap_box_lengths; }
 
 }  // namespace
 
 void wrap_discs_into_box(Packing& packing, const std::string& file) {
   const std::size_t n = packing.discs.size();
-  std::vector<int> shift_x(n, 0), shift_y(n, 0);
+  const mechanics::PeriodicBox box(packing.lx, packing.ly);
+  std::vector<mechanics::Image> moved_by(n);
   std::size_t moved = 0;
   for (std::size_t k = 0; k < n; ++k) {
     Disc& disc = packing.discs[k];
-    if (!wrap_coordinate(disc.x, packing.lx, shift_x[k]) || !wrap_coordinate(disc.y, packing.ly, shift_y[k]))
+    if (!within_wrap_range(disc.x, packing.lx) || !within_wrap_range(disc.y, packing.ly))
       throw InputError(file, disc.line,
                        "disc " + std::to_string(disc.id) + " lies more than 1e6 box lengths outside the box");
-    if (shift_x[k] != 0 || shift_y[k] != 0) ++moved;
+    const mechanics::WrappedPoint wrapped = box.wrap(disc.x, disc.y);
+    disc.x = wrapped.position.x;
+    disc.y = wrapped.position.y;
+    moved_by[k] = wrapped.image;
+    if (wrapped.image != mechanics::Image{}) ++moved;
   }
   if (moved == 0) return;
   for (Contact& contact : packing.contacts) {
     // d = x_j + s L - x_i is kept: x_i and x_j moved by -k_i L and -k_j L.
-    contact.sx += shift_x[contact.j] - shift_x[contact.i];
-    contact.sy += shift_y[contact.j] - shift_y[contact.i];
+    contact.image = contact.image + moved_by[contact.j] - moved_by[contact.i];
     if (contact.has_point) {
-      contact.px -= shift_x[contact.i] * packing.lx;
-      contact.py -= shift_y[contact.i] * packing.ly;
+      const mechanics::Vector2 t = box.translation(moved_by[contact.i]);
+      contact.px -= t.x;
+      contact.py -= t.y;
     }
   }
   packing.notes.push_back(moved == 1 ? "1 disc lay outside the box and was wrapped into it"
@@ -61,8 +50,8 @@ std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const s
   using Key = std::tuple<std::size_t, std::size_t, int, int>;
   const auto key_of = [&](std::size_t k) {
     const Contact& c = contacts[k];
-    const bool forward = c.i < c.j || (c.i == c.j && std::make_pair(c.sx, c.sy) > std::make_pair(0, 0));
-    return forward ? Key{c.i, c.j, c.sx, c.sy} : Key{c.j, c.i, -c.sx, -c.sy};
+    const bool forward = c.i < c.j || (c.i == c.j && mechanics::Image{} < c.image);
+    return forward ? Key{c.i, c.j, c.image.x, c.image.y} : Key{c.j, c.i, -c.image.x, -c.image.y};
   };
   // Bucket the contacts by the first disc of their key (counting sort), then
   // sort each bucket's few entries by key and list position.
@@ -89,7 +78,7 @@ std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const s
 
 std::string describe_contact(const Packing& packing, const Contact& contact) {
   return "contact " + std::to_string(packing.discs[contact.i].id) + "-" + std::to_string(packing.discs[contact.j].id) +
-         " image (" + std::to_string(contact.sx) + "," + std::to_string(contact.sy) + ")";
+         " image (" + std::to_string(contact.image.x) + "," + std::to_string(contact.image.y) + ")";
 }
 
 }  // namespace cellstress::io::detail

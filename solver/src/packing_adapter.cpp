@@ -98,8 +98,7 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
       io::Contact c;
       c.i = out_index[i];
       c.j = out_index[j];
-      c.sx = e.psx[p] + wx[j] - wx[i];
-      c.sy = e.psy[p] + wy[j] - wy[i];
+      c.image = {e.psx[p] + wx[j] - wx[i], e.psy[p] + wy[j] - wy[i]};
       c.fx = e.pout[p].fx;
       c.fy = e.pout[p].fy;
       c.has_point = true;

@@ -28,7 +28,7 @@ std::set<std::tuple<std::size_t, std::size_t, int, int>> brute_force_contacts(co
 
 std::set<std::tuple<std::size_t, std::size_t, int, int>> as_set(const ContactNetwork& net) {
   std::set<std::tuple<std::size_t, std::size_t, int, int>> found;
-  for (const ContactEdge& e : net.edges) found.insert({e.i, e.j, e.sx, e.sy});
+  for (const ContactEdge& e : net.edges) found.insert({e.i, e.j, e.image.x, e.image.y});
   EXPECT_EQ(found.size(), net.edges.size()) << "a contact found twice";
   return found;
 }
@@ -127,8 +127,7 @@ TEST(ListedContacts, ForcesOnTheWrongDiscLeaveNoBackboneAndSaySo) {
     io::Contact c;
     c.i = e.i;
     c.j = e.j;
-    c.sx = e.sx;
-    c.sy = e.sy;
+    c.image = e.image;
     c.fx = -e.force.x();
     c.fy = -e.force.y();
     p.contacts.push_back(c);
@@ -174,35 +173,6 @@ TEST(Planarity, CollinearContactsAreAnError) {
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
   }
-}
-
-ContactEdge edge(std::size_t i, std::size_t j, int sx = 0, int sy = 0) {
-  ContactEdge e;
-  e.i = i;
-  e.j = j;
-  e.sx = sx;
-  e.sy = sy;
-  return e;
-}
-
-TEST(Backbone, RepeatedRemovalThenLargestComponent) {
-  // Triangle 0-1-2 with a chain 2-3-4 hanging off it; square 5-6-7-8 with
-  // a diagonal 5-7; disc 9 alone but touching its own image.
-  const std::vector<ContactEdge> edges = {edge(0, 1), edge(1, 2), edge(2, 0), edge(2, 3), edge(3, 4),
-                                          edge(5, 6), edge(6, 7), edge(7, 8), edge(8, 5), edge(5, 7),
-                                          edge(9, 9, 1, 0)};
-  const Backbone b = find_backbone(10, edges, 2);
-  // 4 goes (1 contact), then 3; the square is larger than the triangle.
-  EXPECT_EQ(b.n_discs, 4u);
-  for (std::size_t g : {5, 6, 7, 8}) EXPECT_TRUE(b.in_backbone[g]);
-  EXPECT_EQ(b.edges, (std::vector<std::size_t>{5, 6, 7, 8, 9}));
-  EXPECT_EQ(b.z[5], 3);
-  EXPECT_EQ(b.z[6], 2);
-  EXPECT_EQ(b.z[9], 2);  // a self-contact counts 2; it survives threshold 2 but is a component of one
-  EXPECT_EQ(b.z[4], 1);
-  // Threshold 3: the square loses 6 and 8, then 5 and 7 are left with one
-  // contact each; the self-touching disc goes too: nothing is left.
-  EXPECT_EQ(find_backbone(10, edges, 3).n_discs, 0u);
 }
 
 }  // namespace

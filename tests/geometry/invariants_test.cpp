@@ -111,8 +111,7 @@ TEST(ListedForces, IdentitiesHoldAndTheImbalanceShows) {
     io::Contact c;
     c.i = e.i;
     c.j = e.j;
-    c.sx = e.sx;
-    c.sy = e.sy;
+    c.image = e.image;
     c.fx = f.x();
     c.fy = f.y();
     c.line = static_cast<long>(p.contacts.size()) + 10;

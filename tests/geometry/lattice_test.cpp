@@ -294,7 +294,7 @@ TEST(SelfContact, OneDiscTouchingItsFourImagesIsOneSquareCell) {
   for (const ContactEdge& e : d.network.edges) {
     EXPECT_EQ(e.i, 0u);
     EXPECT_EQ(e.j, 0u);
-    EXPECT_EQ(std::abs(e.sx) + std::abs(e.sy), 1);
+    EXPECT_EQ(std::abs(e.image.x) + std::abs(e.image.y), 1);
   }
   expect_exact_invariants(d);
   EXPECT_EQ(d.measures.discs[0].z, 4);
@@ -403,7 +403,7 @@ TEST(TwoImages, TwoDiscsTouchingThroughTwoImagesHaveTwoEdges) {
   p.discs.push_back(io::Disc{1, 0.2 + 0.99, 1.0, 0.5});
   const CellDecomposition d = analyse(p);
   ASSERT_EQ(d.network.edges.size(), 2u);
-  EXPECT_NE(d.network.edges[0].sx, d.network.edges[1].sx);
+  EXPECT_NE(d.network.edges[0].image.x, d.network.edges[1].image.x);
   EXPECT_EQ(d.measures.discs[0].z, 2);
   EXPECT_EQ(d.measures.discs[1].z, 2);
   EXPECT_EQ(d.measures.invariants.n_noncontractible_faces, 2u);

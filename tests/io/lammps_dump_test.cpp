@@ -118,12 +118,12 @@ TEST(LammpsDump, TinyPairReadsToTheExpectedPacking) {
     const Expected& e = expected[k];
     EXPECT_EQ(p.discs[c.i].id, e.i) << k;
     EXPECT_EQ(p.discs[c.j].id, e.j) << k;
-    EXPECT_EQ(c.sx, e.sx) << k;
-    EXPECT_EQ(c.sy, e.sy) << k;
+    EXPECT_EQ(c.image.x, e.sx) << k;
+    EXPECT_EQ(c.image.y, e.sy) << k;
     EXPECT_DOUBLE_EQ(c.fx, e.fx) << k;
     EXPECT_DOUBLE_EQ(c.fy, e.fy) << k;
-    EXPECT_NEAR(p.discs[c.j].x + c.sx * p.lx - p.discs[c.i].x, e.dx, 1e-14) << k;
-    EXPECT_NEAR(p.discs[c.j].y + c.sy * p.ly - p.discs[c.i].y, e.dy, 1e-14) << k;
+    EXPECT_NEAR(p.discs[c.j].x + c.image.x * p.lx - p.discs[c.i].x, e.dx, 1e-14) << k;
+    EXPECT_NEAR(p.discs[c.j].y + c.image.y * p.ly - p.discs[c.i].y, e.dy, 1e-14) << k;
     EXPECT_EQ(c.line, e.line) << k;
     EXPECT_FALSE(c.has_point);
   }
@@ -149,14 +149,14 @@ TEST(LammpsDump, SelfContactWithoutBranchColumnsTakesTheRepulsiveImage) {
   ASSERT_EQ(without.contacts.size(), with.contacts.size());
   for (std::size_t k = 0; k < with.contacts.size(); ++k) {
     const Contact &a = without.contacts[k], &b = with.contacts[k];
-    EXPECT_EQ(std::tie(a.i, a.j, a.sx, a.sy, a.fx, a.fy), std::tie(b.i, b.j, b.sx, b.sy, b.fx, b.fy)) << k;
+    EXPECT_EQ(std::tie(a.i, a.j, a.image.x, a.image.y, a.fx, a.fy), std::tie(b.i, b.j, b.image.x, b.image.y, b.fx, b.fy)) << k;
   }
   // The same row with the force reversed (attractive through +y) means the image at -y.
   for (auto [force_y, image_y] : {std::pair{-3, 1}, {3, -1}}) {
     Packing packing = read_atoms(atom_snapshot("5 1 1 1 0 2.6\n"));  // 10 x 5 box: overlaps its y images only
     read_contacts(contact_snapshot("5 5 0.5 " + std::to_string(force_y) + "\n"), packing);
     ASSERT_EQ(packing.contacts.size(), 1u);
-    EXPECT_EQ(std::make_pair(packing.contacts[0].sx, packing.contacts[0].sy), std::make_pair(0, image_y));
+    EXPECT_EQ(std::make_pair(packing.contacts[0].image.x, packing.contacts[0].image.y), std::make_pair(0, image_y));
   }
 }
 
@@ -188,9 +188,9 @@ TEST(LammpsDump, BranchColumnsPickTheImageBetweenTwoPossibleOnes) {
   read_contacts(contact_snapshot("1 2 -1 0 1 0\n1 2 0 -1 1 5\n2 1 0 -1 -1 5\n", 0, "c_p[1] c_p[2] c_f[1] c_f[2] c_d[1] c_d[2]"),
                 packing, "i=c_p[1],j=c_p[2],fx=c_f[1],fy=c_f[2],dx=c_d[1],dy=c_d[2]");
   ASSERT_EQ(packing.contacts.size(), 3u);
-  EXPECT_EQ(std::make_pair(packing.contacts[0].sx, packing.contacts[0].sy), std::make_pair(0, 0));
-  EXPECT_EQ(std::make_pair(packing.contacts[1].sx, packing.contacts[1].sy), std::make_pair(0, 1));
-  EXPECT_EQ(std::make_pair(packing.contacts[2].sx, packing.contacts[2].sy), std::make_pair(0, 1));
+  EXPECT_EQ(std::make_pair(packing.contacts[0].image.x, packing.contacts[0].image.y), std::make_pair(0, 0));
+  EXPECT_EQ(std::make_pair(packing.contacts[1].image.x, packing.contacts[1].image.y), std::make_pair(0, 1));
+  EXPECT_EQ(std::make_pair(packing.contacts[2].image.x, packing.contacts[2].image.y), std::make_pair(0, 1));
   // The same pair through one image twice is one contact listed twice.
   expect_input_error(
       [&] {
@@ -235,8 +235,8 @@ Packing expect_lammps_forces_add_up(const std::string& stem) {
     sum[c.j].first -= c.fx, sum[c.j].second -= c.fy;
     mean_force += std::hypot(c.fx, c.fy) / p.contacts.size();
     // Only touching pairs ("cutoff radius"), through the right image.
-    const double dx = p.discs[c.j].x + c.sx * p.lx - p.discs[c.i].x;
-    const double dy = p.discs[c.j].y + c.sy * p.ly - p.discs[c.i].y;
+    const double dx = p.discs[c.j].x + c.image.x * p.lx - p.discs[c.i].x;
+    const double dy = p.discs[c.j].y + c.image.y * p.ly - p.discs[c.i].y;
     EXPECT_LT(std::hypot(dx, dy), p.discs[c.i].r + p.discs[c.j].r);
     EXPECT_LT(c.fx * dx + c.fy * dy, 0.0);
   }
@@ -263,7 +263,7 @@ TEST(LammpsDump, RecipeOutputWithASelfContact) {
   const Contact& self = p.contacts[1];
   EXPECT_EQ(self.i, self.j);
   EXPECT_EQ(p.discs[self.i].id, 1);
-  EXPECT_EQ(std::make_pair(self.sx, self.sy), std::make_pair(0, 1));
+  EXPECT_EQ(std::make_pair(self.image.x, self.image.y), std::make_pair(0, 1));
   EXPECT_DOUBLE_EQ(self.fy, -100.00000000000009);  // normal part: kn * overlap 0.1
   EXPECT_DOUBLE_EQ(self.fx, 2.3990597821202888);   // tangential part, from the spin
 }
@@ -352,8 +352,8 @@ TEST(LammpsContactDump, MinimumImageAcrossTheBoundary) {
   Packing packing = read_atoms(three_atoms);  // disc 3 at x = 9.5 touches disc 1 at x = 1 through x = 0
   read_contacts(contact_snapshot("3 1 -1 0\n"), packing);
   ASSERT_EQ(packing.contacts.size(), 1u);
-  EXPECT_EQ(packing.contacts[0].sx, 1);
-  EXPECT_EQ(packing.contacts[0].sy, 0);
+  EXPECT_EQ(packing.contacts[0].image.x, 1);
+  EXPECT_EQ(packing.contacts[0].image.y, 0);
 }
 
 TEST(LammpsContactDumpErrors, UnknownAtomAndColumn) {

@@ -40,10 +40,10 @@ Packing awkward_packing() {
              {-3, std::nextafter(10.0 / 3.0, 0.0), 0.0, 1.2345678901234567, 1e300, -2.5e-17, 3.0},
              {1000000000000, 1.5, 6.999999999999999, 0.667, 0, 0, 0}};
   Contact self;
-  self.i = 0, self.j = 0, self.sx = 1, self.sy = 0, self.fx = -1e-7, self.fy = 0.1;
+  self.i = 0, self.j = 0, self.image.x = 1, self.image.y = 0, self.fx = -1e-7, self.fy = 0.1;
   self.has_point = true, self.px = 0.1 + 1.0 / 3.0, self.py = 0.2;
   Contact pair;
-  pair.i = 1, pair.j = 2, pair.sx = 0, pair.sy = -1, pair.fx = 2.0 / 3.0, pair.fy = -tiny;
+  pair.i = 1, pair.j = 2, pair.image.x = 0, pair.image.y = -1, pair.fx = 2.0 / 3.0, pair.fy = -tiny;
   pair.has_point = true, pair.px = 3.0, pair.py = -0.5;
   p.contacts = {self, pair};
   return p;
@@ -73,7 +73,7 @@ TEST(NativeFormat, RoundTripIsBitExact) {
   ASSERT_EQ(back.contacts.size(), original.contacts.size());
   for (std::size_t k = 0; k < original.contacts.size(); ++k) {
     const Contact &a = original.contacts[k], &b = back.contacts[k];
-    EXPECT_EQ(std::tie(b.i, b.j, b.sx, b.sy, b.has_point), std::tie(a.i, a.j, a.sx, a.sy, a.has_point));
+    EXPECT_EQ(std::tie(b.i, b.j, b.image.x, b.image.y, b.has_point), std::tie(a.i, a.j, a.image.x, a.image.y, a.has_point));
     for (auto [u, v] : {std::pair{a.fx, b.fx}, {a.fy, b.fy}, {a.px, b.px}, {a.py, b.py}})
       EXPECT_TRUE(same_bits(u, v)) << "contact " << k << ": " << u << " vs " << v;
   }
@@ -168,9 +168,9 @@ TEST(NativeFormat, WrapsOutsideDiscsAndKeepsContactBranchVectors) {
   EXPECT_DOUBLE_EQ(p.discs[0].x, 9.5);
   const Contact& c = p.contacts[0];
   EXPECT_EQ(c.i, 1u);
-  EXPECT_EQ(c.sx, -1);
-  EXPECT_EQ(c.sy, 0);
-  EXPECT_DOUBLE_EQ(p.discs[c.j].x + c.sx * p.lx - p.discs[c.i].x, -1.0);
+  EXPECT_EQ(c.image.x, -1);
+  EXPECT_EQ(c.image.y, 0);
+  EXPECT_DOUBLE_EQ(p.discs[c.j].x + c.image.x * p.lx - p.discs[c.i].x, -1.0);
   EXPECT_DOUBLE_EQ(c.px, 0.0);
   ASSERT_EQ(p.notes.size(), 1u);
   EXPECT_EQ(p.notes[0], "2 discs lay outside the box and were wrapped into it");

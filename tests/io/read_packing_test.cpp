@@ -78,7 +78,7 @@ TEST(ReadPackingFile, NativeCopyOfTheLammpsSampleIsIdentical) {
   ASSERT_EQ(native.contacts.size(), lammps.contacts.size());
   for (std::size_t k = 0; k < native.contacts.size(); ++k) {
     const Contact &a = native.contacts[k], &b = lammps.contacts[k];
-    EXPECT_EQ(std::tie(a.i, a.j, a.sx, a.sy, a.fx, a.fy), std::tie(b.i, b.j, b.sx, b.sy, b.fx, b.fy));
+    EXPECT_EQ(std::tie(a.i, a.j, a.image.x, a.image.y, a.fx, a.fy), std::tie(b.i, b.j, b.image.x, b.image.y, b.fx, b.fy));
   }
   EXPECT_TRUE(native.has_forces);
   EXPECT_EQ(*find_metadata(native, "lammps_timestep"), "40000");

@@ -74,6 +74,24 @@ TEST(Backbone, ContactsThroughTwoImagesCountSeparately) {
   EXPECT_EQ(b.edges.size(), 2u);
 }
 
+TEST(Backbone, RepeatedRemovalThenLargestComponent) {
+  // Triangle 0-1-2 with a chain 2-3-4 hanging off it; square 5-6-7-8 with
+  // a diagonal 5-7; disc 9 alone but touching its own image.
+  const std::vector<DiscPair> contacts = {{0, 1}, {1, 2}, {2, 0}, {2, 3}, {3, 4}, {5, 6},
+                                          {6, 7}, {7, 8}, {8, 5}, {5, 7}, {9, 9}};
+  const Backbone b = find_backbone(10, contacts, 2);
+  // 4 goes (1 contact), then 3; the square is larger than the triangle.
+  EXPECT_EQ(members(b), (std::vector<int>{5, 6, 7, 8}));
+  EXPECT_EQ(b.edges, (std::vector<std::size_t>{5, 6, 7, 8, 9}));
+  EXPECT_EQ(b.z[5], 3);
+  EXPECT_EQ(b.z[6], 2);
+  EXPECT_EQ(b.z[9], 2);  // a self-contact counts 2; it survives threshold 2 but is a component of one
+  EXPECT_EQ(b.z[4], 1);
+  // Threshold 3: the square loses 6 and 8, then 5 and 7 are left with one
+  // contact each; the self-touching disc goes too: nothing is left.
+  EXPECT_EQ(find_backbone(10, contacts, 3).n_discs, 0u);
+}
+
 TEST(Backbone, NoDiscsNoContacts) {
   const Backbone b = find_backbone(0, {}, 2);
   EXPECT_EQ(b.n_discs, 0u);

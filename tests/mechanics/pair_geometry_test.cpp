@@ -39,6 +39,8 @@ TEST(PairGeometry, BranchNormalTangentOverlapAndArmsOfAPairAcrossTheBoundary) {
   EXPECT_DOUBLE_EQ(9 + g.arm_i * g.nx, 10.5 - g.arm_j * g.nx);
   EXPECT_DOUBLE_EQ(1 + g.arm_i * g.ny, 3 - g.arm_j * g.ny);
   EXPECT_DOUBLE_EQ(9 + g.arm_i * g.nx, 9.825);
+  EXPECT_DOUBLE_EQ(g.contact_x, 0.825);
+  EXPECT_DOUBLE_EQ(g.contact_y, 1.1);
 }
 
 TEST(PairGeometry, EveryLaneGivesTheScalarBits) {
@@ -50,7 +52,8 @@ TEST(PairGeometry, EveryLaneGivesTheScalarBits) {
     for (auto [scalar, lane] : {std::pair{g.distance, lanes.distance[l]}, std::pair{g.nx, lanes.nx[l]},
                                 std::pair{g.ny, lanes.ny[l]}, std::pair{g.tx, lanes.tx[l]}, std::pair{g.ty, lanes.ty[l]},
                                 std::pair{g.overlap, lanes.overlap[l]}, std::pair{g.arm_i, lanes.arm_i[l]},
-                                std::pair{g.arm_j, lanes.arm_j[l]}})
+                                std::pair{g.arm_j, lanes.arm_j[l]}, std::pair{g.contact_x, lanes.contact_x[l]},
+                                std::pair{g.contact_y, lanes.contact_y[l]}})
       EXPECT_EQ(bits(scalar), bits(lane)) << "lane " << l;
   }
 }

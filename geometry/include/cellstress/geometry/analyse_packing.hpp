@@ -3,7 +3,7 @@
 //
 // Input: a packing and the options.
 // Output: the contact network, backbone, embedding, faces and all measures.
-// Stages: build_contact_network, find_backbone, check_planarity,
+// Stages: build_contact_network, mechanics::find_backbone, check_planarity,
 // build_embedding + trace_faces, measure_cells.
 // Throws io::InputError for bad input (a bad listed contact, crossing
 // contacts, an empty backbone), naming the file and, where one applies, the
@@ -12,19 +12,19 @@
 #include <string>
 #include <vector>
 
-#include "cellstress/geometry/backbone.hpp"
 #include "cellstress/geometry/contact_network.hpp"
 #include "cellstress/geometry/embedding.hpp"
 #include "cellstress/geometry/measure_cells.hpp"
 #include "cellstress/geometry/options.hpp"
 #include "cellstress/io/packing.hpp"
+#include "cellstress/mechanics/backbone.hpp"
 
 namespace cellstress::geometry {
 
 struct CellDecomposition {
   Options options;
   ContactNetwork network;
-  Backbone backbone;
+  mechanics::Backbone backbone;
   Embedding embedding;
   Faces faces;
   Measures measures;

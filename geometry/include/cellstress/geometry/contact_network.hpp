@@ -8,7 +8,8 @@
 // forces and options.contacts_from_overlaps is false) each listed contact is
 // validated and kept when its normal force is repulsive; otherwise every
 // overlapping pair, at every periodic image, is found with a cell grid in
-// O(N) and gets the force kn * overlap along the line of centres.
+// O(N) (mechanics::PeriodicCellGrid) and gets the force kn * overlap along
+// the line of centres.
 // Throws io::InputError (file and line of the contact) for a contact naming
 // a missing disc, a disc in contact with itself at the same image, coincident
 // centres, a contact listed twice, or a gap beyond the tolerance.
@@ -20,12 +21,14 @@
 
 #include "cellstress/geometry/options.hpp"
 #include "cellstress/io/packing.hpp"
+#include "cellstress/mechanics/backbone.hpp"
+#include "cellstress/mechanics/box.hpp"
 
 namespace cellstress::geometry {
 
 struct ContactEdge {
   std::size_t i = 0, j = 0;  // disc indices; i == j for a disc touching its own image
-  int sx = 0, sy = 0;        // j's image: branch = x_j + (sx lx, sy ly) - x_i
+  mechanics::Image image;    // j's image: branch = x_j + box.translation(image) - x_i
   Eigen::Vector2d branch{0, 0};  // from the centre of i to the centre of j's image
   Eigen::Vector2d force{0, 0};   // on i from j (compression: along -branch)
   double overlap = 0;            // ri + rj - |branch|; negative for a small gap
@@ -42,9 +45,11 @@ struct ContactNetwork {
 
 ContactNetwork build_contact_network(const io::Packing& packing, const Options& options);
 
-// Distance from the centre of disc i (or of j, for at_j) to the contact
-// point: r - overlap/2 (METHOD.md section 2).
-double contact_arm(const io::Packing& packing, const ContactEdge& edge, bool at_j);
+// The box of a packing.
+inline mechanics::PeriodicBox box_of(const io::Packing& packing) { return {packing.lx, packing.ly}; }
+
+// The discs of every edge, in edge order: the contacts find_backbone takes.
+std::vector<mechanics::DiscPair> disc_pairs(const std::vector<ContactEdge>& edges);
 
 // The file a contact came from, for messages.
 const std::string& contacts_file(const io::Packing& packing);

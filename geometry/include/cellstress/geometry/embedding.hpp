@@ -32,13 +32,6 @@
 
 namespace cellstress::geometry {
 
-// A periodic image, in box lengths.
-struct Image {
-  int x = 0, y = 0;
-  friend bool operator==(Image a, Image b) { return a.x == b.x && a.y == b.y; }
-  friend Image operator+(Image a, Image b) { return {a.x + b.x, a.y + b.y}; }
-};
-
 struct Embedding {
   std::size_t n_discs = 0;
   std::vector<std::size_t> edge_ids;  // network edge of half-edges 2k and 2k+1
@@ -58,9 +51,9 @@ struct Embedding {
   const ContactEdge& edge(const std::vector<ContactEdge>& edges, std::size_t h) const { return edges[edge_ids[h / 2]]; }
   static bool reversed(std::size_t h) { return (h & 1u) != 0; }
   // The target's image relative to the source.
-  Image shift(const std::vector<ContactEdge>& edges, std::size_t h) const {
+  mechanics::Image shift(const std::vector<ContactEdge>& edges, std::size_t h) const {
     const ContactEdge& e = edge(edges, h);
-    return reversed(h) ? Image{-e.sx, -e.sy} : Image{e.sx, e.sy};
+    return reversed(h) ? -e.image : e.image;
   }
   // From the source centre to the target image centre.
   Eigen::Vector2d branch(const std::vector<ContactEdge>& edges, std::size_t h) const {
@@ -76,11 +69,11 @@ struct Faces {
   // Face f's boundary walk is walk[face_start[f] .. face_start[f+1]).
   std::vector<std::size_t> face_start;
   std::vector<std::size_t> walk;          // half-edges, face on the left
-  std::vector<Image> net_image;           // per face: accumulated offset, {0,0} if contractible
+  std::vector<mechanics::Image> net_image;           // per face: accumulated offset, {0,0} if contractible
   std::vector<std::size_t> face_of;       // per half-edge
   // Per half-edge: the image of its source disc in the frame of its face's
   // walk (the walk starts at image {0,0}).
-  std::vector<Image> source_image;
+  std::vector<mechanics::Image> source_image;
 
   std::size_t n_faces() const { return net_image.size(); }
   // The cells on the two sides of embedded edge k (left of half-edges 2k

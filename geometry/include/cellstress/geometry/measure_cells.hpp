@@ -28,12 +28,13 @@
 
 #include <Eigen/Core>
 
-#include "cellstress/geometry/backbone.hpp"
 #include "cellstress/geometry/contact_network.hpp"
 #include "cellstress/geometry/embedding.hpp"
 #include "cellstress/geometry/options.hpp"
 #include "cellstress/geometry/tensor_measures.hpp"
 #include "cellstress/io/packing.hpp"
+#include "cellstress/mechanics/backbone.hpp"
+#include "cellstress/mechanics/box.hpp"
 
 namespace cellstress::geometry {
 
@@ -46,7 +47,7 @@ struct CellMeasures {
   // through the contact points (conic_fitted: where it exists).
   ShapeFit shape_conic;
   SymmetricTensor stress_discs, stress_boundary;
-  Image walk_frame;                // the centre in the walk's frame is centre + walk_frame (lx, ly), up to rounding
+  mechanics::Image walk_frame;     // the centre in the walk's frame is centre + box.translation(walk_frame), up to rounding
   std::uint32_t order = 0;         // number of boundary edges
   bool simple = true;              // no disc met twice
   bool contractible = true;        // a topological disc: net image offset zero and area > 0
@@ -68,7 +69,7 @@ ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options,
                                const PrincipalStress& boundary);
 
 struct DiscMeasures {
-  int z = 0;             // Backbone::z
+  int z = 0;             // mechanics::Backbone::z
   bool rattler = true;
   double area = 0;       // A^g; 0 for rattlers
   Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();  // -sum l (x) f = A^g sigma^g; 0 for rattlers
@@ -104,7 +105,7 @@ struct Measures {
   Invariants invariants;
 };
 
-Measures measure_cells(const io::Packing& packing, const ContactNetwork& network, const Backbone& backbone,
+Measures measure_cells(const io::Packing& packing, const ContactNetwork& network, const mechanics::Backbone& backbone,
                        const Embedding& embedding, const Faces& faces, const Options& options);
 
 }  // namespace cellstress::geometry

@@ -4,10 +4,11 @@
 // Conventions (see data/FORMATS.md):
 // - The box is the rectangle [0, lx) x [0, ly), periodic in both directions.
 // - Disc centres are wrapped into the box.
-// - A contact (i, j, sx, sy) joins disc i to the image of disc j displaced by
-//   (sx * lx, sy * ly): its branch vector is
+// - A contact (i, j, image) joins disc i to the image of disc j displaced by
+//   PeriodicBox(lx, ly).translation(image) = (sx * lx, sy * ly) for
+//   image (sx, sy): its branch vector is
 //       d = (x_j + sx * lx - x_i, y_j + sy * ly - y_i).
-//   A disc touching its own image has i == j and (sx, sy) != (0, 0).
+//   A disc touching its own image has i == j and image != (0, 0).
 // - (fx, fy) is the total contact force (normal + tangential) exerted on
 //   disc i by disc j. Compression makes it point from j towards i.
 
@@ -16,6 +17,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "cellstress/mechanics/box.hpp"
 
 namespace cellstress::io {
 
@@ -29,7 +32,7 @@ struct Disc {
 
 struct Contact {
   std::size_t i = 0, j = 0;  // indices into Packing::discs
-  int sx = 0, sy = 0;        // periodic image of j, in box lengths
+  mechanics::Image image;    // periodic image of j
   double fx = 0, fy = 0;     // force on disc i from disc j
   bool has_point = false;    // whether (px, py) was given
   double px = 0, py = 0;     // contact point, unwrapped, next to disc i

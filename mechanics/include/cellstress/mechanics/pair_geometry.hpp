@@ -7,7 +7,10 @@
 // t = (-ny, nx), overlap delta = ri + rj - |d| (> 0 in contact) and the
 // lever arms ai = ri - delta/2, aj = rj - delta/2: the distances from each
 // centre to the contact point, which lies on the line of centres at
-// centre_i + ai n = centre_j' - aj n.
+// centre_i + ai n = centre_j' - aj n; and that point's offset from centre
+// i. The normal is d times 1/|d| (one division for both components, in
+// the force loops); the contact offset is ai times d / |d| (each component
+// rounded once). The two directions can differ in the last bit.
 //
 // Real is double or Vec4 (lanes.hpp): the engine's four-pair batches and
 // the scalar callers compute the same bits.
@@ -25,6 +28,7 @@ struct PairGeometryOf {
   Real tx, ty;        // tangent (-ny, nx)
   Real overlap;       // ri + rj - |d|
   Real arm_i, arm_j;  // centre to contact point, from i and from j
+  Real contact_x, contact_y;  // contact point - centre i
 };
 using PairGeometry = PairGeometryOf<double>;
 
@@ -56,6 +60,8 @@ template <class Real>
   g.overlap = ri + rj - g.distance;
   g.arm_i = ri - 0.5 * g.overlap;
   g.arm_j = rj - 0.5 * g.overlap;
+  g.contact_x = g.arm_i * (dx / g.distance);
+  g.contact_y = g.arm_i * (dy / g.distance);
   return g;
 }
 
