@@ -4,20 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 
+#include "bits.hpp"
 #include "cellstress/mechanics/contact_law.hpp"
 
 using namespace cellstress::mechanics;
 
 namespace {
-
-std::uint64_t bits(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
 
 LinearCoulombLaw static_law() {
   LinearCoulombLaw law;

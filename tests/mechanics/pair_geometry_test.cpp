@@ -2,20 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <cstring>
+#include <utility>
 
+#include "bits.hpp"
 #include "cellstress/mechanics/pair_geometry.hpp"
 
 using namespace cellstress::mechanics;
-
-namespace {
-std::uint64_t bits(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-}  // namespace
 
 // Disc i (r 1.5) at (9, 1) in a 10 x 10 box; disc j (r 1.25) at (0.5, 3)
 // touches it through the image (1, 0): d = (1.5, 2), |d| = 2.5, overlap 0.25.

@@ -40,14 +40,16 @@ inline Vector2 branch_vector(const PeriodicBox& box, Vector2 centre_i, Vector2 c
 
 // Whether discs at branch d with radii ri, rj overlap (|d| < ri + rj).
 template <class Real>
-[[gnu::always_inline]] inline auto overlapping(Real dx, Real dy, Real ri, Real rj) {
+[[gnu::always_inline]] inline auto overlapping(const Real& dx, const Real& dy, const Real& ri, const Real& rj) {
   const Real reach = ri + rj;
   return dx * dx + dy * dy < reach * reach;
 }
 
-// |d| > 0 is required (coincident centres have no normal).
+// |d| > 0 is required (coincident centres have no normal). (Arguments by
+// reference: passing a Vec4 by value has another ABI with AVX than without.)
 template <class Real>
-[[gnu::always_inline]] inline PairGeometryOf<Real> pair_geometry(Real dx, Real dy, Real ri, Real rj) {
+[[gnu::always_inline]] inline PairGeometryOf<Real> pair_geometry(const Real& dx, const Real& dy, const Real& ri,
+                                                                 const Real& rj) {
   PairGeometryOf<Real> g;
   g.dx = dx;
   g.dy = dy;
