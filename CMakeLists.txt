@@ -79,6 +79,11 @@ if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
 endif()
 
+# Determinism pinned against history (hashes of the programs' outputs).
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/determinism)
+endif()
+
 # study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
 add_subdirectory(apps/study)
 if(CELLSTRESS_TESTS)

@@ -8,7 +8,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev
   libeigen3-dev
   libboost-dev libboost-graph-dev libboost-program-options-dev
-  nlohmann-json3-dev libfmt-dev
+  nlohmann-json3-dev libfmt-dev libxxhash-dev
   libsuitesparse-dev libopenblas0-serial
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core
