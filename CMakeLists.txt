@@ -50,6 +50,9 @@ if(CELLSTRESS_FUZZ)
   return()
 endif()
 
+# cli: what every program shares on its command line (exit codes, usage errors).
+add_subdirectory(apps/cli)
+
 # solver: the DEM engine, the compression protocol and the compress program.
 add_subdirectory(solver)
 add_subdirectory(apps/compress)

@@ -1,6 +1,6 @@
 // cellify FILE [options] -o OUTDIR: cuts a packing into cells and writes
 // cells.csv, discs.csv, cell_neighbours.csv and summary.json
-// (docs/cell-tables.md). Exit status: 0 done, 1 bad input, 2 bad usage.
+// (docs/cell-tables.md). Exit codes: cellstress/cli/cli.hpp.
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -10,10 +10,10 @@
 #include <boost/program_options.hpp>
 #include <omp.h>
 
+#include "cellstress/cli/cli.hpp"
 #include "cellstress/geometry/analyse_packing.hpp"
 #include "cellstress/geometry/write_cell_tables.hpp"
 #include "cellstress/geometry/write_svg.hpp"
-#include "cellstress/io/input_error.hpp"
 #include "cellstress/io/read_packing.hpp"
 #include "cellstress/version.hpp"
 
@@ -22,23 +22,8 @@ using namespace cellstress;
 
 namespace {
 
-constexpr int exit_bad_input = 1;
-constexpr int exit_usage = 2;
-
-struct Usage : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-template <typename Choice>
-Choice pick(const std::string& option, const std::string& value,
-            std::initializer_list<std::pair<const char*, Choice>> choices) {
-  std::string known;
-  for (const auto& [name, choice] : choices) {
-    if (value == name) return choice;
-    known += (known.empty() ? "" : "|") + std::string(name);
-  }
-  throw Usage("--" + option + " must be " + known + ", not '" + value + "'");
-}
+using cli::pick;
+using cli::UsageError;
 
 void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, const std::string& folder) {
   const geometry::Measures& m = d.measures;
@@ -97,32 +82,26 @@ int run(int argc, char** argv) {
   all.add(visible).add_options()("input", po::value(&input));
   po::positional_options_description positional;
   positional.add("input", 1);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw Usage(e.what());
-  }
+  const po::variables_map vm = cli::parse_command_line(argc, argv, all, positional);
   if (vm.count("help")) {
     std::cout << visible << "\n";
-    return 0;
+    return cli::exit_success;
   }
-  if (input.empty()) throw Usage("no packing FILE given");
-  if (folder.empty()) throw Usage("no output folder given (-o OUTDIR)");
+  if (input.empty()) throw UsageError("no packing FILE given");
+  if (folder.empty()) throw UsageError("no output folder given (-o OUTDIR)");
 
   geometry::Options options;
   options.show_progress = true;
   if (vm.count("kn")) {
-    if (!(kn > 0)) throw Usage("--kn must be positive");
+    if (!(kn > 0)) throw UsageError("--kn must be positive");
     options.contacts_from_overlaps = true;
     options.kn = kn;
   }
   if (vm.count("gap-tolerance")) {
-    if (!(gap_tolerance >= 0)) throw Usage("--gap-tolerance must be >= 0");
+    if (!(gap_tolerance >= 0)) throw UsageError("--gap-tolerance must be >= 0");
     options.gap_tolerance = gap_tolerance;
   }
-  if (rattler_threshold < 0) throw Usage("--rattler-threshold must be >= 0");
+  if (rattler_threshold < 0) throw UsageError("--rattler-threshold must be >= 0");
   options.rattler_threshold = rattler_threshold;
   options.cell_stress = pick<geometry::CellStress>(
       "cell-stress", cell_stress, {{"discs", geometry::CellStress::discs}, {"boundary", geometry::CellStress::boundary}});
@@ -145,7 +124,7 @@ int run(int argc, char** argv) {
   geometry::write_cell_tables(packing, decomposition, folder);
   if (!svg.empty()) geometry::write_svg(packing, decomposition, svg, fill);
   print_summary(packing, decomposition, folder);
-  return 0;
+  return cli::exit_success;
 }
 
 }  // namespace
@@ -156,13 +135,5 @@ int main(int argc, char** argv) {
   // (OMP_DYNAMIC), the runtime fits the number of threads to the idle cores
   // (by the load average). The tables are the same for any number.
   if (!std::getenv("OMP_DYNAMIC")) omp_set_dynamic(1);
-  try {
-    return run(argc, argv);
-  } catch (const Usage& e) {
-    std::cerr << "cellify: " << e.what() << "\n(cellify --help lists the options)\n";
-    return exit_usage;
-  } catch (const std::exception& e) {
-    std::cerr << "cellify: " << e.what() << "\n";
-    return exit_bad_input;
-  }
+  return cli::run_program("cellify", [&] { return run(argc, argv); });
 }

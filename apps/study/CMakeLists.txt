@@ -5,4 +5,4 @@ target_include_directories(cellstress_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cellstress_study PUBLIC cellstress::io cellstress_version PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(study main.cpp)
-target_link_libraries(study PRIVATE cellstress_study Boost::program_options)
+target_link_libraries(study PRIVATE cellstress_study cellstress::cli)

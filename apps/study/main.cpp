@@ -11,6 +11,7 @@
 #include <iostream>
 #include <thread>
 
+#include "cellstress/cli/cli.hpp"
 #include "job_runner.hpp"
 #include "study_plan.hpp"
 #include "study_report.hpp"
@@ -18,6 +19,7 @@
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
 using namespace cellstress::study;
+namespace cli = cellstress::cli;
 
 namespace {
 
@@ -34,9 +36,7 @@ std::string own_directory() {
   return error ? "." : self.parent_path().string();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   StudyConfig config;
   std::string protocols, mus;
   po::options_description options(
@@ -63,57 +63,51 @@ int main(int argc, char** argv) {
       ("bin-dir", po::value(&config.bin_dir)->default_value(own_directory()),
        "folder holding compress, cellify and stresscorr")
       ("out,o", po::value(&config.out_dir), "output folder (required)");
-  po::variables_map vm;
+  const po::variables_map vm = cli::parse_command_line(argc, argv, options);
+  if (vm.count("help")) {
+    std::cout << options << "\n";
+    return cli::exit_success;
+  }
+  if (config.out_dir.empty()) throw cli::UsageError("-o OUTDIR is required");
+  config.protocols = split_list(protocols);
+  config.mus = split_list(mus);
   try {
-    po::store(po::parse_command_line(argc, argv, options), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << options << "\n";
-      return 0;
-    }
-    if (config.out_dir.empty()) throw std::invalid_argument("-o OUTDIR is required");
-    config.protocols = split_list(protocols);
-    config.mus = split_list(mus);
     config = resolve_preset(config);
-  } catch (const std::exception& e) {
-    std::cerr << "study: " << e.what() << "\n(see study --help)\n";
-    return 2;
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
   }
   for (const char* program : {"compress", "cellify", "stresscorr"}) {
     const fs::path path = fs::path(config.bin_dir) / program;
-    if (::access(path.c_str(), X_OK) != 0) {
-      std::cerr << "study: " << path.string() << " is not an executable program (see --bin-dir)\n";
-      return 2;
-    }
+    if (::access(path.c_str(), X_OK) != 0)
+      throw cli::UsageError(path.string() + " is not an executable program (see --bin-dir)");
   }
 
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
 
-  try {
-    fs::create_directories(config.out_dir);
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<Job> jobs = plan_study(config);
-    std::cerr << "[study] " << config.protocols.size() * config.mus.size() << " systems x " << config.seeds
-              << " seeds, N = " << config.n_discs << ", " << jobs.size() << " jobs, " << config.jobs
-              << " at once, into " << config.out_dir << "\n";
-    const std::vector<JobResult> results = run_jobs(jobs, config.jobs, std::cerr);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto checks = write_study_report(config, command_line, jobs, results, wall);
+  fs::create_directories(config.out_dir);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<Job> jobs = plan_study(config);
+  std::cerr << "[study] " << config.protocols.size() * config.mus.size() << " systems x " << config.seeds
+            << " seeds, N = " << config.n_discs << ", " << jobs.size() << " jobs, " << config.jobs
+            << " at once, into " << config.out_dir << "\n";
+  const std::vector<JobResult> results = run_jobs(jobs, config.jobs, std::cerr);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto checks = write_study_report(config, command_line, jobs, results, wall);
 
-    int failed_jobs = 0, failed_checks = 0;
-    for (const auto& r : results)
-      if (r.status == JobStatus::failed || r.status == JobStatus::not_run) ++failed_jobs;
-    for (const auto& c : checks)
-      if (!c.passed) {
-        ++failed_checks;
-        std::cerr << "[study] invariants of " << c.packing << ": " << c.failures << "\n";
-      }
-    std::cerr << "[study] report: " << (fs::path(config.out_dir) / "REPORT.md").string() << "; "
-              << failed_jobs << " jobs failed, " << failed_checks << " packings failed their invariant checks\n";
-    return failed_jobs || failed_checks ? 1 : 0;
-  } catch (const std::exception& e) {
-    std::cerr << "study: " << e.what() << "\n";
-    return 1;
-  }
+  int failed_jobs = 0, failed_checks = 0;
+  for (const auto& r : results)
+    if (r.status == JobStatus::failed || r.status == JobStatus::not_run) ++failed_jobs;
+  for (const auto& c : checks)
+    if (!c.passed) {
+      ++failed_checks;
+      std::cerr << "[study] invariants of " << c.packing << ": " << c.failures << "\n";
+    }
+  std::cerr << "[study] report: " << (fs::path(config.out_dir) / "REPORT.md").string() << "; "
+            << failed_jobs << " jobs failed, " << failed_checks << " packings failed their invariant checks\n";
+  return failed_jobs || failed_checks ? cli::exit_run_failure : cli::exit_success;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cli::run_program("study", [&] { return run(argc, argv); }); }

@@ -129,14 +129,14 @@ TEST(CellifyApp, ConicShapeCountsTheCellsThatFallBack) {
   fs::remove_all(out);
 }
 
-TEST(CellifyApp, BadInputExitsOneAndWritesNoTable) {
+TEST(CellifyApp, BadInputExitsTwoAndWritesNoTable) {
   for (const char* file : {"apart_contact.packing", "crossing_contacts.packing", "all_rattlers.packing"}) {
     const fs::path out = fresh_folder("bad");
-    EXPECT_EQ(run_cellify(handmade + "/" + file + " -o " + out.string()), 1) << file;
+    EXPECT_EQ(run_cellify(handmade + "/" + file + " -o " + out.string()), 2) << file;
     EXPECT_FALSE(fs::exists(out / "cells.csv")) << file;
     EXPECT_FALSE(fs::exists(out / "summary.json")) << file;
   }
-  EXPECT_EQ(run_cellify(handmade + "/no_such_file.packing -o " + fresh_folder("missing").string()), 1);
+  EXPECT_EQ(run_cellify(handmade + "/no_such_file.packing -o " + fresh_folder("missing").string()), 2);
 }
 
 TEST(CellifyApp, BadUsageExitsTwo) {
@@ -146,6 +146,15 @@ TEST(CellifyApp, BadUsageExitsTwo) {
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --kn -1" + out), 2);
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --no-such-option" + out), 2);
   EXPECT_EQ(run_cellify("-o /tmp/x"), 2);  // no FILE
+}
+
+// Good input, but the tables cannot be written: a run failure.
+TEST(CellifyApp, AnUnwritableOutputFolderExitsOne) {
+  const fs::path folder = fresh_folder("unwritable");
+  fs::create_directories(folder);
+  const fs::path file = folder / "a_file";
+  std::ofstream(file) << "not a folder\n";
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing -o " + (file / "cells").string()), 1);
 }
 
 }  // namespace
