@@ -11,6 +11,7 @@
 
 #include "cellstress/io/atomic_file.hpp"
 #include "read_text.hpp"
+#include "verdict.hpp"
 #include "cellstress/io/progress.hpp"
 #include "cellstress/version.hpp"
 
@@ -100,6 +101,7 @@ std::vector<InvariantCheck> write_study_report(const StudyConfig& config, const 
   for (const auto& mu : config.mus) md << " " << mu;
   md << "\n- wall time of this run: " << io::format_duration(wall_seconds) << " with " << config.jobs
      << " jobs at once\n\n";
+  md << comparison_markdown(compare_with_published(out / "stats"));
 
   // Solver parameters, as the first packing records them.
   for (const Job& job : jobs) {

@@ -1,0 +1,416 @@
+#include "verdict.hpp"
+
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cellstress/io/csv.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace cellstress::study {
+namespace {
+
+constexpr double agreement_sigmas = 2;
+const std::vector<double> study_mus = {0.01, 0.1, 0.2, 0.5, 1, 10};
+
+bool same_mu(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+std::string mu_text(double mu) {
+  std::ostringstream s;
+  s << mu;
+  return s.str();
+}
+
+std::string fixed(double value, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << value;
+  return s.str();
+}
+
+// Digits after the point that show an error's first significant digit (and one more when it is 1).
+int digits_for(double error) {
+  if (!(error > 0) || !std::isfinite(error)) return 4;
+  return std::clamp(1 - static_cast<int>(std::floor(std::log10(error))), 0, 6);
+}
+
+std::string with_error(double value, std::optional<double> error) {
+  if (!error || !(*error > 0)) return fixed(value, 4);
+  const int digits = digits_for(*error);
+  return fixed(value, digits) + " ± " + fixed(*error, digits);
+}
+
+// One system of fits.json with the errors of stresscorr's CSV tables.
+struct SystemNumbers {
+  std::string label, protocol;
+  std::optional<double> mu;
+  json fits;
+  std::optional<double> z_mean_error, stress_ratio_error, backbone_discs, slope_error;
+};
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return json();
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return json();
+  }
+}
+
+std::optional<double> number_at(const json& object, const char* key) {
+  if (!object.is_object() || !object.contains(key) || !object[key].is_number()) return std::nullopt;
+  const double value = object[key].get<double>();
+  return std::isfinite(value) ? std::optional<double>(value) : std::nullopt;
+}
+
+// Per-label value of `column` in a stresscorr CSV table (rows whose field is empty or not a number are left out).
+std::map<std::string, double> column_by_system(const fs::path& path, const std::string& column) {
+  std::map<std::string, double> values;
+  if (!fs::exists(path)) return values;
+  const io::CsvTable table = io::CsvTable::read(path.string());
+  if (!table.has_column(column)) return values;
+  const auto systems = table.strings("system");
+  const auto texts = table.strings(column);
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    double value = 0;
+    if (io::parse_number(texts[row], value) && std::isfinite(value)) values[systems[row]] = value;
+  }
+  return values;
+}
+
+std::optional<double> find(const std::map<std::string, double>& values, const std::string& key) {
+  const auto it = values.find(key);
+  return it == values.end() ? std::nullopt : std::optional<double>(it->second);
+}
+
+Comparison compare(const PublishedValue& published, const std::string& system, std::optional<double> value,
+                   std::optional<double> error, const std::string& note) {
+  Comparison c;
+  c.quantity = published.quantity;
+  c.system = system;
+  c.value = value;
+  c.error = error;
+  c.published = published.value;
+  c.published_error = published.error;
+  c.note = note;
+  if (value) {
+    const double run_error = error && *error > 0 ? *error : 0;
+    const double combined = std::hypot(run_error, published.error);
+    c.sigmas = combined > 0 ? (*value - published.value) / combined : 0;
+    c.agrees = std::abs(*c.sigmas) <= agreement_sigmas;
+    if (!(run_error > 0)) c.note += (c.note.empty() ? "" : "; ") + std::string("no error for this run (one seed)");
+  }
+  return c;
+}
+
+const PublishedValue* published(const std::string& quantity, const std::string& protocol, std::optional<double> mu) {
+  for (const PublishedValue& p : published_values())
+    if (p.quantity == quantity && p.protocol == protocol && p.mu.has_value() == mu.has_value() &&
+        (!mu || same_mu(*p.mu, *mu)))
+      return &p;
+  return nullptr;
+}
+
+// "falls with mu" within errors: no step up by more than agreement_sigmas combined errors, and the last
+// value below the first by more than that.
+TrendCheck falls_with_mu(const std::string& quantity, const std::vector<std::pair<double, std::pair<double, double>>>& by_mu) {
+  TrendCheck t;
+  t.quantity = quantity;
+  t.published = "falls monotonically with μ";
+  if (by_mu.size() < 2) {
+    t.run = "fewer than two friction values measured";
+    return t;
+  }
+  bool rises = false;
+  for (std::size_t k = 0; k < by_mu.size(); ++k) {
+    const auto& [mu, value] = by_mu[k];
+    t.run += (k ? ", " : "") + mu_text(mu) + ": " + with_error(value.first, value.second);
+    if (k > 0) {
+      const auto& before = by_mu[k - 1].second;
+      if (value.first - before.first > agreement_sigmas * std::hypot(value.second, before.second)) rises = true;
+    }
+  }
+  const auto& first = by_mu.front().second;
+  const auto& last = by_mu.back().second;
+  const bool falls = first.first - last.first > agreement_sigmas * std::hypot(first.second, last.second);
+  t.agrees = falls && !rises;
+  return t;
+}
+
+const char* verdict(bool agrees) { return agrees ? "agrees" : "**differs**"; }
+
+std::string quantity_name(const std::string& quantity) {
+  static const std::map<std::string, std::string> names = {
+      {"z_mean", "z̄ (backbone)"},
+      {"z_std", "std of z"},
+      {"stress_ratio", "Σxx/Σyy"},
+      {"k", "k (k-Gamma of Q(n | n'))"},
+      {"hbar_slope", "∂h̄/∂n"},
+      {"lambda", "Weibull λ of ĥ (pooled)"},
+      {"m", "Weibull m of ĥ (pooled)"},
+      {"phi_n3", "Φ(n = 3)"},
+      {"phi_n4plus", "Φ(n ≥ 4)"}};
+  const auto it = names.find(quantity);
+  return it == names.end() ? quantity : it->second;
+}
+
+}  // namespace
+
+const std::vector<PublishedValue>& published_values() {
+  // Values without a stated error carry half a unit of their last digit.
+  static const std::vector<PublishedValue> values = [] {
+    std::vector<PublishedValue> v;
+    const double z_mean[] = {3.98, 3.70, 3.51, 3.21, 3.11, 3.07};
+    const double z_std_iso[] = {0.85, 0.83, 0.83, 0.84, 0.84, 0.82};
+    const double z_std_aniso[] = {0.86, 0.82, 0.83, 0.84, 0.83, 0.82};
+    for (std::size_t k = 0; k < study_mus.size(); ++k) {
+      for (const char* protocol : {"iso", "aniso"}) v.push_back({"z_mean", protocol, study_mus[k], z_mean[k], 0.005});
+      v.push_back({"z_std", "iso", study_mus[k], z_std_iso[k], 0.005});
+      v.push_back({"z_std", "aniso", study_mus[k], z_std_aniso[k], 0.005});
+      for (const char* protocol : {"iso", "aniso"}) v.push_back({"hbar_slope", protocol, study_mus[k], -0.015, 0.001});
+    }
+    v.push_back({"stress_ratio", "aniso", 0.01, 0.948, 0.0005});
+    v.push_back({"stress_ratio", "aniso", 10.0, 0.815, 0.0005});
+    for (const char* protocol : {"iso", "aniso"}) {
+      v.push_back({"k", protocol, 0.01, 4.2, 0.5});
+      v.push_back({"k", protocol, 10.0, 2.9, 0.3});
+    }
+    v.push_back({"lambda", "", std::nullopt, 1.128, 0.006});
+    v.push_back({"m", "", std::nullopt, 2.09, 0.015});
+    v.push_back({"phi_n3", "", std::nullopt, 0.57, 0.02});
+    v.push_back({"phi_n4plus", "", std::nullopt, 0.73, 0.03});
+    return v;
+  }();
+  return values;
+}
+
+PublishedComparison compare_with_published(const fs::path& stats_dir) {
+  PublishedComparison result;
+  const json fits = read_json(stats_dir / "fits.json");
+  if (!fits.is_object() || !fits.contains("systems")) {
+    result.problem = "no statistics to compare: " + (stats_dir / "fits.json").string() + " is missing or unreadable";
+    return result;
+  }
+  const auto z_mean_err = column_by_system(stats_dir / "coordination.csv", "z_mean_err");
+  const auto ratio_err = column_by_system(stats_dir / "coordination.csv", "stress_ratio_err");
+  const auto backbone = column_by_system(stats_dir / "coordination.csv", "backbone_discs");
+  const auto slope_fit_err = column_by_system(stats_dir / "hbar_slope.csv", "slope_err");
+  const auto slope_boot_err = column_by_system(stats_dir / "hbar_slope.csv", "slope_err_bootstrap");
+
+  std::vector<SystemNumbers> systems;
+  for (const auto& [label, entry] : fits["systems"].items()) {
+    SystemNumbers s;
+    s.label = label;
+    s.protocol = entry.value("protocol", json()).is_string() ? entry["protocol"].get<std::string>() : "";
+    s.mu = number_at(entry, "mu");
+    s.fits = entry;
+    s.z_mean_error = find(z_mean_err, label);
+    s.stress_ratio_error = find(ratio_err, label);
+    s.backbone_discs = find(backbone, label);
+    // The larger of the fit's and the bootstrap's error: the fit's assumes independent classes.
+    const auto fit_error = find(slope_fit_err, label), boot_error = find(slope_boot_err, label);
+    if (fit_error || boot_error) s.slope_error = std::max(fit_error.value_or(0), boot_error.value_or(0));
+    systems.push_back(std::move(s));
+  }
+  std::sort(systems.begin(), systems.end(), [](const SystemNumbers& a, const SystemNumbers& b) {
+    if (a.protocol != b.protocol) return a.protocol < b.protocol;
+    return a.mu.value_or(-1) < b.mu.value_or(-1);
+  });
+
+  // Per system: z, std z, stress ratio, k, slope.
+  std::vector<double> slopes, slope_errors;
+  for (const SystemNumbers& s : systems) {
+    if (!s.mu) continue;
+    if (const auto* p = published("z_mean", s.protocol, s.mu))
+      result.rows.push_back(compare(*p, s.label, number_at(s.fits, "z_mean"), s.z_mean_error,
+                                    "standard error over backbone discs"));
+    if (const auto* p = published("z_std", s.protocol, s.mu)) {
+      const auto z_std = number_at(s.fits, "z_std");
+      std::optional<double> error;
+      if (z_std && s.backbone_discs && *s.backbone_discs > 1) error = *z_std / std::sqrt(2 * (*s.backbone_discs - 1));
+      result.rows.push_back(compare(*p, s.label, z_std, error, "error s / sqrt(2 (n - 1)) over backbone discs"));
+    }
+    if (const auto* p = published("stress_ratio", s.protocol, s.mu))
+      result.rows.push_back(compare(*p, s.label, number_at(s.fits, "stress_ratio"), s.stress_ratio_error,
+                                    "standard error over seeds"));
+    if (const auto* p = published("k", s.protocol, s.mu)) {
+      const json kgamma = s.fits.value("kgamma", json());
+      result.rows.push_back(compare(*p, s.label, number_at(kgamma, "k"), number_at(kgamma, "k_err"),
+                                    kgamma.is_object() ? "maximum likelihood over every neighbour pair"
+                                                       : "not fitted (see stresscorr's notes)"));
+    }
+    if (const auto* p = published("hbar_slope", s.protocol, s.mu)) {
+      const json fit = s.fits.value("hbar_slope", json());
+      const auto slope = number_at(fit, "value");
+      result.rows.push_back(compare(*p, s.label, slope, s.slope_error,
+                                    "weighted fit of h̄(n); error: the larger of the fit's and the bootstrap's"));
+      if (slope && s.slope_error && *s.slope_error > 0) {
+        slopes.push_back(*slope);
+        slope_errors.push_back(*s.slope_error);
+      }
+    }
+  }
+
+  // Trends against mu.
+  for (const auto& [quantity, protocol] : std::vector<std::pair<std::string, std::string>>{
+           {"stress_ratio", "aniso"}, {"k", "iso"}, {"k", "aniso"}}) {
+    std::vector<std::pair<double, std::pair<double, double>>> by_mu;
+    for (const SystemNumbers& s : systems) {
+      if (s.protocol != protocol || !s.mu) continue;
+      std::optional<double> value, error;
+      if (quantity == "stress_ratio") {
+        value = number_at(s.fits, "stress_ratio");
+        error = s.stress_ratio_error;
+      } else {
+        const json kgamma = s.fits.value("kgamma", json());
+        value = number_at(kgamma, "k");
+        error = number_at(kgamma, "k_err");
+      }
+      if (value) by_mu.push_back({*s.mu, {*value, error.value_or(0)}});
+    }
+    result.trends.push_back(falls_with_mu(quantity_name(quantity) + " (" + protocol + ")", by_mu));
+  }
+
+  // "Roughly the same rate in all the systems": the slopes against their weighted mean.
+  if (slopes.size() >= 2) {
+    SlopeConsistency c;
+    c.systems = slopes.size();
+    double weights = 0, sum = 0;
+    for (std::size_t k = 0; k < slopes.size(); ++k) {
+      const double w = 1 / (slope_errors[k] * slope_errors[k]);
+      weights += w;
+      sum += w * slopes[k];
+    }
+    c.weighted_mean = sum / weights;
+    c.weighted_mean_error = 1 / std::sqrt(weights);
+    for (std::size_t k = 0; k < slopes.size(); ++k)
+      c.chi2 += std::pow((slopes[k] - c.weighted_mean) / slope_errors[k], 2);
+    c.p_value = boost::math::cdf(
+        boost::math::complement(boost::math::chi_squared(static_cast<double>(slopes.size() - 1)), c.chi2));
+    result.slopes = c;
+  }
+
+  // Pooled: the collapse and Phi.
+  const json pooled = fits.value("pooled", json());
+  const json weibull = pooled.value("weibull", json());
+  result.rows.push_back(compare(*published("lambda", "", std::nullopt), "pooled", number_at(weibull, "lambda"),
+                                number_at(weibull, "lambda_err"), "maximum likelihood, every kept order"));
+  result.rows.push_back(compare(*published("m", "", std::nullopt), "pooled", number_at(weibull, "m"),
+                                number_at(weibull, "m_err"), "maximum likelihood, every kept order"));
+  const json phi = pooled.value("phi", json::object());
+  std::vector<std::pair<long, json>> phi_orders;
+  for (const auto& [order, entry] : phi.items()) phi_orders.emplace_back(std::stol(order), entry);
+  std::sort(phi_orders.begin(), phi_orders.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [order, entry] : phi_orders) {
+    const auto* p = published(order == 3 ? "phi_n3" : "phi_n4plus", "", std::nullopt);
+    if (order < 3) continue;
+    result.rows.push_back(compare(*p, "pooled, n = " + std::to_string(order), number_at(entry, "value"),
+                                  number_at(entry, "err"), "cellify's default definitions; jackknife error"));
+  }
+
+  // Phi over every definition of cell shape and cell stress (robustness.csv, pooled cells).
+  const fs::path robustness = stats_dir / "robustness.csv";
+  if (fs::exists(robustness)) {
+    const io::CsvTable table = io::CsvTable::read(robustness.string());
+    const auto system = table.strings("system"), shape = table.strings("shape"), stress = table.strings("stress");
+    const auto order = table.integers("n");
+    const auto value = table.numbers("phi"), error = table.numbers("phi_err");
+    for (const bool triangles : {true, false}) {
+      PhiDefinitionRange range;
+      range.orders = triangles ? "n = 3" : "n ≥ 4";
+      const auto& target = *published(triangles ? "phi_n3" : "phi_n4plus", "", std::nullopt);
+      bool any = false;
+      std::map<std::string, bool> reaches;
+      for (std::size_t row = 0; row < table.rows(); ++row) {
+        if (system[row] != "pooled" || (order[row] == 3) != triangles || order[row] < 3 || !std::isfinite(value[row]))
+          continue;
+        range.low = any ? std::min(range.low, value[row]) : value[row];
+        range.high = any ? std::max(range.high, value[row]) : value[row];
+        any = true;
+        const std::string definition = shape[row] + " × " + stress[row];
+        const bool close =
+            std::abs(value[row] - target.value) <= agreement_sigmas * std::hypot(error[row], target.error);
+        // n >= 4: a definition reaches the value when it does at every order.
+        auto [it, inserted] = reaches.try_emplace(definition, close);
+        if (!inserted) it->second = it->second && close;
+      }
+      for (const auto& [definition, close] : reaches)
+        if (close) range.reaching.push_back(definition);
+      if (any) result.phi_ranges.push_back(range);
+    }
+  }
+  return result;
+}
+
+std::string comparison_markdown(const PublishedComparison& c) {
+  std::ostringstream md;
+  md << "## This run against the published study\n\n";
+  if (!c.problem.empty()) {
+    md << c.problem << ".\n\n";
+    return md.str();
+  }
+  std::size_t agree = 0, measured = 0;
+  for (const Comparison& row : c.rows)
+    if (row.value) {
+      ++measured;
+      if (row.agrees) ++agree;
+    }
+  md << agree << " of " << measured << " published values agree with this run within " << agreement_sigmas
+     << " combined standard errors; the others differ. A published value without an error carries half a unit of "
+        "its last digit (its rounding). σ: the difference (run − published) in combined standard errors. The "
+        "errors of this run are statistical only: they do not contain the finite size or the protocol, whose "
+        "effect the tables in `results/` show.\n\n"
+     << "| quantity | system | this run | published | σ | verdict | how measured |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const Comparison& row : c.rows) {
+    md << "| " << quantity_name(row.quantity) << " | " << row.system << " | ";
+    if (!row.value) {
+      md << "— | " << with_error(row.published, row.published_error) << " | | not measured | " << row.note << " |\n";
+      continue;
+    }
+    md << with_error(*row.value, row.error) << " | " << with_error(row.published, row.published_error) << " | "
+       << fixed(*row.sigmas, 1) << " | " << verdict(row.agrees) << " | " << row.note << " |\n";
+  }
+  md << "\n";
+  if (!c.trends.empty()) {
+    md << "Trends with friction (a trend agrees when no step rises by more than " << agreement_sigmas
+       << " combined errors and the last value lies below the first by more than that):\n\n"
+       << "| quantity | published | this run (μ: value) | verdict |\n|---|---|---|---|\n";
+    for (const TrendCheck& t : c.trends)
+      md << "| " << t.quantity << " | " << t.published << " | " << t.run << " | " << verdict(t.agrees) << " |\n";
+    md << "\n";
+  }
+  if (c.slopes) {
+    const SlopeConsistency& s = *c.slopes;
+    md << "\"Roughly the same rate in all the systems\": the " << s.systems << " slopes have the weighted mean "
+       << with_error(s.weighted_mean, s.weighted_mean_error) << " (published −0.015 ± 0.001); their scatter about it "
+       << "gives χ² = " << fixed(s.chi2, 1) << " for " << s.systems - 1 << " degrees of freedom, p = "
+       << (s.p_value < 1e-4 ? std::string("< 1e-4") : fixed(s.p_value, 4)) << " ("
+       << (s.p_value >= 0.01 ? "consistent with one rate" : "not one rate within the errors") << ").\n\n";
+  }
+  if (!c.phi_ranges.empty()) {
+    md << "Φ depends on definitions the study leaves open (which polygon gives the cell's shape, which contacts its "
+          "stress): over every definition (pooled cells, the robustness table)\n\n"
+       << "| orders | Φ over the definitions | definitions within " << agreement_sigmas
+       << " errors of the published value |\n|---|---|---|\n";
+    for (const PhiDefinitionRange& r : c.phi_ranges) {
+      std::string reaching;
+      for (const auto& d : r.reaching) reaching += (reaching.empty() ? "" : ", ") + d;
+      md << "| " << r.orders << " | " << fixed(r.low, 3) << " to " << fixed(r.high, 3) << " | "
+         << (reaching.empty() ? "none" : reaching) << " |\n";
+    }
+    md << "\n";
+  }
+  md << "k is measured by one estimator (maximum likelihood of the continuous k-Gamma over every neighbour pair of "
+        "the kept classes); the study does not say which it used, and other estimators move k by about 0.2.\n\n";
+  return md.str();
+}
+
+}  // namespace cellstress::study

@@ -1,0 +1,76 @@
+#pragma once
+// The comparison of one run with the study's published numbers (its text and
+// Table 1): the first section of REPORT.md.
+//
+// compare_with_published(stats_dir) reads what stresscorr wrote there
+// (fits.json, coordination.csv, robustness.csv) and returns one comparison a
+// published quantity and system; comparison_markdown renders them, with the
+// rules below stated in the text. Nothing is written by hand for one run.
+//
+// Rules:
+// - A published value given without an error carries half a unit of its last
+//   digit (its rounding) as a standard error.
+// - difference in sigmas = (run - published) / sqrt(run_err^2 + pub_err^2);
+//   the verdict is "agrees" within 2 combined standard errors, "differs"
+//   beyond. A run value without an error (one seed) is judged on the
+//   published error alone, and says so.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cellstress::study {
+
+struct PublishedValue {
+  std::string quantity;  // "z_mean", "z_std", "stress_ratio", "k", "hbar_slope", "lambda", "m", "phi_n3", "phi_n4plus"
+  std::string protocol;  // "iso", "aniso", or "" (every system / pooled)
+  std::optional<double> mu;
+  double value = 0;
+  double error = 0;  // a standard error (the rounding where the study gives none)
+};
+
+// The study's published numbers, as in its text and Table 1.
+const std::vector<PublishedValue>& published_values();
+
+struct Comparison {
+  std::string quantity;  // as in PublishedValue
+  std::string system;    // stresscorr's label, "pooled", or a description
+  std::optional<double> value, error;  // this run; no value: not measured
+  double published = 0, published_error = 0;
+  std::optional<double> sigmas;  // difference in combined standard errors
+  bool agrees = false;
+  std::string note;  // how the value was measured, or why it is missing
+};
+
+struct TrendCheck {
+  std::string quantity;  // "stress_ratio (aniso)", "k (iso)", ...
+  std::string published;  // "falls with mu"
+  std::string run;        // the values in mu order
+  bool agrees = false;
+};
+
+struct SlopeConsistency {  // "roughly the same rate in all the systems"
+  std::size_t systems = 0;
+  double weighted_mean = 0, weighted_mean_error = 0, chi2 = 0, p_value = 0;
+};
+
+struct PhiDefinitionRange {  // Phi over every cell-shape x cell-stress definition (pooled cells)
+  std::string orders;         // "n = 3" or "n >= 4"
+  double low = 0, high = 0;   // range of Phi over definitions (and over the orders, for n >= 4)
+  std::vector<std::string> reaching;  // definitions within 2 combined errors of the published value
+};
+
+struct PublishedComparison {
+  std::vector<Comparison> rows;
+  std::vector<TrendCheck> trends;
+  std::optional<SlopeConsistency> slopes;
+  std::vector<PhiDefinitionRange> phi_ranges;
+  std::string problem;  // non-empty when stresscorr's output could not be read
+};
+
+PublishedComparison compare_with_published(const std::filesystem::path& stats_dir);
+
+std::string comparison_markdown(const PublishedComparison& comparison);
+
+}  // namespace cellstress::study

@@ -1,0 +1,115 @@
+// The comparison with the published numbers, on a stresscorr folder written
+// by hand with values whose differences are known.
+
+#include "verdict.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace cellstress::study;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("verdict_test_" + name + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+void put(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Two systems, aniso mu 0.01 and mu 10, and the pooled cells.
+fs::path write_stats_folder() {
+  const fs::path dir = fresh_folder("stats");
+  put(dir / "fits.json", R"({
+  "systems": {
+    "aniso mu=0.01": {"protocol": "aniso", "mu": 0.01, "z_mean": 3.99, "z_std": 0.85, "stress_ratio": 0.950,
+                      "kgamma": {"k": 4.0, "k_err": 0.3}, "hbar_slope": {"value": -0.016, "err": 0.0005}},
+    "aniso mu=10": {"protocol": "aniso", "mu": 10, "z_mean": 3.20, "z_std": 0.82, "stress_ratio": 0.90,
+                    "kgamma": {"k": 3.5, "k_err": 0.1}, "hbar_slope": {"value": -0.010, "err": 0.0005}}
+  },
+  "pooled": {"weibull": {"lambda": 1.130, "lambda_err": 0.002, "m": 2.20, "m_err": 0.01},
+             "phi": {"3": {"value": 0.56, "err": 0.01, "n": 900}, "4": {"value": 0.70, "err": 0.02, "n": 800}}}
+})");
+  put(dir / "coordination.csv",
+      "system,protocol,mu,folders,backbone_discs,z_mean,z_std,z_mean_err,stress_ratio,stress_ratio_err,cells\n"
+      "aniso mu=0.01,aniso,0.01,2,1000,3.99,0.85,0.005,0.950,0.001,500\n"
+      "aniso mu=10,aniso,10,2,1000,3.20,0.82,0.005,0.90,0.001,500\n");
+  put(dir / "hbar_slope.csv",
+      "system,slope,slope_err,slope_err_bootstrap,intercept,intercept_err,chi2,dof,classes,cells\n"
+      "aniso mu=0.01,-0.016,0.0005,0.001,0.5,0.01,1,2,4,500\n"
+      "aniso mu=10,-0.010,0.0005,0.0002,0.5,0.01,1,2,4,500\n");
+  put(dir / "robustness.csv",
+      "system,shape,stress,n,pairs,phi,phi_err,phi_axial,phi_axial_err,alignment,alignment_err\n"
+      "pooled,centres,discs,3,900,0.56,0.01,0.5,0.01,0.5,0.01\n"
+      "pooled,contacts,discs,3,900,0.20,0.01,0.5,0.01,0.5,0.01\n"
+      "pooled,centres,discs,4,800,0.70,0.02,0.5,0.01,0.5,0.01\n"
+      "pooled,contacts,discs,4,800,0.40,0.02,0.5,0.01,0.5,0.01\n"
+      "aniso mu=10,contacts,discs,4,800,0.73,0.02,0.5,0.01,0.5,0.01\n");
+  return dir;
+}
+
+const Comparison& row(const PublishedComparison& c, const std::string& quantity, const std::string& system) {
+  for (const Comparison& r : c.rows)
+    if (r.quantity == quantity && r.system == system) return r;
+  ADD_FAILURE() << "no row " << quantity << " / " << system;
+  static const Comparison none;
+  return none;
+}
+
+}  // namespace
+
+TEST(Verdict, DifferencesAreInCombinedStandardErrors) {
+  const PublishedComparison c = compare_with_published(write_stats_folder());
+  ASSERT_TRUE(c.problem.empty()) << c.problem;
+  // z: (3.99 - 3.98) / hypot(0.005, 0.005) = 1.41: agrees; (3.20 - 3.07) / 0.00707 = 18.4: differs.
+  EXPECT_NEAR(*row(c, "z_mean", "aniso mu=0.01").sigmas, 0.01 / std::hypot(0.005, 0.005), 1e-9);
+  EXPECT_TRUE(row(c, "z_mean", "aniso mu=0.01").agrees);
+  EXPECT_FALSE(row(c, "z_mean", "aniso mu=10").agrees);
+  // std z: error s / sqrt(2 (n - 1)) with n = 1000 backbone discs.
+  EXPECT_NEAR(*row(c, "z_std", "aniso mu=0.01").error, 0.85 / std::sqrt(2.0 * 999), 1e-12);
+  // The slope's error is the larger of the fit's and the bootstrap's.
+  EXPECT_DOUBLE_EQ(*row(c, "hbar_slope", "aniso mu=0.01").error, 0.001);
+  EXPECT_DOUBLE_EQ(*row(c, "hbar_slope", "aniso mu=10").error, 0.0005);
+  EXPECT_NEAR(*row(c, "hbar_slope", "aniso mu=10").sigmas, 0.005 / std::hypot(0.0005, 0.001), 1e-9);
+  // Pooled collapse: lambda agrees (0.002 / 0.0063), m differs (0.11 / 0.018).
+  EXPECT_TRUE(row(c, "lambda", "pooled").agrees);
+  EXPECT_FALSE(row(c, "m", "pooled").agrees);
+  EXPECT_TRUE(row(c, "phi_n3", "pooled, n = 3").agrees);
+  EXPECT_TRUE(row(c, "phi_n4plus", "pooled, n = 4").agrees);
+}
+
+TEST(Verdict, TrendsSlopeConsistencyAndDefinitionRanges) {
+  const PublishedComparison c = compare_with_published(write_stats_folder());
+  // Sxx/Syy falls from 0.950 to 0.90 (errors 0.001): agrees with "falls". k falls by 0.5 with errors 0.3 and 0.1:
+  // less than 2 combined errors (0.63), so no fall is shown.
+  ASSERT_EQ(c.trends.size(), 3u);
+  EXPECT_TRUE(c.trends[0].agrees) << c.trends[0].run;
+  EXPECT_FALSE(c.trends[2].agrees) << c.trends[2].run;
+  // Slopes -0.016 +- 0.001 and -0.010 +- 0.0005: weighted mean -0.0112, chi2 = 28.8 for 1 dof.
+  ASSERT_TRUE(c.slopes);
+  EXPECT_NEAR(c.slopes->weighted_mean, (-0.016 * 1e6 + -0.010 * 4e6) / 5e6, 1e-12);
+  EXPECT_NEAR(c.slopes->chi2, std::pow(0.0048 / 0.001, 2) + std::pow(0.0012 / 0.0005, 2), 1e-6);
+  EXPECT_LT(c.slopes->p_value, 1e-4);
+  // Phi over definitions, pooled rows only: n = 3 from 0.20 to 0.56, reached by centres x discs only.
+  ASSERT_EQ(c.phi_ranges.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.phi_ranges[0].low, 0.20);
+  EXPECT_DOUBLE_EQ(c.phi_ranges[0].high, 0.56);
+  EXPECT_EQ(c.phi_ranges[0].reaching, std::vector<std::string>{"centres × discs"});
+  EXPECT_DOUBLE_EQ(c.phi_ranges[1].high, 0.70);
+  const std::string text = comparison_markdown(c);
+  EXPECT_NE(text.find("## This run against the published study"), std::string::npos);
+  EXPECT_NE(text.find("**differs**"), std::string::npos);
+}
+
+TEST(Verdict, AMissingStatisticsFolderIsSaidNotHidden) {
+  const PublishedComparison c = compare_with_published(fresh_folder("empty"));
+  EXPECT_FALSE(c.problem.empty());
+  EXPECT_NE(comparison_markdown(c).find("fits.json"), std::string::npos);
+}
