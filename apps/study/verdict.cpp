@@ -99,6 +99,7 @@ Comparison compare(const PublishedValue& published, const std::string& system, s
   c.error = error;
   c.published = published.value;
   c.published_error = published.error;
+  c.published_rounding = published.rounding;
   c.note = note;
   if (value) {
     const double run_error = error && *error > 0 ? *error : 0;
@@ -144,6 +145,12 @@ TrendCheck falls_with_mu(const std::string& quantity, const std::vector<std::pai
   return t;
 }
 
+// A published value as the study gives it: alone when its error is the rounding.
+std::string published_text(const Comparison& row) {
+  if (!row.published_rounding) return with_error(row.published, row.published_error);
+  return fixed(row.published, static_cast<int>(-std::floor(std::log10(2 * row.published_error) + 1e-9)));
+}
+
 const char* verdict(bool agrees) { return agrees ? "agrees" : "**differs**"; }
 
 std::string quantity_name(const std::string& quantity) {
@@ -171,13 +178,13 @@ const std::vector<PublishedValue>& published_values() {
     const double z_std_iso[] = {0.85, 0.83, 0.83, 0.84, 0.84, 0.82};
     const double z_std_aniso[] = {0.86, 0.82, 0.83, 0.84, 0.83, 0.82};
     for (std::size_t k = 0; k < study_mus.size(); ++k) {
-      for (const char* protocol : {"iso", "aniso"}) v.push_back({"z_mean", protocol, study_mus[k], z_mean[k], 0.005});
-      v.push_back({"z_std", "iso", study_mus[k], z_std_iso[k], 0.005});
-      v.push_back({"z_std", "aniso", study_mus[k], z_std_aniso[k], 0.005});
+      for (const char* protocol : {"iso", "aniso"}) v.push_back({"z_mean", protocol, study_mus[k], z_mean[k], 0.005, true});
+      v.push_back({"z_std", "iso", study_mus[k], z_std_iso[k], 0.005, true});
+      v.push_back({"z_std", "aniso", study_mus[k], z_std_aniso[k], 0.005, true});
       for (const char* protocol : {"iso", "aniso"}) v.push_back({"hbar_slope", protocol, study_mus[k], -0.015, 0.001});
     }
-    v.push_back({"stress_ratio", "aniso", 0.01, 0.948, 0.0005});
-    v.push_back({"stress_ratio", "aniso", 10.0, 0.815, 0.0005});
+    v.push_back({"stress_ratio", "aniso", 0.01, 0.948, 0.0005, true});
+    v.push_back({"stress_ratio", "aniso", 10.0, 0.815, 0.0005, true});
     for (const char* protocol : {"iso", "aniso"}) {
       v.push_back({"k", protocol, 0.01, 4.2, 0.5});
       v.push_back({"k", protocol, 10.0, 2.9, 0.3});
@@ -219,41 +226,46 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
     if (fit_error || boot_error) s.slope_error = std::max(fit_error.value_or(0), boot_error.value_or(0));
     systems.push_back(std::move(s));
   }
+  // ISO before ANISO, each in mu order, as the study's Table 1.
   std::sort(systems.begin(), systems.end(), [](const SystemNumbers& a, const SystemNumbers& b) {
-    if (a.protocol != b.protocol) return a.protocol < b.protocol;
+    if (a.protocol != b.protocol) return a.protocol == "iso" || (b.protocol != "iso" && a.protocol < b.protocol);
     return a.mu.value_or(-1) < b.mu.value_or(-1);
   });
 
-  // Per system: z, std z, stress ratio, k, slope.
+  // Per system, one quantity after the other: z, std z, stress ratio, k, slope.
   std::vector<double> slopes, slope_errors;
-  for (const SystemNumbers& s : systems) {
-    if (!s.mu) continue;
-    if (const auto* p = published("z_mean", s.protocol, s.mu))
-      result.rows.push_back(compare(*p, s.label, number_at(s.fits, "z_mean"), s.z_mean_error,
-                                    "standard error over backbone discs"));
-    if (const auto* p = published("z_std", s.protocol, s.mu)) {
-      const auto z_std = number_at(s.fits, "z_std");
-      std::optional<double> error;
-      if (z_std && s.backbone_discs && *s.backbone_discs > 1) error = *z_std / std::sqrt(2 * (*s.backbone_discs - 1));
-      result.rows.push_back(compare(*p, s.label, z_std, error, "error s / sqrt(2 (n - 1)) over backbone discs"));
-    }
-    if (const auto* p = published("stress_ratio", s.protocol, s.mu))
-      result.rows.push_back(compare(*p, s.label, number_at(s.fits, "stress_ratio"), s.stress_ratio_error,
-                                    "standard error over seeds"));
-    if (const auto* p = published("k", s.protocol, s.mu)) {
-      const json kgamma = s.fits.value("kgamma", json());
-      result.rows.push_back(compare(*p, s.label, number_at(kgamma, "k"), number_at(kgamma, "k_err"),
-                                    kgamma.is_object() ? "maximum likelihood over every neighbour pair"
-                                                       : "not fitted (see stresscorr's notes)"));
-    }
-    if (const auto* p = published("hbar_slope", s.protocol, s.mu)) {
-      const json fit = s.fits.value("hbar_slope", json());
-      const auto slope = number_at(fit, "value");
-      result.rows.push_back(compare(*p, s.label, slope, s.slope_error,
-                                    "weighted fit of h̄(n); error: the larger of the fit's and the bootstrap's"));
-      if (slope && s.slope_error && *s.slope_error > 0) {
-        slopes.push_back(*slope);
-        slope_errors.push_back(*s.slope_error);
+  for (const char* quantity : {"z_mean", "z_std", "stress_ratio", "k", "hbar_slope"}) {
+    for (const SystemNumbers& s : systems) {
+      if (!s.mu) continue;
+      const auto* p = published(quantity, s.protocol, s.mu);
+      if (!p) continue;
+      if (p->quantity == "z_mean")
+        result.rows.push_back(compare(*p, s.label, number_at(s.fits, "z_mean"), s.z_mean_error,
+                                      "standard error over backbone discs"));
+      if (p->quantity == "z_std") {
+        const auto z_std = number_at(s.fits, "z_std");
+        std::optional<double> error;
+        if (z_std && s.backbone_discs && *s.backbone_discs > 1) error = *z_std / std::sqrt(2 * (*s.backbone_discs - 1));
+        result.rows.push_back(compare(*p, s.label, z_std, error, "error s / sqrt(2 (n - 1)) over backbone discs"));
+      }
+      if (p->quantity == "stress_ratio")
+        result.rows.push_back(compare(*p, s.label, number_at(s.fits, "stress_ratio"), s.stress_ratio_error,
+                                      "standard error over seeds"));
+      if (p->quantity == "k") {
+        const json kgamma = s.fits.value("kgamma", json());
+        result.rows.push_back(compare(*p, s.label, number_at(kgamma, "k"), number_at(kgamma, "k_err"),
+                                      kgamma.is_object() ? "maximum likelihood over every neighbour pair"
+                                                         : "not fitted (see stresscorr's notes)"));
+      }
+      if (p->quantity == "hbar_slope") {
+        const json fit = s.fits.value("hbar_slope", json());
+        const auto slope = number_at(fit, "value");
+        result.rows.push_back(compare(*p, s.label, slope, s.slope_error,
+                                      "weighted fit of h̄(n); error: the larger of the fit's and the bootstrap's"));
+        if (slope && s.slope_error && *s.slope_error > 0) {
+          slopes.push_back(*slope);
+          slope_errors.push_back(*s.slope_error);
+        }
       }
     }
   }
@@ -372,10 +384,10 @@ std::string comparison_markdown(const PublishedComparison& c) {
   for (const Comparison& row : c.rows) {
     md << "| " << quantity_name(row.quantity) << " | " << row.system << " | ";
     if (!row.value) {
-      md << "— | " << with_error(row.published, row.published_error) << " | | not measured | " << row.note << " |\n";
+      md << "— | " << published_text(row) << " | | not measured | " << row.note << " |\n";
       continue;
     }
-    md << with_error(*row.value, row.error) << " | " << with_error(row.published, row.published_error) << " | "
+    md << with_error(*row.value, row.error) << " | " << published_text(row) << " | "
        << fixed(*row.sigmas, 1) << " | " << verdict(row.agrees) << " | " << row.note << " |\n";
   }
   md << "\n";

@@ -27,7 +27,8 @@ struct PublishedValue {
   std::string protocol;  // "iso", "aniso", or "" (every system / pooled)
   std::optional<double> mu;
   double value = 0;
-  double error = 0;  // a standard error (the rounding where the study gives none)
+  double error = 0;       // a standard error (the rounding where the study gives none)
+  bool rounding = false;  // error is the rounding: the study gives the value alone
 };
 
 // The study's published numbers, as in its text and Table 1.
@@ -38,6 +39,7 @@ struct Comparison {
   std::string system;    // stresscorr's label, "pooled", or a description
   std::optional<double> value, error;  // this run; no value: not measured
   double published = 0, published_error = 0;
+  bool published_rounding = false;  // as PublishedValue::rounding
   std::optional<double> sigmas;  // difference in combined standard errors
   bool agrees = false;
   std::string note;  // how the value was measured, or why it is missing
