@@ -14,7 +14,9 @@
 #include "cellstress/cli/cli.hpp"
 #include "job_runner.hpp"
 #include "study_plan.hpp"
+#include "cellstress/io/atomic_file.hpp"
 #include "study_report.hpp"
+#include "verdict.hpp"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -38,7 +40,8 @@ std::string own_directory() {
 
 int run(int argc, char** argv) {
   StudyConfig config;
-  std::string protocols, mus;
+  std::string protocols, mus, table;
+  std::vector<std::string> compared;
   po::options_description options(
       "study [--preset tiny|quick|paper] [-N N] [--seeds K] [--jobs J] -o OUTDIR\n\n"
       "Runs the twelve systems ({iso, aniso} x mu {0.01, 0.1, 0.2, 0.5, 1, 10}) for K seeds,\n"
@@ -62,10 +65,24 @@ int run(int argc, char** argv) {
        "an option handed to every compress, e.g. --compress-option=--kt-ratio=0.5 (repeatable)")
       ("bin-dir", po::value(&config.bin_dir)->default_value(own_directory()),
        "folder holding compress, cellify and stresscorr")
-      ("out,o", po::value(&config.out_dir), "output folder (required)");
+      ("out,o", po::value(&config.out_dir), "output folder (required)")
+      ("compare", po::value(&compared)->multitoken(),
+       "instead of running: the published quantities of these finished study folders side by side "
+       "(e.g. N = 1,000, 5,000, 50,000), written to --table")
+      ("table", po::value(&table), "Markdown file of --compare");
   const po::variables_map vm = cli::parse_command_line(argc, argv, options);
   if (vm.count("help")) {
     std::cout << options << "\n";
+    return cli::exit_success;
+  }
+  if (!compared.empty()) {
+    if (table.empty()) throw cli::UsageError("--compare needs --table FILE");
+    const std::vector<fs::path> dirs(compared.begin(), compared.end());
+    for (const fs::path& dir : dirs)
+      if (!fs::is_directory(dir)) throw cli::UsageError("--compare: " + dir.string() + " is not a folder");
+    const std::string markdown = finite_size_markdown(dirs);
+    cellstress::io::write_file_atomically(table, [&](std::ostream& out) { out << markdown; });
+    std::cerr << "[study] wrote " << table << "\n";
     return cli::exit_success;
   }
   if (config.out_dir.empty()) throw cli::UsageError("-o OUTDIR is required");

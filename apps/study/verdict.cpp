@@ -425,4 +425,61 @@ std::string comparison_markdown(const PublishedComparison& c) {
   return md.str();
 }
 
+std::string finite_size_markdown(const std::vector<fs::path>& study_dirs) {
+  struct Run {
+    std::string name;
+    PublishedComparison comparison;
+  };
+  std::vector<Run> runs;
+  for (const fs::path& dir : study_dirs) {
+    Run run;
+    const fs::path packings = dir / "packings.csv";
+    const auto n_discs = fs::exists(packings) ? io::CsvTable::read(packings.string()).integers("n_discs")
+                                              : std::vector<std::int64_t>{};
+    run.name = n_discs.empty() ? dir.filename().string() : "N = " + std::to_string(n_discs.front());
+    run.comparison = compare_with_published(dir / "stats");
+    runs.push_back(std::move(run));
+  }
+  // Rows in the order of their first appearance.
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const Run& run : runs)
+    for (const Comparison& row : run.comparison.rows)
+      if (std::find(keys.begin(), keys.end(), std::make_pair(row.quantity, row.system)) == keys.end())
+        keys.emplace_back(row.quantity, row.system);
+
+  std::ostringstream md;
+  md << "# Finite size: the published quantities at each N\n\n"
+     << "Each cell: this run's value ± its statistical error, then (in brackets) its difference from the "
+        "published value in combined standard errors; **bold** where it differs by more than "
+     << agreement_sigmas << ". Made by `study --compare` from the study folders";
+  for (const fs::path& dir : study_dirs) md << " `" << dir.filename().string() << "`";
+  md << ".\n\n| quantity | system | published |";
+  for (const Run& run : runs) md << " " << run.name << " |";
+  md << "\n|---|---|---|";
+  for (std::size_t k = 0; k < runs.size(); ++k) md << "---|";
+  md << "\n";
+  for (const auto& [quantity, system] : keys) {
+    const Comparison* first = nullptr;
+    std::ostringstream cells;
+    for (const Run& run : runs) {
+      const Comparison* found = nullptr;
+      for (const Comparison& row : run.comparison.rows)
+        if (row.quantity == quantity && row.system == system) found = &row;
+      if (!first) first = found;
+      if (!found || !found->value) {
+        cells << " — |";
+        continue;
+      }
+      const std::string sigmas = "[" + fixed(*found->sigmas, 1) + "]";
+      cells << " " << with_error(*found->value, found->error) << " " << (found->agrees ? sigmas : "**" + sigmas + "**")
+            << " |";
+    }
+    md << "| " << quantity_name(quantity) << " | " << system << " | " << (first ? published_text(*first) : "")
+       << " |" << cells.str() << "\n";
+  }
+  for (const Run& run : runs)
+    if (!run.comparison.problem.empty()) md << "\n" << run.name << ": " << run.comparison.problem << ".\n";
+  return md.str();
+}
+
 }  // namespace cellstress::study

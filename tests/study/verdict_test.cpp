@@ -113,3 +113,17 @@ TEST(Verdict, AMissingStatisticsFolderIsSaidNotHidden) {
   EXPECT_FALSE(c.problem.empty());
   EXPECT_NE(comparison_markdown(c).find("fits.json"), std::string::npos);
 }
+
+TEST(Verdict, FiniteSizeTablePutsTheRunsSideBySide) {
+  const fs::path small = fresh_folder("n1000"), large = fresh_folder("n5000");
+  for (const auto& [dir, n] : {std::pair{small, 1000}, std::pair{large, 5000}}) {
+    fs::copy(write_stats_folder(), dir / "stats");
+    put(dir / "packings.csv", "packing,n_discs\nx," + std::to_string(n) + "\n");
+  }
+  const std::string table = finite_size_markdown({small, large});
+  EXPECT_NE(table.find("| quantity | system | published | N = 1000 | N = 5000 |"), std::string::npos) << table;
+  // z of aniso mu = 10 differs by 18.4 combined errors in both runs.
+  EXPECT_NE(table.find("| z̄ (backbone) | aniso mu=10 | 3.07 | 3.2000 ± 0.0050 **[18.4]** | 3.2000 ± 0.0050 **[18.4]** |"),
+            std::string::npos)
+      << table;
+}
