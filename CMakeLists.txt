@@ -57,6 +57,9 @@ if(CELLSTRESS_FUZZ)
   return()
 endif()
 
+# cli: what every program shares on its command line (exit codes, usage errors).
+add_subdirectory(apps/cli)
+
 # solver: the DEM engine, the compression protocol and the compress program.
 add_subdirectory(solver)
 add_subdirectory(apps/compress)
@@ -84,6 +87,11 @@ add_subdirectory(stats)
 add_subdirectory(apps/stresscorr)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
+endif()
+
+# Determinism pinned against history (hashes of the programs' outputs).
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/determinism)
 endif()
 
 # study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
