@@ -10,7 +10,8 @@ add_library(cellstress_io
   src/read_packing.cpp
   src/csv.cpp
   src/number_text.cpp
+  src/cell_tables.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
-target_link_libraries(cellstress_io PUBLIC cellstress_version PRIVATE fmt::fmt-header-only)
+target_link_libraries(cellstress_io PUBLIC cellstress_version PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 add_library(cellstress::io ALIAS cellstress_io)

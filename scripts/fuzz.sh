@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Fuzzes every packing reader: builds the libFuzzer targets (CMake preset
+# Fuzzes every packing reader and the cell-table readers: builds the libFuzzer targets (CMake preset
 # `fuzz`, clang) and runs each for SECONDS (default 20), seeded with the
-# matching files under data/ (copied to a temporary corpus; data/ is never
+# matching files under data/ (and, for the cell tables, the test folders of
+# tests/stats/data) (copied to a temporary corpus; data/ is never
 # written). Exits non-zero if a target crashes, hangs, leaks or allocates
 # too much; the input that did it is kept in build/fuzz/artifacts/.
 #   usage: scripts/fuzz.sh [SECONDS]
@@ -18,15 +19,18 @@ artifacts="build/fuzz/artifacts"
 mkdir -p "$artifacts"
 
 # Seeds: data files whose content says which reader they are for.
-seed() {  # seed TARGET GREP_PATTERN
-  mkdir -p "$corpus_root/$1"
-  grep -rlE --binary-files=without-match --exclude='*.md' "$2" data | while read -r file; do
-    cp "$file" "$corpus_root/$1/$(echo "$file" | tr '/' '_')"
+seed() {  # seed TARGET GREP_PATTERN [FOLDER...]
+  local target="$1" pattern="$2"
+  shift 2
+  mkdir -p "$corpus_root/$target"
+  grep -rlE --binary-files=without-match --exclude='*.md' "$pattern" "${@:-data}" | while read -r file; do
+    cp "$file" "$corpus_root/$target/$(echo "$file" | tr '/' '_')"
   done
 }
 seed fuzz_native_packing '^cellstress-packing'
 seed fuzz_lammps_atom_dump '^ITEM: NUMBER OF ATOMS'
 seed fuzz_lammps_contact_dump '^ITEM: NUMBER OF ENTRIES'
+seed fuzz_cell_tables '^(cell,order,|disc,x,|cell_a,cell_b)|"format": "cellstress-cells"' data tests/stats/data
 
 status=0
 run() {  # run TARGET DICTIONARY
@@ -48,4 +52,5 @@ run() {  # run TARGET DICTIONARY
 run fuzz_native_packing native.dict
 run fuzz_lammps_atom_dump lammps.dict
 run fuzz_lammps_contact_dump lammps.dict
+run fuzz_cell_tables cell_tables.dict
 exit "$status"

@@ -6,6 +6,7 @@ add_executable(io_tests
   read_packing_test.cpp
   csv_test.cpp
   number_text_test.cpp
+  cell_tables_test.cpp
 )
 target_link_libraries(io_tests PRIVATE cellstress::io GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE CELLSTRESS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,20 +1,18 @@
 #pragma once
-// write_cell_tables: the cellify output folder, format version 1
-// (docs/cell-tables.md): cells.csv, discs.csv, cell_neighbours.csv and
-// summary.json.
+// write_cell_tables: the cellify output folder (format: docs/cell-tables.md,
+// written by io::write_cell_tables): cells.csv, discs.csv,
+// cell_neighbours.csv and summary.json from a packing and its decomposition.
 //
 // Inputs: the packing, its decomposition, the output folder (created when
-// missing). Each file is written atomically; summary.json comes last, so a
-// folder with a summary.json is complete. Each number is written in the
-// shortest form that reads back to the same double (at most 17 significant
-// digits), NaN as `nan`, booleans as 0/1.
+// missing). This file turns the decomposition into the format's rows (the
+// chosen shape and stress of each cell, the disc stresses, the cells beside
+// each contact edge) and its summary; io writes them.
 // Throws std::runtime_error naming the path when a file cannot be written.
 
 #include <string>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/io/cell_tables.hpp"
 #include "cellstress/io/packing.hpp"
 
 namespace cellstress::geometry {
@@ -23,6 +21,6 @@ void write_cell_tables(const io::Packing& packing, const CellDecomposition& deco
                        const std::string& folder);
 
 // The content of summary.json.
-nlohmann::ordered_json cell_summary(const io::Packing& packing, const CellDecomposition& decomposition);
+io::CellSummary cell_summary(const io::Packing& packing, const CellDecomposition& decomposition);
 
 }  // namespace cellstress::geometry

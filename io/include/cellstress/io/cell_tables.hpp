@@ -1,0 +1,154 @@
+#pragma once
+// cell_tables: the cellify output folder, format version 1
+// (docs/cell-tables.md): cells.csv, discs.csv, cell_neighbours.csv and
+// summary.json. The format's one owner: file names, column names and keys
+// are defined here (and in cell_tables.cpp's column tables) and nowhere else.
+//
+// Writing: write_cell_tables(folder, source) takes the rows from the
+// caller block by block (formatted on the OpenMP threads, written in order:
+// the same bytes for any thread count) and the summary. Each file is
+// written atomically; summary.json comes last, so a folder with a
+// summary.json is complete. Reals take the shortest form that reads back
+// to the same double (io::write_shortest), NaN is `nan`, booleans 0/1.
+// Throws std::runtime_error naming the path when a file cannot be written.
+//
+// Reading: read_cell_tables(folder), or parse_*(text, source) for one
+// file's text. Every problem is an io::InputError naming the file, the line
+// when one applies, and what is wrong (missing file or column, a field
+// that is not a number, a flag that is not 0/1, a cell id repeated or out
+// of range, a neighbour that is not a cell, a summary key of the wrong
+// type). Columns are looked up by name, so columns added later are
+// ignored. summary.json needs `format`, `format_version` and
+// `system_stress`; every other key is read when present (and checked),
+// left at its default otherwise.
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace cellstress::io {
+
+inline constexpr std::string_view cells_file = "cells.csv";
+inline constexpr std::string_view discs_file = "discs.csv";
+inline constexpr std::string_view cell_neighbours_file = "cell_neighbours.csv";
+inline constexpr std::string_view cell_summary_file = "summary.json";
+inline constexpr int cell_tables_format_version = 1;
+
+// The variants written side by side in cells.csv: theta_c_<shape> and
+// aspect_<shape>; theta_s_<stress> and h_<stress>.
+inline constexpr std::array<std::string_view, 2> cell_shape_variants{"centres", "contacts"};
+inline constexpr std::array<std::string_view, 2> cell_stress_variants{"discs", "boundary"};
+
+// One row of cells.csv; the unsuffixed columns hold the chosen variants.
+struct CellRow {
+  std::int64_t cell = 0, order = 0;
+  double cx = NAN, cy = NAN, area = NAN, aspect = NAN, theta_c = NAN;
+  double sxx = NAN, sxy = NAN, syy = NAN, s1 = NAN, s2 = NAN, p = NAN, q = NAN, h = NAN;
+  double theta_s = NAN, dtheta = NAN, tau_over_p = NAN;
+  bool simple = false, contractible = false;
+  double theta_c_centres = NAN, aspect_centres = NAN, theta_c_contacts = NAN, aspect_contacts = NAN;
+  double theta_s_discs = NAN, h_discs = NAN, theta_s_boundary = NAN, h_boundary = NAN;
+  std::vector<std::int64_t> discs;  // boundary discs' ids, in walk order
+
+  // theta_c_<shape> and theta_s_<stress> by variant name (one of the
+  // arrays above); throws std::invalid_argument for another name.
+  double theta_c_of(std::string_view shape) const;
+  double theta_s_of(std::string_view stress) const;
+};
+
+// One row of discs.csv.
+struct DiscRow {
+  std::int64_t disc = 0;
+  double x = NAN, y = NAN, r = NAN;
+  std::int64_t z = 0;
+  bool rattler = false;
+  double area = NAN, sxx = NAN, sxy = NAN, syx = NAN, syy = NAN;
+};
+
+// One row of cell_neighbours.csv: the cells on the two sides of a contact edge.
+struct NeighbourRow {
+  std::int64_t cell_a = 0, cell_b = 0;
+};
+
+struct StressComponents {
+  double xx = NAN, xy = NAN, yy = NAN;
+};
+
+// summary.json, in the order its keys are written. Packing metadata that
+// does not read as a number stays text.
+struct CellSummary {
+  std::string program_version, input;
+  std::optional<std::string> protocol;
+  std::optional<std::variant<double, std::string>> mu;
+  std::optional<std::variant<std::int64_t, std::string>> seed;
+  std::size_t n_discs = 0, n_backbone = 0, n_rattlers = 0, n_contacts = 0, n_backbone_contacts = 0, n_cells = 0;
+  double z_mean = NAN, z_std = NAN;
+  std::int64_t euler = 0;
+  std::size_t sum_order = 0, twice_edges = 0;
+  double area_sum_residual = NAN, stress_sum_residual = NAN, max_torque_residual = NAN, max_net_force_ratio = NAN;
+  StressComponents system_stress, system_stress_backbone;
+  double lx = NAN, ly = NAN;
+  std::string cell_shape = "centres", cell_stress = "discs";
+  std::string disc_weighting, contacts_from;
+  std::optional<double> kn, gap_tolerance;  // kn with contacts from overlaps, gap_tolerance otherwise
+  std::size_t n_small_gaps = 0, n_nonrepulsive_dropped = 0;
+  std::int64_t rattler_threshold = 0;
+  std::map<std::int64_t, std::size_t> order_histogram;
+  std::size_t n_noncontractible_faces = 0, n_nonsimple_cells = 0, n_cells_p_nonpositive = 0;
+  std::optional<std::size_t> n_cells_conic_fallback;  // with cell_shape conic
+  std::vector<std::string> notes;
+};
+
+// Rows [first, last) of a table: fill(first, last, rows) sets rows[k] to
+// row first + k (rows has last - first entries and is reused from block to
+// block, so its vectors keep their capacity). Called from several threads
+// at once, on disjoint ranges.
+template <class Row>
+using RowSource = std::function<void(std::size_t first, std::size_t last, std::vector<Row>& rows)>;
+
+struct CellTablesSource {
+  std::size_t n_cells = 0;
+  RowSource<CellRow> cells;
+  std::size_t n_discs = 0;
+  RowSource<DiscRow> discs;
+  std::size_t n_neighbours = 0;
+  RowSource<NeighbourRow> neighbours;
+  CellSummary summary;
+};
+
+void write_cell_tables(const std::string& folder, const CellTablesSource& source);
+
+// A file's text as write_cell_tables writes it.
+std::string cells_csv_text(const std::vector<CellRow>& rows);
+std::string discs_csv_text(const std::vector<DiscRow>& rows);
+std::string cell_neighbours_csv_text(const std::vector<NeighbourRow>& rows);
+std::string cell_summary_text(const CellSummary& summary);
+
+struct CellTables {
+  CellSummary summary;
+  std::vector<CellRow> cells;
+  std::vector<DiscRow> discs;
+  std::vector<NeighbourRow> neighbours;
+};
+
+// Reads summary.json, cells.csv, cell_neighbours.csv and discs.csv (in that
+// order) and checks that every neighbour is a cell of cells.csv.
+CellTables read_cell_tables(const std::string& folder);
+
+// One file's text, as if read from `source` (for messages). parse_cells_csv
+// checks that there is a cell, and that cell ids are distinct, in
+// 0..rows-1, of order >= 1.
+std::vector<CellRow> parse_cells_csv(std::string text, const std::string& source);
+std::vector<DiscRow> parse_discs_csv(std::string text, const std::string& source);
+std::vector<NeighbourRow> parse_cell_neighbours_csv(std::string text, const std::string& source);
+CellSummary parse_cell_summary(const std::string& text, const std::string& source);
+
+}  // namespace cellstress::io

@@ -1,0 +1,609 @@
+#include "cellstress/io/cell_tables.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "cellstress/io/atomic_file.hpp"
+#include "cellstress/io/csv.hpp"
+#include "cellstress/io/input_error.hpp"
+#include "cellstress/io/number_text.hpp"
+
+namespace cellstress::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- The columns: name, type, and the row field, in file order. ----------
+
+enum class Type { integer, number, flag, list };
+
+template <class Row>
+struct Column {
+  std::string_view name;
+  Type type;
+  std::int64_t Row::*integer = nullptr;
+  double Row::*number = nullptr;
+  bool Row::*flag = nullptr;
+  // A variant column usually repeats the chosen one (same double): the
+  // writer copies that column's text instead of formatting it again.
+  double Row::*same_as = nullptr;
+};
+
+template <class Row>
+constexpr Column<Row> integer_column(std::string_view name, std::int64_t Row::*field) {
+  return {name, Type::integer, field, nullptr, nullptr, nullptr};
+}
+template <class Row>
+constexpr Column<Row> number_column(std::string_view name, double Row::*field, double Row::*same_as = nullptr) {
+  return {name, Type::number, nullptr, field, nullptr, same_as};
+}
+template <class Row>
+constexpr Column<Row> flag_column(std::string_view name, bool Row::*field) {
+  return {name, Type::flag, nullptr, nullptr, field, nullptr};
+}
+
+using C = CellRow;
+constexpr Column<CellRow> cell_columns[] = {
+    integer_column("cell", &C::cell),
+    integer_column("order", &C::order),
+    number_column("cx", &C::cx),
+    number_column("cy", &C::cy),
+    number_column("area", &C::area),
+    number_column("aspect", &C::aspect),
+    number_column("theta_c", &C::theta_c),
+    number_column("sxx", &C::sxx),
+    number_column("sxy", &C::sxy),
+    number_column("syy", &C::syy),
+    number_column("s1", &C::s1),
+    number_column("s2", &C::s2),
+    number_column("p", &C::p),
+    number_column("q", &C::q),
+    number_column("h", &C::h),
+    number_column("theta_s", &C::theta_s),
+    number_column("dtheta", &C::dtheta),
+    number_column("tau_over_p", &C::tau_over_p),
+    flag_column("simple", &C::simple),
+    flag_column("contractible", &C::contractible),
+    number_column("theta_c_centres", &C::theta_c_centres, &C::theta_c),
+    number_column("aspect_centres", &C::aspect_centres, &C::aspect),
+    number_column("theta_c_contacts", &C::theta_c_contacts, &C::theta_c),
+    number_column("aspect_contacts", &C::aspect_contacts, &C::aspect),
+    number_column("theta_s_discs", &C::theta_s_discs, &C::theta_s),
+    number_column("h_discs", &C::h_discs, &C::h),
+    number_column("theta_s_boundary", &C::theta_s_boundary, &C::theta_s),
+    number_column("h_boundary", &C::h_boundary, &C::h),
+    {"discs", Type::list},
+};
+
+using D = DiscRow;
+constexpr Column<DiscRow> disc_columns[] = {
+    integer_column("disc", &D::disc), number_column("x", &D::x),     number_column("y", &D::y),
+    number_column("r", &D::r),        integer_column("z", &D::z),    flag_column("rattler", &D::rattler),
+    number_column("area", &D::area),  number_column("sxx", &D::sxx), number_column("sxy", &D::sxy),
+    number_column("syx", &D::syx),    number_column("syy", &D::syy),
+};
+
+constexpr Column<NeighbourRow> neighbour_columns[] = {
+    integer_column("cell_a", &NeighbourRow::cell_a),
+    integer_column("cell_b", &NeighbourRow::cell_b),
+};
+
+template <class Row, std::size_t N>
+std::string header_of(const Column<Row> (&columns)[N]) {
+  std::string header;
+  for (const auto& column : columns) {
+    if (!header.empty()) header += ',';
+    header += column.name;
+  }
+  return header + '\n';
+}
+
+// ---- Writing --------------------------------------------------------------
+
+// Text assembled in a growing buffer that is reused from block to block.
+class RowText {
+ public:
+  void number(double x) {
+    char* at = field(number_text_room);
+    size_ = static_cast<std::size_t>(write_shortest(at, x) - buffer_.data());
+  }
+  // The text [begin, end) of an earlier field of this row, again.
+  void copy(std::size_t begin, std::size_t end) {
+    const std::size_t length = end - begin;
+    field(length);
+    std::memcpy(buffer_.data() + size_, buffer_.data() + begin, length);
+    size_ += length;
+  }
+  void integer(std::int64_t x) {
+    char* at = field(number_text_room);
+    size_ = static_cast<std::size_t>(write_integer(at, x) - buffer_.data());
+  }
+  // Space-separated integers in one field.
+  void list(const std::vector<std::int64_t>& items) {
+    field(0);
+    bool first = true;
+    for (std::int64_t x : items) {
+      reserve(number_text_room + 1);
+      if (!first) buffer_[size_++] = ' ';
+      first = false;
+      size_ = static_cast<std::size_t>(write_integer(buffer_.data() + size_, x) - buffer_.data());
+    }
+  }
+  void end() {
+    reserve(1);
+    buffer_[size_++] = '\n';
+    first_ = true;
+  }
+  std::size_t size() const { return size_; }
+  void clear() { size_ = 0; }
+  std::string_view text() const { return {buffer_.data(), size_}; }
+
+ private:
+  void reserve(std::size_t width) {
+    if (size_ + width > buffer_.size()) buffer_.resize(std::max(2 * buffer_.size(), size_ + width));
+  }
+  // Room for a separator and `width` characters; returns where they go.
+  char* field(std::size_t width) {
+    reserve(width + 1);
+    if (!first_) buffer_[size_++] = ',';
+    first_ = false;
+    return buffer_.data() + size_;
+  }
+  std::vector<char> buffer_ = std::vector<char>(1u << 16);
+  std::size_t size_ = 0;
+  bool first_ = true;
+};
+
+constexpr const auto& columns_of(const CellRow*) { return cell_columns; }
+constexpr const auto& columns_of(const DiscRow*) { return disc_columns; }
+constexpr const auto& columns_of(const NeighbourRow*) { return neighbour_columns; }
+template <class Row>
+constexpr const auto& columns_v = columns_of(static_cast<const Row*>(nullptr));
+
+// The index of the column whose text column K copies when equal (its
+// same_as), or the number of columns for none.
+template <class Row, std::size_t K>
+constexpr std::size_t copy_source() {
+  constexpr const auto& columns = columns_v<Row>;
+  if (columns[K].same_as == nullptr) return std::size(columns);
+  for (std::size_t j = 0; j < K; ++j)
+    if (columns[j].number == columns[K].same_as) return j;
+  return std::size(columns);
+}
+
+// Column K of a row. The columns are known at compile time, so a row is
+// formatted by straight-line code, as fast as writing each field by hand.
+template <class Row, std::size_t K, std::size_t N>
+void format_field(RowText& text, const Row& row, std::size_t (&begin)[N], std::size_t (&end)[N]) {
+  constexpr Column<Row> column = columns_v<Row>[K];
+  if constexpr (column.type == Type::integer) {
+    text.integer(row.*column.integer);
+  } else if constexpr (column.type == Type::flag) {
+    text.integer(row.*column.flag ? 1 : 0);
+  } else if constexpr (column.type == Type::list) {
+    text.list(row.discs);
+  } else {
+    const double x = row.*column.number;
+    constexpr std::size_t source = copy_source<Row, K>();
+    if constexpr (source < N) {
+      constexpr double Row::*chosen_field = columns_v<Row>[source].number;
+      const double chosen = row.*chosen_field;
+      if (std::memcmp(&x, &chosen, sizeof x) == 0) {
+        text.copy(begin[source], end[source]);
+        return;
+      }
+    }
+    const std::size_t before = text.size();
+    text.number(x);
+    begin[K] = before + (K > 0 ? 1 : 0);  // after the separator
+    end[K] = text.size();
+  }
+}
+
+template <class Row, std::size_t... K>
+void format_fields(RowText& text, const Row& row, std::index_sequence<K...>) {
+  // Where each number's text is in this row, for the copies.
+  std::size_t begin[sizeof...(K)] = {}, end[sizeof...(K)] = {};
+  (format_field<Row, K>(text, row, begin, end), ...);
+  text.end();
+}
+
+template <class Row>
+void format(RowText& text, const Row& row) {
+  format_fields(text, row, std::make_index_sequence<std::size(columns_v<Row>)>());
+}
+
+// Writes a table: the header, then the rows [0, n_rows) from `source`.
+// Rounds of a few blocks of rows are filled and formatted in parallel, then
+// written in order, so the file is the same for any number of threads. (A
+// round per few blocks rather than a hand over per block: threads that
+// wait for a busy core cost less.)
+template <class Row>
+void write_table(AtomicFile& file, std::string_view header, std::size_t n_rows, const RowSource<Row>& source) {
+  constexpr std::size_t rows_per_block = 1024, blocks_per_round = 8;
+  file.write(header);
+  std::vector<RowText> texts(blocks_per_round);
+  std::vector<std::vector<Row>> rows(blocks_per_round);
+  for (std::size_t round = 0; round < n_rows; round += rows_per_block * blocks_per_round) {
+    const std::size_t round_end = std::min(n_rows, round + rows_per_block * blocks_per_round);
+    const auto n_blocks = static_cast<std::ptrdiff_t>((round_end - round + rows_per_block - 1) / rows_per_block);
+#pragma omp parallel for schedule(static) if (n_blocks > 1)
+    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
+      const std::size_t first = round + static_cast<std::size_t>(b) * rows_per_block;
+      const std::size_t last = std::min(round_end, first + rows_per_block);
+      std::vector<Row>& block = rows[static_cast<std::size_t>(b)];
+      block.resize(last - first);
+      source(first, last, block);
+      RowText& text = texts[static_cast<std::size_t>(b)];
+      text.clear();
+      for (const Row& row : block) format(text, row);
+    }
+    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) file.write(texts[static_cast<std::size_t>(b)].text());
+  }
+}
+
+template <class Row, std::size_t N>
+std::string table_text(const std::vector<Row>& rows, const Column<Row> (&columns)[N]) {
+  RowText text;
+  for (const Row& row : rows) format(text, row);
+  return header_of(columns) + std::string(text.text());
+}
+
+using Json = nlohmann::ordered_json;
+
+Json stress_json(const StressComponents& s) { return {{"xx", s.xx}, {"xy", s.xy}, {"yy", s.yy}}; }
+
+Json summary_json(const CellSummary& s) {
+  Json j;
+  j["format"] = "cellstress-cells";
+  j["format_version"] = cell_tables_format_version;
+  j["program_version"] = s.program_version;
+  j["input"] = s.input;
+  if (s.protocol) j["protocol"] = *s.protocol;
+  if (s.mu) std::visit([&](const auto& v) { j["mu"] = v; }, *s.mu);
+  if (s.seed) std::visit([&](const auto& v) { j["seed"] = v; }, *s.seed);
+  j["n_discs"] = s.n_discs;
+  j["n_backbone"] = s.n_backbone;
+  j["n_rattlers"] = s.n_rattlers;
+  j["n_contacts"] = s.n_contacts;
+  j["n_backbone_contacts"] = s.n_backbone_contacts;
+  j["n_cells"] = s.n_cells;
+  j["z_mean"] = s.z_mean;
+  j["z_std"] = s.z_std;
+  j["euler"] = s.euler;
+  j["sum_order"] = s.sum_order;
+  j["twice_edges"] = s.twice_edges;
+  j["area_sum_residual"] = s.area_sum_residual;
+  j["stress_sum_residual"] = s.stress_sum_residual;
+  j["max_torque_residual"] = s.max_torque_residual;
+  j["max_net_force_ratio"] = s.max_net_force_ratio;
+  j["system_stress"] = stress_json(s.system_stress);
+  j["system_stress_backbone"] = stress_json(s.system_stress_backbone);
+  j["lx"] = s.lx;
+  j["ly"] = s.ly;
+  j["cell_shape"] = s.cell_shape;
+  j["cell_stress"] = s.cell_stress;
+  j["disc_weighting"] = s.disc_weighting;
+  j["contacts_from"] = s.contacts_from;
+  if (s.kn) j["kn"] = *s.kn;
+  if (s.gap_tolerance) j["gap_tolerance"] = *s.gap_tolerance;
+  j["n_small_gaps"] = s.n_small_gaps;
+  j["n_nonrepulsive_dropped"] = s.n_nonrepulsive_dropped;
+  j["rattler_threshold"] = s.rattler_threshold;
+  Json histogram = Json::object();
+  for (const auto& [order, count] : s.order_histogram) histogram[std::to_string(order)] = count;
+  j["order_histogram"] = histogram;
+  j["n_noncontractible_faces"] = s.n_noncontractible_faces;
+  j["n_nonsimple_cells"] = s.n_nonsimple_cells;
+  j["n_cells_p_nonpositive"] = s.n_cells_p_nonpositive;
+  if (s.n_cells_conic_fallback) j["n_cells_conic_fallback"] = *s.n_cells_conic_fallback;
+  j["notes"] = s.notes;
+  return j;
+}
+
+// ---- Reading --------------------------------------------------------------
+
+template <class Row, std::size_t N>
+std::vector<Row> rows_of(const CsvTable& table, const Column<Row> (&columns)[N]) {
+  std::vector<Row> rows(table.rows());
+  for (const auto& column : columns) {
+    const std::string name(column.name);
+    switch (column.type) {
+      case Type::number: {
+        const auto values = table.numbers(name);
+        for (std::size_t r = 0; r < rows.size(); ++r) rows[r].*column.number = values[r];
+        break;
+      }
+      case Type::integer: {
+        const auto values = table.integers(name);
+        for (std::size_t r = 0; r < rows.size(); ++r) rows[r].*column.integer = values[r];
+        break;
+      }
+      case Type::flag: {
+        const auto values = table.integers(name);
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+          if (values[r] != 0 && values[r] != 1)
+            throw InputError(table.source(), table.line_of_row(r),
+                             "column '" + name + "': must be 0 or 1, got " + std::to_string(values[r]));
+          rows[r].*column.flag = values[r] == 1;
+        }
+        break;
+      }
+      case Type::list:
+        if constexpr (std::is_same_v<Row, CellRow>) {
+          const auto lists = table.strings(name);
+          for (std::size_t r = 0; r < rows.size(); ++r) {
+            const std::string& list = lists[r];
+            const char* at = list.data();
+            const char* end = at + list.size();
+            while (at != end) {
+              std::int64_t id = 0;
+              const auto [next, error] = std::from_chars(at, end, id);
+              if (error != std::errc() || (next != end && *next != ' '))
+                throw InputError(table.source(), table.line_of_row(r),
+                                 "column '" + name + "': not a list of integers '" + list + "'");
+              rows[r].discs.push_back(id);
+              at = next == end ? end : next + 1;
+            }
+          }
+        }
+        break;
+    }
+  }
+  return rows;
+}
+
+std::string read_file(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, "missing file (is this a cellify output folder?)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+CsvTable read_table(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, "missing file (is this a cellify output folder?)");
+  return CsvTable::read(path);
+}
+
+// cellify writes a folder only for a non-empty backbone: there is a cell.
+std::vector<CellRow> cells_of(const CsvTable& table) {
+  if (table.rows() == 0) throw InputError(table.source(), "no cells");
+  std::vector<CellRow> rows = rows_of(table, cell_columns);
+  std::vector<char> seen(rows.size(), 0);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::int64_t id = rows[r].cell;
+    if (id < 0 || id >= static_cast<std::int64_t>(rows.size()))
+      throw InputError(table.source(), table.line_of_row(r),
+                       "cell id " + std::to_string(id) + " outside 0.." + std::to_string(rows.size() - 1));
+    if (seen[static_cast<std::size_t>(id)])
+      throw InputError(table.source(), table.line_of_row(r), "cell id " + std::to_string(id) + " repeated");
+    seen[static_cast<std::size_t>(id)] = 1;
+    if (rows[r].order < 1)
+      throw InputError(table.source(), table.line_of_row(r),
+                       "column 'order': must be >= 1, got " + std::to_string(rows[r].order));
+  }
+  return rows;
+}
+
+// Summary keys: read when present, of the right type, or an error.
+class SummaryKeys {
+ public:
+  SummaryKeys(const Json& object, std::string source) : object_(object), source_(std::move(source)) {}
+
+  const Json* find(const std::string& key) const {
+    const auto it = object_.find(key);
+    return it == object_.end() ? nullptr : &*it;
+  }
+  const Json& require(const std::string& key) const {
+    const Json* value = find(key);
+    if (!value) throw InputError(source_, "missing key '" + key + "'");
+    return *value;
+  }
+  void number(const std::string& key, double& to) const {
+    if (const Json* v = find(key)) to = as_number(*v, key);
+  }
+  void number(const std::string& key, std::optional<double>& to) const {
+    if (const Json* v = find(key)) to = as_number(*v, key);
+  }
+  template <class Integer>
+  void integer(const std::string& key, Integer& to) const {
+    if (const Json* v = find(key)) to = as_integer<Integer>(*v, key);
+  }
+  void text(const std::string& key, std::string& to) const {
+    if (const Json* v = find(key)) to = as_text(*v, key);
+  }
+  void stress(const std::string& key, StressComponents& to) const {
+    if (const Json* v = find(key)) to = as_stress(*v, key);
+  }
+  double as_number(const Json& v, const std::string& key) const {
+    if (v.is_null()) return NAN;  // how JSON writes a NaN
+    if (!v.is_number()) throw InputError(source_, "key '" + key + "': not a number");
+    return v.get<double>();
+  }
+  template <class Integer>
+  Integer as_integer(const Json& v, const std::string& key) const {
+    const bool fits = std::is_signed_v<Integer> ? v.is_number_integer() : v.is_number_unsigned();
+    if (!fits) throw InputError(source_, "key '" + key + "': not a" + (std::is_signed_v<Integer> ? "n" : " non-negative") + " integer");
+    return v.get<Integer>();
+  }
+  std::string as_text(const Json& v, const std::string& key) const {
+    if (!v.is_string()) throw InputError(source_, "key '" + key + "': not a string");
+    return v.get<std::string>();
+  }
+  StressComponents as_stress(const Json& v, const std::string& key) const {
+    if (!v.is_object()) throw InputError(source_, "key '" + key + "': not an object {xx, xy, yy}");
+    const SummaryKeys components(v, source_);
+    StressComponents s;
+    s.xx = as_number(components.require("xx"), key + ".xx");
+    s.yy = as_number(components.require("yy"), key + ".yy");
+    components.number("xy", s.xy);
+    return s;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  const Json& object_;
+  std::string source_;
+};
+
+}  // namespace
+
+double CellRow::theta_c_of(std::string_view shape) const {
+  if (shape == cell_shape_variants[0]) return theta_c_centres;
+  if (shape == cell_shape_variants[1]) return theta_c_contacts;
+  throw std::invalid_argument("no cell shape variant '" + std::string(shape) + "'");
+}
+
+double CellRow::theta_s_of(std::string_view stress) const {
+  if (stress == cell_stress_variants[0]) return theta_s_discs;
+  if (stress == cell_stress_variants[1]) return theta_s_boundary;
+  throw std::invalid_argument("no cell stress variant '" + std::string(stress) + "'");
+}
+
+void write_cell_tables(const std::string& folder, const CellTablesSource& source) {
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error) throw std::runtime_error(folder + ": cannot create the output folder: " + error.message());
+  const fs::path dir(folder);
+  // Each table is committed (fsync, rename) in the background while the
+  // next one is formatted; summary.json comes after all of them.
+  AtomicFile cells((dir / cells_file).string());
+  write_table(cells, header_of(cell_columns), source.n_cells, source.cells);
+  std::future<void> cells_committed = std::async(std::launch::async, [&] { cells.commit(); });
+  AtomicFile discs((dir / discs_file).string());
+  write_table(discs, header_of(disc_columns), source.n_discs, source.discs);
+  std::future<void> discs_committed = std::async(std::launch::async, [&] { discs.commit(); });
+  AtomicFile neighbours((dir / cell_neighbours_file).string());
+  write_table(neighbours, header_of(neighbour_columns), source.n_neighbours, source.neighbours);
+  neighbours.commit();
+  cells_committed.get();
+  discs_committed.get();
+  AtomicFile summary((dir / cell_summary_file).string());
+  summary.write(cell_summary_text(source.summary));
+  summary.commit();
+}
+
+std::string cells_csv_text(const std::vector<CellRow>& rows) { return table_text(rows, cell_columns); }
+std::string discs_csv_text(const std::vector<DiscRow>& rows) { return table_text(rows, disc_columns); }
+std::string cell_neighbours_csv_text(const std::vector<NeighbourRow>& rows) {
+  return table_text(rows, neighbour_columns);
+}
+std::string cell_summary_text(const CellSummary& summary) { return summary_json(summary).dump(2) + "\n"; }
+
+std::vector<CellRow> parse_cells_csv(std::string text, const std::string& source) {
+  return cells_of(CsvTable::parse(std::move(text), source));
+}
+
+std::vector<DiscRow> parse_discs_csv(std::string text, const std::string& source) {
+  return rows_of(CsvTable::parse(std::move(text), source), disc_columns);
+}
+
+std::vector<NeighbourRow> parse_cell_neighbours_csv(std::string text, const std::string& source) {
+  return rows_of(CsvTable::parse(std::move(text), source), neighbour_columns);
+}
+
+CellSummary parse_cell_summary(const std::string& text, const std::string& source) {
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(source, std::string("not valid JSON: ") + e.what());
+  }
+  if (!json.is_object() || !json.contains("format") || json["format"] != "cellstress-cells")
+    throw InputError(source, "not a cellify summary (\"format\" is not \"cellstress-cells\")");
+  if (!json.contains("format_version") || json["format_version"] != cell_tables_format_version)
+    throw InputError(source, "unsupported format_version (this reader reads version " +
+                                 std::to_string(cell_tables_format_version) + ")");
+  const SummaryKeys keys(json, source);
+  CellSummary s;
+  s.system_stress = keys.as_stress(keys.require("system_stress"), "system_stress");
+  keys.text("program_version", s.program_version);
+  keys.text("input", s.input);
+  if (const Json* v = keys.find("protocol")) s.protocol = keys.as_text(*v, "protocol");
+  if (const Json* v = keys.find("mu")) {
+    if (v->is_string()) s.mu = v->get<std::string>();
+    else s.mu = keys.as_number(*v, "mu");
+  }
+  if (const Json* v = keys.find("seed")) {
+    if (v->is_string()) s.seed = v->get<std::string>();
+    else s.seed = keys.as_integer<std::int64_t>(*v, "seed");
+  }
+  keys.integer("n_discs", s.n_discs);
+  keys.integer("n_backbone", s.n_backbone);
+  keys.integer("n_rattlers", s.n_rattlers);
+  keys.integer("n_contacts", s.n_contacts);
+  keys.integer("n_backbone_contacts", s.n_backbone_contacts);
+  keys.integer("n_cells", s.n_cells);
+  keys.number("z_mean", s.z_mean);
+  keys.number("z_std", s.z_std);
+  keys.integer("euler", s.euler);
+  keys.integer("sum_order", s.sum_order);
+  keys.integer("twice_edges", s.twice_edges);
+  keys.number("area_sum_residual", s.area_sum_residual);
+  keys.number("stress_sum_residual", s.stress_sum_residual);
+  keys.number("max_torque_residual", s.max_torque_residual);
+  keys.number("max_net_force_ratio", s.max_net_force_ratio);
+  keys.stress("system_stress_backbone", s.system_stress_backbone);
+  keys.number("lx", s.lx);
+  keys.number("ly", s.ly);
+  keys.text("cell_shape", s.cell_shape);
+  keys.text("cell_stress", s.cell_stress);
+  keys.text("disc_weighting", s.disc_weighting);
+  keys.text("contacts_from", s.contacts_from);
+  keys.number("kn", s.kn);
+  keys.number("gap_tolerance", s.gap_tolerance);
+  keys.integer("n_small_gaps", s.n_small_gaps);
+  keys.integer("n_nonrepulsive_dropped", s.n_nonrepulsive_dropped);
+  keys.integer("rattler_threshold", s.rattler_threshold);
+  if (const Json* histogram = keys.find("order_histogram")) {
+    if (!histogram->is_object()) throw InputError(source, "key 'order_histogram': not an object");
+    for (const auto& [order, count] : histogram->items()) {
+      std::int64_t n = 0;
+      const auto [end, error] = std::from_chars(order.data(), order.data() + order.size(), n);
+      if (error != std::errc() || end != order.data() + order.size())
+        throw InputError(source, "key 'order_histogram': order '" + order + "' is not an integer");
+      s.order_histogram[n] = keys.as_integer<std::size_t>(count, "order_histogram." + order);
+    }
+  }
+  keys.integer("n_noncontractible_faces", s.n_noncontractible_faces);
+  keys.integer("n_nonsimple_cells", s.n_nonsimple_cells);
+  keys.integer("n_cells_p_nonpositive", s.n_cells_p_nonpositive);
+  if (const Json* v = keys.find("n_cells_conic_fallback"))
+    s.n_cells_conic_fallback = keys.as_integer<std::size_t>(*v, "n_cells_conic_fallback");
+  if (const Json* notes = keys.find("notes")) {
+    if (!notes->is_array()) throw InputError(source, "key 'notes': not a list");
+    for (const auto& note : *notes) s.notes.push_back(keys.as_text(note, "notes"));
+  }
+  return s;
+}
+
+CellTables read_cell_tables(const std::string& folder) {
+  if (!fs::is_directory(folder)) throw InputError(folder, "not a folder");
+  const fs::path dir(folder);
+  CellTables tables;
+  const std::string summary_path = (dir / cell_summary_file).string();
+  tables.summary = parse_cell_summary(read_file(summary_path), summary_path);
+  tables.cells = cells_of(read_table((dir / cells_file).string()));
+  const CsvTable neighbours = read_table((dir / cell_neighbours_file).string());
+  tables.neighbours = rows_of(neighbours, neighbour_columns);
+  for (std::size_t r = 0; r < tables.neighbours.size(); ++r)
+    for (const std::int64_t id : {tables.neighbours[r].cell_a, tables.neighbours[r].cell_b})
+      if (id < 0 || id >= static_cast<std::int64_t>(tables.cells.size()))
+        throw InputError(neighbours.source(), neighbours.line_of_row(r),
+                         "cell " + std::to_string(id) + " is not in cells.csv");
+  tables.discs = rows_of(read_table((dir / discs_file).string()), disc_columns);
+  return tables;
+}
+
+}  // namespace cellstress::io
