@@ -71,12 +71,18 @@ if(CELLSTRESS_BENCH)
   add_subdirectory(bench/cellify)
 endif()
 
-# stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
-# and stresscorr, the study's tables and figures from cellify output folders.
+# stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs).
 add_subdirectory(stats)
-add_subdirectory(apps/stresscorr)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
+endif()
+
+# analysis: the study's statistics of cellify output folders (per system,
+# pooled, the collapse and its bootstrap), used by stresscorr.
+add_subdirectory(analysis)
+add_subdirectory(apps/stresscorr)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/analysis)
 endif()
 
 # study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).

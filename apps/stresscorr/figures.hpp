@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis.hpp"
+#include "cellstress/analysis/system_analysis.hpp"
 
 namespace stresscorr {
+
+using namespace cellstress::analysis;
 
 // Writes the scripts and data; returns the script file names.
 std::vector<std::string> write_figure_scripts(const std::string& figdir, const std::vector<SystemResult>& systems,

@@ -10,8 +10,8 @@
 #include <iostream>
 #include <thread>
 
-#include "analysis.hpp"
-#include "cell_tables.hpp"
+#include "cellstress/analysis/cell_folders.hpp"
+#include "cellstress/analysis/system_analysis.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/progress.hpp"
 #include "cellstress/version.hpp"

@@ -36,6 +36,40 @@ std::string short_number(double x) {
   return buffer;
 }
 
+std::string count_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " cell" : " cells"); }
+
+std::string note_text(const Note& note, const Options& options) {
+  const std::string min_cells = std::to_string(options.min_cells);
+  switch (note.kind) {
+    case NoteKind::noncontractible_faces_left_out:
+      return std::to_string(note.count) +
+             " non-contractible faces (cells.csv contractible = 0: the walk wraps the torus) are left out of every "
+             "statistic, with the contact edges they border";
+    case NoteKind::neighbour_class_skipped:
+      return "Q(n | n'=" + std::to_string(note.order) + "): skipped, " + std::to_string(note.count) +
+             " neighbour pairs < --min-cells " + min_cells;
+    case NoteKind::self_neighbour_edges_left_out:
+      return "Q(n | n'): " + std::to_string(note.count) +
+             " contact edges with the same cell on both sides are not neighbour pairs";
+    case NoteKind::kgamma_zero_neighbours_left_out:
+      return "k-Gamma: " + std::to_string(note.count) + " neighbours of order <= 2 (x = 0) left out";
+    case NoteKind::kgamma_fit_failed: return "k-Gamma fit skipped: " + note.reason;
+    case NoteKind::undefined_h_left_out: return "h undefined (p <= 0) for " + count_text(note.count) + "; left out";
+    case NoteKind::order_class_skipped:
+      return "order n=" + std::to_string(note.order) + ": skipped, " + count_text(note.count) +
+             " with h < --min-cells " + min_cells;
+    case NoteKind::hbar_slope_too_few_classes:
+      return "slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " + min_cells + " and a spread of h";
+    case NoteKind::hbar_slope_fit_failed: return "slope d hbar/dn skipped: " + note.reason;
+    case NoteKind::weibull_zero_h_left_out: return "Weibull fits: " + count_text(note.count) + " with h = 0 left out";
+    case NoteKind::order_weibull_fit_failed:
+      return "Weibull fit of n=" + std::to_string(note.order) + " skipped: " + note.reason;
+    case NoteKind::collapse_weibull_too_few_cells: return "Weibull fit of h_hat skipped: " + count_text(note.count);
+    case NoteKind::collapse_weibull_fit_failed: return "Weibull fit of h_hat skipped: " + note.reason;
+  }
+  return "";
+}
+
 std::string mu_text(const SystemResult& r) { return r.mu ? format_mu(*r.mu) : ""; }
 
 std::vector<const SystemResult*> all_rows(const std::vector<SystemResult>& systems, const SystemResult& pooled) {
@@ -405,7 +439,7 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
     md << "- " << r->label << ": cells.csv angles theta_c/theta_s are the " << r->chosen_shape << " shape and the "
        << r->chosen_stress << " stress.\n";
     for (const auto& note : r->notes) {
-      md << "- " << r->label << ": " << note << "\n";
+      md << "- " << r->label << ": " << note_text(note, options) << "\n";
       any = true;
     }
   }

@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis.hpp"
+#include "cellstress/analysis/system_analysis.hpp"
 
 namespace stresscorr {
+
+using namespace cellstress::analysis;
 
 // `figures`: the names of the figures drawn into outdir/figures (NAME.svg,
 // NAME.png), linked from tables.md beside their tables.

@@ -312,10 +312,29 @@ Json summary_json(const CellSummary& s) {
 
 // ---- Reading --------------------------------------------------------------
 
+// The columns named in `wanted` (all when it is empty, and always those in `always`).
 template <class Row, std::size_t N>
-std::vector<Row> rows_of(const CsvTable& table, const Column<Row> (&columns)[N]) {
-  std::vector<Row> rows(table.rows());
+std::vector<const Column<Row>*> selected(const Column<Row> (&columns)[N], const std::vector<std::string_view>& wanted,
+                                         std::initializer_list<std::string_view> always = {}) {
+  for (const auto name : wanted)
+    if (std::none_of(std::begin(columns), std::end(columns), [&](const Column<Row>& c) { return c.name == name; }))
+      throw std::invalid_argument("read_cell_tables: no column '" + std::string(name) + "' in the format");
+  std::vector<const Column<Row>*> chosen;
   for (const auto& column : columns) {
+    const auto named = [&](std::initializer_list<std::string_view> names) {
+      return std::find(names.begin(), names.end(), column.name) != names.end();
+    };
+    if (wanted.empty() || std::find(wanted.begin(), wanted.end(), column.name) != wanted.end() || named(always))
+      chosen.push_back(&column);
+  }
+  return chosen;
+}
+
+template <class Row>
+std::vector<Row> rows_of(const CsvTable& table, const std::vector<const Column<Row>*>& columns) {
+  std::vector<Row> rows(table.rows());
+  for (const Column<Row>* selected_column : columns) {
+    const Column<Row>& column = *selected_column;
     const std::string name(column.name);
     switch (column.type) {
       case Type::number: {
@@ -377,9 +396,9 @@ CsvTable read_table(const std::string& path) {
 }
 
 // cellify writes a folder only for a non-empty backbone: there is a cell.
-std::vector<CellRow> cells_of(const CsvTable& table) {
+std::vector<CellRow> cells_of(const CsvTable& table, const std::vector<std::string_view>& wanted) {
   if (table.rows() == 0) throw InputError(table.source(), "no cells");
-  std::vector<CellRow> rows = rows_of(table, cell_columns);
+  std::vector<CellRow> rows = rows_of(table, selected(cell_columns, wanted, {"cell", "order"}));
   std::vector<char> seen(rows.size(), 0);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::int64_t id = rows[r].cell;
@@ -459,17 +478,30 @@ class SummaryKeys {
 
 }  // namespace
 
-double CellRow::theta_c_of(std::string_view shape) const {
-  if (shape == cell_shape_variants[0]) return theta_c_centres;
-  if (shape == cell_shape_variants[1]) return theta_c_contacts;
+double CellRow::*theta_c_field(std::string_view shape) {
+  if (shape == cell_shape_variants[0]) return &CellRow::theta_c_centres;
+  if (shape == cell_shape_variants[1]) return &CellRow::theta_c_contacts;
   throw std::invalid_argument("no cell shape variant '" + std::string(shape) + "'");
 }
 
-double CellRow::theta_s_of(std::string_view stress) const {
-  if (stress == cell_stress_variants[0]) return theta_s_discs;
-  if (stress == cell_stress_variants[1]) return theta_s_boundary;
+double CellRow::*theta_s_field(std::string_view stress) {
+  if (stress == cell_stress_variants[0]) return &CellRow::theta_s_discs;
+  if (stress == cell_stress_variants[1]) return &CellRow::theta_s_boundary;
   throw std::invalid_argument("no cell stress variant '" + std::string(stress) + "'");
 }
+
+namespace {
+
+std::string_view name_of(double CellRow::*field) {
+  for (const auto& column : cell_columns)
+    if (column.number == field) return column.name;
+  return {};
+}
+
+}  // namespace
+
+std::string_view theta_c_column(std::string_view shape) { return name_of(theta_c_field(shape)); }
+std::string_view theta_s_column(std::string_view stress) { return name_of(theta_s_field(stress)); }
 
 void write_cell_tables(const std::string& folder, const CellTablesSource& source) {
   std::error_code error;
@@ -502,15 +534,15 @@ std::string cell_neighbours_csv_text(const std::vector<NeighbourRow>& rows) {
 std::string cell_summary_text(const CellSummary& summary) { return summary_json(summary).dump(2) + "\n"; }
 
 std::vector<CellRow> parse_cells_csv(std::string text, const std::string& source) {
-  return cells_of(CsvTable::parse(std::move(text), source));
+  return cells_of(CsvTable::parse(std::move(text), source), {});
 }
 
 std::vector<DiscRow> parse_discs_csv(std::string text, const std::string& source) {
-  return rows_of(CsvTable::parse(std::move(text), source), disc_columns);
+  return rows_of(CsvTable::parse(std::move(text), source), selected(disc_columns, {}));
 }
 
 std::vector<NeighbourRow> parse_cell_neighbours_csv(std::string text, const std::string& source) {
-  return rows_of(CsvTable::parse(std::move(text), source), neighbour_columns);
+  return rows_of(CsvTable::parse(std::move(text), source), selected(neighbour_columns, {}));
 }
 
 CellSummary parse_cell_summary(const std::string& text, const std::string& source) {
@@ -588,21 +620,21 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
   return s;
 }
 
-CellTables read_cell_tables(const std::string& folder) {
+CellTables read_cell_tables(const std::string& folder, const CellTableColumns& columns) {
   if (!fs::is_directory(folder)) throw InputError(folder, "not a folder");
   const fs::path dir(folder);
   CellTables tables;
   const std::string summary_path = (dir / cell_summary_file).string();
   tables.summary = parse_cell_summary(read_file(summary_path), summary_path);
-  tables.cells = cells_of(read_table((dir / cells_file).string()));
+  tables.cells = cells_of(read_table((dir / cells_file).string()), columns.cells);
   const CsvTable neighbours = read_table((dir / cell_neighbours_file).string());
-  tables.neighbours = rows_of(neighbours, neighbour_columns);
+  tables.neighbours = rows_of(neighbours, selected(neighbour_columns, {}));
   for (std::size_t r = 0; r < tables.neighbours.size(); ++r)
     for (const std::int64_t id : {tables.neighbours[r].cell_a, tables.neighbours[r].cell_b})
       if (id < 0 || id >= static_cast<std::int64_t>(tables.cells.size()))
         throw InputError(neighbours.source(), neighbours.line_of_row(r),
                          "cell " + std::to_string(id) + " is not in cells.csv");
-  tables.discs = rows_of(read_table((dir / discs_file).string()), disc_columns);
+  tables.discs = rows_of(read_table((dir / discs_file).string()), selected(disc_columns, columns.discs));
   return tables;
 }
 

@@ -27,29 +27,39 @@ MeanWithError mean_with_error(const std::vector<double>& values) {
   return r;
 }
 
-double bootstrap_error(std::size_t n, const IndexStatistic& statistic, std::size_t resamples, std::uint64_t seed) {
-  if (n == 0 || resamples < 2) throw std::invalid_argument("bootstrap_error: need data and >= 2 resamples");
+double stratified_bootstrap_error(const std::vector<std::vector<double>>& strata, const StrataStatistic& statistic,
+                                  std::size_t resamples, std::uint64_t seed) {
+  if (resamples < 2) throw std::invalid_argument("stratified_bootstrap_error: need >= 2 resamples");
+  std::vector<double> centres;
+  for (const auto& values : strata) {
+    if (values.size() < 2) throw std::invalid_argument("stratified_bootstrap_error: need >= 2 values per stratum");
+    centres.push_back(mean_with_error(values).mean);
+  }
   std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
-  std::vector<std::size_t> indices(n);
+  std::vector<MeanWithError> resampled(strata.size());
   std::vector<double> estimates(resamples);
   for (auto& estimate : estimates) {
-    for (auto& i : indices) i = pick(rng);
-    estimate = statistic(indices);
+    for (std::size_t k = 0; k < strata.size(); ++k) {
+      const double* values = strata[k].data();
+      const std::size_t count = strata[k].size();
+      const double centre = centres[k], n = static_cast<double>(count);
+      std::uniform_int_distribution<std::size_t> pick(0, count - 1);
+      double sum = 0, squares = 0;
+      for (std::size_t draw = 0; draw < count; ++draw) {
+        const double d = values[pick(rng)] - centre;
+        sum += d;
+        squares += d * d;
+      }
+      const double variance = (squares - sum * sum / n) / (n - 1);
+      MeanWithError& m = resampled[k];
+      m.mean = centre + sum / n;
+      m.std_dev = variance > 0 ? std::sqrt(variance) : 0;
+      m.error = variance > 0 ? std::sqrt(variance / n) : 0;
+      m.n = count;
+    }
+    estimate = statistic(resampled);
   }
   return mean_with_error(estimates).std_dev;
-}
-
-double bootstrap_error(const std::vector<double>& data, const Statistic& statistic, std::size_t resamples,
-                       std::uint64_t seed) {
-  std::vector<double> resample(data.size());
-  return bootstrap_error(
-      data.size(),
-      [&](const std::vector<std::size_t>& indices) {
-        for (std::size_t k = 0; k < indices.size(); ++k) resample[k] = data[indices[k]];
-        return statistic(resample);
-      },
-      resamples, seed);
 }
 
 double jackknife_error(const std::vector<double>& leave_one_out) {

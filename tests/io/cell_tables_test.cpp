@@ -68,8 +68,8 @@ TEST(CellTables, RowsReadBackBitForBit) {
   EXPECT_EQ(read[1].order, 4);
   EXPECT_FALSE(read[1].contractible);
   EXPECT_EQ(read[0].discs, (std::vector<std::int64_t>{12, 40, 7}));
-  EXPECT_EQ(read[0].theta_c_of("contacts"), 0.15);
-  EXPECT_EQ(read[0].theta_s_of("boundary"), 0.3);
+  EXPECT_EQ(read[0].*theta_c_field("contacts"), 0.15);
+  EXPECT_EQ(read[0].*theta_s_field("boundary"), 0.3);
   EXPECT_TRUE(std::isnan(read[0].tau_over_p));
 
   DiscRow disc{7, 1.5, 2.5, 0.5, 3, false, 0.75, 1, 0.5, 0.25, 2};
@@ -173,6 +173,21 @@ TEST(CellTables, FolderIsWrittenAndReadWhole) {
   EXPECT_TRUE(tables.discs[1].rattler);
   EXPECT_EQ(tables.neighbours[0].cell_a, 2999);
   EXPECT_EQ(tables.summary.system_stress.yy, 2);
+
+  // Only the columns asked for (and cell, order) are read.
+  CellTableColumns few;
+  few.cells = {theta_c_column("contacts"), "h"};
+  few.discs = {"z"};
+  const CellTables some = read_cell_tables(dir.string(), few);
+  EXPECT_EQ(some.cells[5].theta_c_contacts, 0.15);
+  EXPECT_EQ(some.cells[5].h, 0.5);
+  EXPECT_EQ(some.cells[5].order, 8);
+  EXPECT_TRUE(std::isnan(some.cells[5].theta_c));
+  EXPECT_TRUE(some.cells[5].discs.empty());
+  EXPECT_EQ(some.discs[1].z, 3);
+  EXPECT_FALSE(some.discs[1].rattler);
+  few.cells = {"nothing"};
+  EXPECT_THROW(read_cell_tables(dir.string(), few), std::invalid_argument);
 
   std::ofstream((dir / "cell_neighbours.csv").string()) << "cell_a,cell_b\n0,1\n3000,2\n";
   const std::string neighbours = (dir / "cell_neighbours.csv").string();

@@ -18,16 +18,50 @@ TEST(MeanWithError, ExactOnAHandMadeSample) {
   EXPECT_EQ(mean_with_error({}).n, 0u);
 }
 
-TEST(Bootstrap, ErrorOfTheMeanMatchesTheAnalyticErrorAndIsReproducible) {
+TEST(StratifiedBootstrap, ErrorOfTheMeanMatchesTheAnalyticErrorAndIsReproducible) {
+  // One stratum: the bootstrap variance of the mean is (n-1)/n s^2 / n.
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal(0, 1);
   std::vector<double> x(2000);
   for (auto& v : x) v = normal(rng);
-  auto mean = [](const std::vector<double>& s) { return mean_with_error(s).mean; };
-  const double boot = bootstrap_error(x, mean, 2000, 11);
-  EXPECT_NEAR(boot, mean_with_error(x).error, 0.05 * mean_with_error(x).error);
-  EXPECT_EQ(boot, bootstrap_error(x, mean, 2000, 11));
-  EXPECT_NE(boot, bootstrap_error(x, mean, 2000, 12));
+  auto mean = [](const std::vector<MeanWithError>& strata) { return strata[0].mean; };
+  const double boot = stratified_bootstrap_error({x}, mean, 2000, 11);
+  const double expected = mean_with_error(x).error * std::sqrt(1999.0 / 2000.0);
+  EXPECT_NEAR(boot, expected, 0.05 * expected);
+  EXPECT_EQ(boot, stratified_bootstrap_error({x}, mean, 2000, 11));
+  EXPECT_NE(boot, stratified_bootstrap_error({x}, mean, 2000, 12));
+}
+
+TEST(StratifiedBootstrap, ErrorOfADifferenceAddsTheStrataVariances) {
+  // Strata of standard deviations 1 and 3 (200 and 800 values): the
+  // difference of their means has variance 1/200 + 9/800 (bootstrap factor
+  // (n-1)/n aside), and each resample's errors follow its own spread.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> narrow(0, 1), wide(10, 3);
+  std::vector<double> a(200), b(800);
+  for (auto& v : a) v = narrow(rng);
+  for (auto& v : b) v = wide(rng);
+  const double sa = mean_with_error(a).std_dev, sb = mean_with_error(b).std_dev;
+  std::size_t calls = 0;
+  auto difference = [&](const std::vector<MeanWithError>& strata) {
+    ++calls;
+    EXPECT_EQ(strata.size(), 2u);
+    EXPECT_EQ(strata[1].n, 800u);
+    EXPECT_NEAR(strata[0].std_dev, sa, 0.2 * sa);
+    EXPECT_NEAR(strata[1].error, sb / std::sqrt(800.0), 0.2 * sb / std::sqrt(800.0));
+    return strata[1].mean - strata[0].mean;
+  };
+  const double boot = stratified_bootstrap_error({a, b}, difference, 3000, 2);
+  const double expected = std::sqrt(sa * sa * 199 / 200 / 200 + sb * sb * 799 / 800 / 800);
+  EXPECT_EQ(calls, 3000u);
+  EXPECT_NEAR(boot, expected, 0.05 * expected);
+}
+
+TEST(StratifiedBootstrap, ConstantStratumHasNoErrorAndTooLittleDataIsRejected) {
+  auto first_error = [](const std::vector<MeanWithError>& strata) { return strata[0].error; };
+  EXPECT_EQ(stratified_bootstrap_error({{2.5, 2.5, 2.5}}, first_error, 10, 1), 0);
+  EXPECT_THROW(stratified_bootstrap_error({{1, 2}, {3}}, first_error, 10, 1), std::invalid_argument);
+  EXPECT_THROW(stratified_bootstrap_error({{1, 2}}, first_error, 1, 1), std::invalid_argument);
 }
 
 TEST(Jackknife, ErrorOfTheMeanIsExactlyTheStandardError) {

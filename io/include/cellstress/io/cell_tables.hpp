@@ -57,12 +57,15 @@ struct CellRow {
   double theta_c_centres = NAN, aspect_centres = NAN, theta_c_contacts = NAN, aspect_contacts = NAN;
   double theta_s_discs = NAN, h_discs = NAN, theta_s_boundary = NAN, h_boundary = NAN;
   std::vector<std::int64_t> discs;  // boundary discs' ids, in walk order
-
-  // theta_c_<shape> and theta_s_<stress> by variant name (one of the
-  // arrays above); throws std::invalid_argument for another name.
-  double theta_c_of(std::string_view shape) const;
-  double theta_s_of(std::string_view stress) const;
 };
+
+// The fields and column names of theta_c_<shape> and theta_s_<stress>, by
+// variant name (one of the arrays above), e.g. row.*theta_c_field("contacts");
+// they throw std::invalid_argument for another name.
+double CellRow::*theta_c_field(std::string_view shape);
+double CellRow::*theta_s_field(std::string_view stress);
+std::string_view theta_c_column(std::string_view shape);
+std::string_view theta_s_column(std::string_view stress);
 
 // One row of discs.csv.
 struct DiscRow {
@@ -139,9 +142,18 @@ struct CellTables {
   std::vector<NeighbourRow> neighbours;
 };
 
+// Which columns of cells.csv and discs.csv to read: all (an empty list, the
+// default) or only those named; the others keep the rows' defaults and may
+// be missing from the files. cells.csv's `cell` and `order` are always read
+// (the checks need them). A name that is not a column of the format throws
+// std::invalid_argument.
+struct CellTableColumns {
+  std::vector<std::string_view> cells, discs;
+};
+
 // Reads summary.json, cells.csv, cell_neighbours.csv and discs.csv (in that
 // order) and checks that every neighbour is a cell of cells.csv.
-CellTables read_cell_tables(const std::string& folder);
+CellTables read_cell_tables(const std::string& folder, const CellTableColumns& columns = {});
 
 // One file's text, as if read from `source` (for messages). parse_cells_csv
 // checks that there is a cell, and that cell ids are distinct, in

@@ -1,6 +1,6 @@
 #pragma once
-// Means with standard errors, resampling errors and weighted linear
-// regression.
+// Means with standard errors, resampling errors (stratified bootstrap,
+// jackknife) and weighted linear regression.
 
 #include <cstddef>
 #include <cstdint>
@@ -19,16 +19,21 @@ struct MeanWithError {
 // (they are 0 for n = 1; everything is 0 for n = 0).
 MeanWithError mean_with_error(const std::vector<double>& values);
 
-using Statistic = std::function<double(const std::vector<double>&)>;
+// Stratified bootstrap: each resample draws, within every stratum, as many
+// values as the stratum holds (with replacement); `statistic` receives the
+// mean, standard deviation and standard error of every stratum's resample,
+// in the order of `strata` (error and std_dev are 0 for a resample without
+// spread). Returns the standard deviation of the statistic over `resamples`
+// resamples, reproducible from `seed`. One stratum is the plain bootstrap of
+// a statistic of the mean. The sums are taken in one pass about each
+// stratum's own mean, without copying a resample.
+// Needs >= 2 resamples and strata of >= 2 values; throws
+// std::invalid_argument otherwise (and lets the statistic's exceptions through).
+using StrataStatistic = std::function<double(const std::vector<MeanWithError>&)>;
+double stratified_bootstrap_error(const std::vector<std::vector<double>>& strata, const StrataStatistic& statistic,
+                                  std::size_t resamples, std::uint64_t seed);
 
-// Standard deviation of `statistic` over `resamples` bootstrap resamples
-// (drawn with replacement, same size) of `data`; reproducible from `seed`.
-double bootstrap_error(const std::vector<double>& data, const Statistic& statistic, std::size_t resamples,
-                       std::uint64_t seed);
-// The same for data of any kind: `statistic` receives the indices (into
-// data of size n) of one resample.
-using IndexStatistic = std::function<double(const std::vector<std::size_t>&)>;
-double bootstrap_error(std::size_t n, const IndexStatistic& statistic, std::size_t resamples, std::uint64_t seed);
+using Statistic = std::function<double(const std::vector<double>&)>;
 
 // Jackknife standard error from the n leave-one-out estimates
 // theta_(i): sqrt((n-1)/n * sum (theta_(i) - mean)^2).

@@ -1,9 +1,10 @@
 #pragma once
-// Reading cellify output folders (format: docs/cell-tables.md) and
-// grouping them into systems.
+// cell_folders: reading cellify output folders (format: docs/cell-tables.md)
+// into the columns the analysis uses, and grouping folders into systems.
 //
-// A folder holds cells.csv, discs.csv, cell_neighbours.csv, summary.json.
-// Every problem is an io::InputError naming the file (and line).
+// Input: a folder holding cells.csv, discs.csv, cell_neighbours.csv,
+// summary.json. Output: a CellFolder (contractible cells only). Every
+// problem is an io::InputError naming the file (and line).
 
 #include <cstdint>
 #include <map>
@@ -11,11 +12,14 @@
 #include <string>
 #include <vector>
 
-namespace stresscorr {
+#include "cellstress/io/cell_tables.hpp"
 
-// The cell-angle and cell-stress definitions cellify writes side by side.
-inline const std::vector<std::string> shape_definitions{"centres", "contacts"};
-inline const std::vector<std::string> stress_definitions{"discs", "boundary"};
+namespace cellstress::analysis {
+
+// The cell-angle and cell-stress definitions cellify writes side by side
+// (io::cell_shape_variants, io::cell_stress_variants), as the keys below use them.
+inline const std::vector<std::string> shape_definitions(io::cell_shape_variants.begin(), io::cell_shape_variants.end());
+inline const std::vector<std::string> stress_definitions(io::cell_stress_variants.begin(), io::cell_stress_variants.end());
 
 struct CellFolder {
   std::string dir;
@@ -65,4 +69,4 @@ std::vector<System> group_systems(const std::vector<CellFolder>& folders, const 
 
 std::string format_mu(double mu);  // 0.1 -> "0.1", 10 -> "10"
 
-}  // namespace stresscorr
+}  // namespace cellstress::analysis

@@ -1,4 +1,4 @@
-#include "analysis.hpp"
+#include "cellstress/analysis/system_analysis.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-namespace stresscorr {
+namespace cellstress::analysis {
 namespace {
 
 // The cells of several folders, concatenated.
@@ -59,8 +59,6 @@ AngleStatistics angle_statistics(const std::vector<double>& theta_c, const std::
   return {st::pearson_phi(theta_c, theta_s), st::axial_correlation(theta_c, theta_s), st::alignment(theta_c, theta_s)};
 }
 
-std::string count_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " cell" : " cells"); }
-
 // Q(n | n') and the scaled orders x = (n-2)/mean(n-2 | n') of the classes n'
 // with enough neighbours.
 void neighbour_statistics(const PooledCells& cells, const Options& options, SystemResult& result) {
@@ -72,8 +70,7 @@ void neighbour_statistics(const PooledCells& cells, const Options& options, Syst
   std::size_t non_positive = 0;
   for (const auto& [n_prime, orders] : neighbours_of) {
     if (orders.size() < options.min_cells) {
-      result.notes.push_back("Q(n | n'=" + std::to_string(n_prime) + "): skipped, " + std::to_string(orders.size()) +
-                             " neighbour pairs < --min-cells " + std::to_string(options.min_cells));
+      result.notes.push_back({NoteKind::neighbour_class_skipped, n_prime, orders.size()});
       continue;
     }
     const auto distribution = st::discrete_distribution(orders);
@@ -88,11 +85,9 @@ void neighbour_statistics(const PooledCells& cells, const Options& options, Syst
       result.scaled_neighbour_order.push_back(static_cast<double>(n - 2) / mean_excess);
     }
   }
-  if (non_positive > 0)
-    result.notes.push_back("k-Gamma: " + std::to_string(non_positive) + " neighbours of order <= 2 (x = 0) left out");
+  if (non_positive > 0) result.notes.push_back({NoteKind::kgamma_zero_neighbours_left_out, 0, non_positive});
   if (cells.self_neighbour_edges > 0)
-    result.notes.push_back("Q(n | n'): " + std::to_string(cells.self_neighbour_edges) +
-                           " contact edges with the same cell on both sides are not neighbour pairs");
+    result.notes.push_back({NoteKind::self_neighbour_edges_left_out, 0, cells.self_neighbour_edges});
 }
 
 void fit_kgamma(SystemResult& result) {
@@ -100,7 +95,7 @@ void fit_kgamma(SystemResult& result) {
     result.kgamma = st::fit_kgamma(result.scaled_neighbour_order);
   } catch (const std::exception& e) {
     result.kgamma.reset();
-    result.notes.push_back(std::string("k-Gamma fit skipped: ") + e.what());
+    result.notes.push_back({NoteKind::kgamma_fit_failed, 0, 0, e.what()});
   }
 }
 
@@ -118,7 +113,7 @@ void fit_collapse(const Options& options, SystemResult& result) {
     by_order[result.h_hat_order[i]].push_back(result.h_hat[i]);
     positive.push_back(result.h_hat[i]);
   }
-  if (zeros > 0) result.notes.push_back("Weibull fits: " + count_text(zeros) + " with h = 0 left out");
+  if (zeros > 0) result.notes.push_back({NoteKind::weibull_zero_h_left_out, 0, zeros});
   for (auto& c : result.classes) {
     c.weibull.reset();
     const auto& sample = by_order[c.n];
@@ -126,14 +121,14 @@ void fit_collapse(const Options& options, SystemResult& result) {
     try {
       c.weibull = st::fit_truncated_weibull(sample, *std::max_element(sample.begin(), sample.end()));
     } catch (const std::exception& e) {
-      result.notes.push_back("Weibull fit of n=" + std::to_string(c.n) + " skipped: " + e.what());
+      result.notes.push_back({NoteKind::order_weibull_fit_failed, c.n, 0, e.what()});
     }
   }
   result.weibull.reset();
   result.rayleigh.reset();
   result.hazard.clear();
   if (positive.size() < std::max(options.min_cells, st::minimum_weibull_sample)) {
-    result.notes.push_back("Weibull fit of h_hat skipped: " + count_text(positive.size()));
+    result.notes.push_back({NoteKind::collapse_weibull_too_few_cells, 0, positive.size()});
     return;
   }
   const double hmax = *std::max_element(positive.begin(), positive.end());
@@ -141,7 +136,7 @@ void fit_collapse(const Options& options, SystemResult& result) {
     result.weibull = st::fit_truncated_weibull(positive, hmax);
     result.rayleigh = st::weibull_shape_test(positive, hmax, 2.0);
   } catch (const std::exception& e) {
-    result.notes.push_back(std::string("Weibull fit of h_hat skipped: ") + e.what());
+    result.notes.push_back({NoteKind::collapse_weibull_fit_failed, 0, 0, e.what()});
   }
   const st::Histogram binning = options.bins > 0 ? st::histogram(positive, 0, hmax, options.bins)
                                                  : st::histogram_auto(positive, 60);
@@ -161,9 +156,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
   SystemResult result;
   result.n_cells = cells.order.size();
   if (cells.skipped_noncontractible > 0)
-    result.notes.push_back(std::to_string(cells.skipped_noncontractible) +
-                           " non-contractible faces (cells.csv contractible = 0: the walk wraps the torus) are left "
-                           "out of every statistic, with the contact edges they border");
+    result.notes.push_back({NoteKind::noncontractible_faces_left_out, 0, cells.skipped_noncontractible});
   result.chosen_shape = cells.chosen_shape;
   result.chosen_stress = cells.chosen_stress;
   result.z = st::mean_with_error(cells.backbone_z);
@@ -181,7 +174,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     else
       ++no_h;
   }
-  if (no_h > 0) result.notes.push_back("h undefined (p <= 0) for " + count_text(no_h) + "; left out");
+  if (no_h > 0) result.notes.push_back({NoteKind::undefined_h_left_out, 0, no_h});
 
   std::vector<double> hbar_x, hbar_y, hbar_sigma;
   std::vector<std::vector<double>> h_of_class;
@@ -193,8 +186,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
     for (auto r : rows)
       if (std::isfinite(cells.h[r])) h_values.push_back(cells.h[r]);
     if (h_values.size() < std::max<std::size_t>(options.min_cells, 2)) {
-      result.notes.push_back("order n=" + std::to_string(n) + ": skipped, " + count_text(h_values.size()) +
-                             " with h < --min-cells " + std::to_string(options.min_cells));
+      result.notes.push_back({NoteKind::order_class_skipped, n, h_values.size()});
       continue;
     }
     c.h = st::mean_with_error(h_values);
@@ -225,36 +217,25 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
   }
 
   if (hbar_x.size() < 2) {
-    result.notes.push_back("slope d hbar/dn skipped: fewer than 2 order classes with --min-cells " +
-                           std::to_string(options.min_cells) + " and a spread of h");
+    result.notes.push_back({NoteKind::hbar_slope_too_few_classes});
   } else try {
     result.hbar_slope = st::weighted_linear_fit(hbar_x, hbar_y, hbar_sigma);
-    // Stratified bootstrap of the slope: cells resampled within each order class.
-    std::mt19937_64 rng(options.seed);
-    std::vector<double> slopes;
+    // Cells resampled within each order class; a resample without spread
+    // keeps its class's own error.
     std::vector<double> means(hbar_x.size()), errors(hbar_x.size());
-    for (std::size_t b = 0; b < options.bootstrap_resamples; ++b) {
-      for (std::size_t k = 0; k < h_of_class.size(); ++k) {
-        // Mean and standard error of a resample, in one pass about the class mean.
-        const auto& values = h_of_class[k];
-        const double centre = hbar_y[k], n = static_cast<double>(values.size());
-        std::uniform_int_distribution<std::size_t> pick(0, values.size() - 1);
-        double sum = 0, squares = 0;
-        for (std::size_t draw = 0; draw < values.size(); ++draw) {
-          const double d = values[pick(rng)] - centre;
-          sum += d;
-          squares += d * d;
-        }
-        means[k] = centre + sum / n;
-        const double variance = (squares - sum * sum / n) / (n - 1);
-        errors[k] = variance > 0 ? std::sqrt(variance / n) : hbar_sigma[k];
+    const auto resampled_slope = [&](const std::vector<st::MeanWithError>& classes) {
+      for (std::size_t k = 0; k < classes.size(); ++k) {
+        means[k] = classes[k].mean;
+        errors[k] = classes[k].error > 0 ? classes[k].error : hbar_sigma[k];
       }
-      slopes.push_back(st::weighted_linear_fit(hbar_x, means, errors).slope);
-    }
-    if (slopes.size() >= 2) result.hbar_slope_bootstrap_error = st::mean_with_error(slopes).std_dev;
+      return st::weighted_linear_fit(hbar_x, means, errors).slope;
+    };
+    result.hbar_slope_bootstrap_error =
+        st::stratified_bootstrap_error(h_of_class, resampled_slope, options.bootstrap_resamples, options.seed);
   } catch (const std::exception& e) {
     result.hbar_slope.reset();
-    result.notes.push_back(std::string("slope d hbar/dn skipped: ") + e.what());
+    result.hbar_slope_bootstrap_error = 0;
+    result.notes.push_back({NoteKind::hbar_slope_fit_failed, 0, 0, e.what()});
   }
   if (fit_distributions) fit_collapse(options, result);
 
@@ -305,10 +286,10 @@ void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& 
   }
   // The per-system notes on x = 0 neighbours apply; the all-cells ones do not.
   pooled.notes.erase(std::remove_if(pooled.notes.begin(), pooled.notes.end(),
-                                    [](const std::string& note) { return note.rfind("k-Gamma", 0) == 0; }),
+                                    [](const Note& note) { return note.kind == NoteKind::kgamma_zero_neighbours_left_out; }),
                      pooled.notes.end());
   fit_kgamma(pooled);
   fit_collapse(options, pooled);
 }
 
-}  // namespace stresscorr
+}  // namespace cellstress::analysis

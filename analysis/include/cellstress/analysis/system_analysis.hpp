@@ -1,6 +1,12 @@
 #pragma once
-// Every statistic of the study for one system (several seeds pooled), from
-// the cell tables; see docs/stresscorr.md for the definitions and choices.
+// system_analysis: every statistic of the study for one system (several
+// seeds pooled) and for all systems pooled, from the cell folders; see
+// docs/stresscorr.md for the definitions and choices.
+//
+// Input: Systems (cell_folders.hpp) and Options. Output: a SystemResult per
+// system and one pooled. What had to be left out (classes below min_cells,
+// fits that failed, cells without h) is recorded as Notes in the result,
+// never thrown; the report turns them into text.
 
 #include <cstdint>
 #include <map>
@@ -8,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "cell_tables.hpp"
+#include "cellstress/analysis/cell_folders.hpp"
 #include "cellstress/stats/angles.hpp"
 #include "cellstress/stats/estimators.hpp"
 #include "cellstress/stats/fits.hpp"
 #include "cellstress/stats/histogram.hpp"
 
-namespace stresscorr {
+namespace cellstress::analysis {
 
 namespace st = cellstress::stats;
 
@@ -40,6 +46,37 @@ struct OrderClass {
   std::optional<st::JointDensity> joint;          // for n = 3..6
 };
 
+// Something left out of a result, and why.
+enum class NoteKind {
+  noncontractible_faces_left_out,  // count: faces with contractible 0
+  neighbour_class_skipped,         // order: n'; count: its neighbour pairs, below min_cells
+  self_neighbour_edges_left_out,   // count: edges with the same cell on both sides
+  kgamma_zero_neighbours_left_out, // count: neighbours of order <= 2 (x = 0)
+  kgamma_fit_failed,               // reason
+  undefined_h_left_out,            // count: cells with p <= 0
+  order_class_skipped,             // order: n; count: its cells with h, below min_cells
+  hbar_slope_too_few_classes,      // fewer than 2 classes with min_cells and a spread of h
+  hbar_slope_fit_failed,           // reason
+  weibull_zero_h_left_out,         // count: cells with h = 0
+  order_weibull_fit_failed,        // order: n; reason
+  collapse_weibull_too_few_cells,  // count: the positive h_hat, below the fit's minimum
+  collapse_weibull_fit_failed,     // reason
+};
+
+struct Note {
+  NoteKind kind;
+  std::int64_t order;   // the order class (n, or n') it concerns; 0 for none
+  std::size_t count;    // cells, pairs or edges
+  std::string reason;   // a failed fit's own message
+
+  Note(NoteKind kind, std::int64_t order = 0, std::size_t count = 0, std::string reason = {})
+      : kind(kind), order(order), count(count), reason(std::move(reason)) {}
+
+  bool operator==(const Note& other) const {
+    return kind == other.kind && order == other.order && count == other.count && reason == other.reason;
+  }
+};
+
 struct SystemResult {
   std::string label, protocol;
   std::optional<double> mu;
@@ -52,7 +89,7 @@ struct SystemResult {
   std::optional<st::KGammaFit> kgamma;
   std::vector<double> h;                       // finite h, all cells
   std::vector<OrderClass> classes;             // orders with at least min_cells cells
-  std::vector<std::string> notes;              // skipped classes and fits
+  std::vector<Note> notes;                     // what was left out, in the order found
   std::optional<st::LinearFit> hbar_slope;
   double hbar_slope_bootstrap_error = 0;
   std::vector<double> h_hat;                   // h / hbar(n), over the kept classes
@@ -76,4 +113,4 @@ void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& 
 
 std::string angle_key(const std::string& shape, const std::string& stress);
 
-}  // namespace stresscorr
+}  // namespace cellstress::analysis

@@ -1,0 +1,7 @@
+add_library(cellstress_analysis
+  src/cell_folders.cpp
+  src/system_analysis.cpp
+)
+target_include_directories(cellstress_analysis PUBLIC include)
+target_link_libraries(cellstress_analysis PUBLIC cellstress::stats cellstress::io PRIVATE nlohmann_json::nlohmann_json)
+add_library(cellstress::analysis ALIAS cellstress_analysis)
