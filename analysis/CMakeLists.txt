@@ -3,5 +3,5 @@ add_library(cellstress_analysis
   src/system_analysis.cpp
 )
 target_include_directories(cellstress_analysis PUBLIC include)
-target_link_libraries(cellstress_analysis PUBLIC cellstress::stats cellstress::io PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(cellstress_analysis PUBLIC cellstress::stats cellstress::io PRIVATE Threads::Threads)
 add_library(cellstress::analysis ALIAS cellstress_analysis)

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 #include <string_view>
 #include <variant>
 
 #include "cellstress/io/cell_tables.hpp"
 #include "cellstress/io/input_error.hpp"
+#include "two_threads.hpp"
 
 namespace cellstress::analysis {
 namespace fs = std::filesystem;
@@ -93,6 +95,20 @@ CellFolder read_cell_folder(const std::string& dir) {
   if (folder.backbone_z.empty())
     throw InputError(in_dir(dir, io::discs_file), "no backbone disc (every disc is a rattler)");
   return folder;
+}
+
+std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
+                                          const std::function<void(std::size_t)>& on_done) {
+  std::vector<CellFolder> folders(dirs.size());
+  std::mutex reporting;
+  std::size_t done = 0;
+  run_on_two_threads(dirs.size(), [&](std::size_t i) {
+    folders[i] = read_cell_folder(dirs[i]);
+    const std::lock_guard<std::mutex> lock(reporting);
+    ++done;
+    if (on_done) on_done(done);
+  });
+  return folders;
 }
 
 std::vector<System> group_systems(const std::vector<CellFolder>& folders, const Grouping& grouping) {

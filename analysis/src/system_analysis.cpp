@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <random>
 #include <stdexcept>
+
+#include "two_threads.hpp"
 
 namespace cellstress::analysis {
 namespace {
@@ -273,6 +276,25 @@ SystemResult analyse_pooled_cells(const std::vector<System>& systems, const Opti
     if (s.mu != pooled.mu) pooled.mu.reset();
   }
   return pooled;
+}
+
+StudyResults analyse_study(const std::vector<System>& systems, const Options& options,
+                           const std::function<void(std::size_t)>& on_done) {
+  StudyResults study;
+  study.systems.resize(systems.size());
+  std::mutex reporting;
+  std::size_t done = 0;
+  run_on_two_threads(systems.size() + 1, [&](std::size_t task) {
+    if (task == 0)
+      study.pooled = analyse_pooled_cells(systems, options);
+    else
+      study.systems[task - 1] = analyse_system(systems[task - 1], options);
+    const std::lock_guard<std::mutex> lock(reporting);
+    ++done;
+    if (on_done) on_done(done);
+  });
+  add_pooled_collapse(study.pooled, study.systems, options);
+  return study;
 }
 
 void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& results, const Options& options) {

@@ -2,13 +2,10 @@
 // cellify output folders. See docs/stresscorr.md.
 
 #include <algorithm>
-#include <atomic>
 #include <boost/program_options.hpp>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <iostream>
-#include <thread>
 
 #include "cellstress/analysis/cell_folders.hpp"
 #include "cellstress/analysis/system_analysis.hpp"
@@ -28,26 +25,6 @@ std::string normalised(const std::string& dir) {
   std::string s = fs::path(dir).lexically_normal().string();
   while (s.size() > 1 && s.back() == '/') s.pop_back();
   return s;
-}
-
-// Runs work(i) for i in [0, n) on two threads, each taking the next
-// index when it is free; rethrows the first failure.
-template <class Work>
-void parallel_for(std::size_t n, Work work) {
-  std::vector<std::exception_ptr> failures(n);
-  std::atomic<std::size_t> next{0};
-  auto run = [&] {
-    for (std::size_t i = next++; i < n; i = next++) try {
-        work(i);
-      } catch (...) {
-        failures[i] = std::current_exception();
-      }
-  };
-  std::thread other(run);
-  run();
-  other.join();
-  for (auto& f : failures)
-    if (f) std::rethrow_exception(f);
 }
 
 int run(int argc, char** argv) {
@@ -123,30 +100,18 @@ int run(int argc, char** argv) {
     grouping.labels[dir] = option.substr(eq + 1);
   }
 
-  std::vector<CellFolder> folders(dirs.size());
   cellstress::io::Progress reading("read", static_cast<double>(dirs.size()), "folders");
-  std::atomic<std::size_t> done{0};
-  parallel_for(dirs.size(), [&](std::size_t i) {
-    folders[i] = read_cell_folder(dirs[i]);
-    reading.update(static_cast<double>(++done));
-  });
+  const std::vector<CellFolder> folders =
+      read_cell_folders(dirs, [&](std::size_t done) { reading.update(static_cast<double>(done)); });
   reading.finish();
   const std::vector<System> systems = group_systems(folders, grouping);
 
   cellstress::io::Progress analysing("analyse", static_cast<double>(systems.size() + 1), "systems");
-  std::vector<SystemResult> results(systems.size());
-  SystemResult pooled;
-  done = 0;
-  // Task 0 is the pooled analysis, the largest: it starts first.
-  parallel_for(systems.size() + 1, [&](std::size_t task) {
-    if (task == 0)
-      pooled = analyse_pooled_cells(systems, options);
-    else
-      results[task - 1] = analyse_system(systems[task - 1], options);
-    analysing.update(static_cast<double>(++done));
-  });
-  add_pooled_collapse(pooled, results, options);
+  const StudyResults study =
+      analyse_study(systems, options, [&](std::size_t done) { analysing.update(static_cast<double>(done)); });
   analysing.finish();
+  const std::vector<SystemResult>& results = study.systems;
+  const SystemResult& pooled = study.pooled;
 
   fs::create_directories(outdir);
   write_fits_json((fs::path(outdir) / "fits.json").string(), results, pooled, options);

@@ -7,6 +7,7 @@
 // problem is an io::InputError naming the file (and line).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,6 +48,11 @@ struct CellFolder {
 };
 
 CellFolder read_cell_folder(const std::string& dir);
+// Every folder, two at a time; after each, on_done(folders read so far)
+// (from either thread, one call at a time). The first bad folder, in
+// the order given, is thrown.
+std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
+                                          const std::function<void(std::size_t)>& on_done = {});
 
 // Folders of one system (same protocol and mu, or the same label): seeds pooled.
 struct System {

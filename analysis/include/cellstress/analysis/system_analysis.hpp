@@ -9,6 +9,7 @@
 // never thrown; the report turns them into text.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -110,6 +111,17 @@ SystemResult analyse_system(const System& system, const Options& options);
 // hbar(n) and means) together.
 SystemResult analyse_pooled_cells(const std::vector<System>& systems, const Options& options);
 void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& results, const Options& options);
+
+// Every system and all of them pooled, on two threads (the pooled cells
+// first, the largest task), then the pooled collapse; after each of the
+// systems.size() + 1 analyses, on_done(analyses done so far), one call at
+// a time.
+struct StudyResults {
+  std::vector<SystemResult> systems;  // in the order of `systems`
+  SystemResult pooled;
+};
+StudyResults analyse_study(const std::vector<System>& systems, const Options& options,
+                           const std::function<void(std::size_t)>& on_done = {});
 
 std::string angle_key(const std::string& shape, const std::string& stress);
 
