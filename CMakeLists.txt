@@ -81,12 +81,18 @@ if(CELLSTRESS_BENCH)
   add_subdirectory(bench/cellify)
 endif()
 
-# stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs),
-# and stresscorr, the study's tables and figures from cellify output folders.
+# stats: histograms, maximum-likelihood fits, angle correlations (knows nothing of discs).
 add_subdirectory(stats)
-add_subdirectory(apps/stresscorr)
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/stats)
+endif()
+
+# analysis: the study's statistics of cellify output folders (per system,
+# pooled, the collapse and its bootstrap), used by stresscorr.
+add_subdirectory(analysis)
+add_subdirectory(apps/stresscorr)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/analysis)
 endif()
 
 # Determinism pinned against history (hashes of the programs' outputs).

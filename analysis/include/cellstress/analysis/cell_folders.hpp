@@ -1,21 +1,26 @@
 #pragma once
-// Reading cellify output folders (format: docs/cell-tables.md) and
-// grouping them into systems.
+// cell_folders: reading cellify output folders (format: docs/cell-tables.md)
+// into the columns the analysis uses, and grouping folders into systems.
 //
-// A folder holds cells.csv, discs.csv, cell_neighbours.csv, summary.json.
-// Every problem is an io::InputError naming the file (and line).
+// Input: a folder holding cells.csv, discs.csv, cell_neighbours.csv,
+// summary.json. Output: a CellFolder (contractible cells only). Every
+// problem is an io::InputError naming the file (and line).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace stresscorr {
+#include "cellstress/io/cell_tables.hpp"
 
-// The cell-angle and cell-stress definitions cellify writes side by side.
-inline const std::vector<std::string> shape_definitions{"centres", "contacts"};
-inline const std::vector<std::string> stress_definitions{"discs", "boundary"};
+namespace cellstress::analysis {
+
+// The cell-angle and cell-stress definitions cellify writes side by side
+// (io::cell_shape_variants, io::cell_stress_variants), as the keys below use them.
+inline const std::vector<std::string> shape_definitions(io::cell_shape_variants.begin(), io::cell_shape_variants.end());
+inline const std::vector<std::string> stress_definitions(io::cell_stress_variants.begin(), io::cell_stress_variants.end());
 
 struct CellFolder {
   std::string dir;
@@ -43,6 +48,11 @@ struct CellFolder {
 };
 
 CellFolder read_cell_folder(const std::string& dir);
+// Every folder, two at a time; after each, on_done(folders read so far)
+// (from either thread, one call at a time). The first bad folder, in
+// the order given, is thrown.
+std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
+                                          const std::function<void(std::size_t)>& on_done = {});
 
 // Folders of one system (same protocol and mu, or the same label): seeds pooled.
 struct System {
@@ -65,4 +75,4 @@ std::vector<System> group_systems(const std::vector<CellFolder>& folders, const 
 
 std::string format_mu(double mu);  // 0.1 -> "0.1", 10 -> "10"
 
-}  // namespace stresscorr
+}  // namespace cellstress::analysis
