@@ -13,6 +13,6 @@ add_library(cellstress_io
   src/cell_tables.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
-target_link_libraries(cellstress_io PUBLIC cellstress::mechanics cellstress_version
+target_link_libraries(cellstress_io PUBLIC cellstress::mechanics cellstress_version Boost::headers
   PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 add_library(cellstress::io ALIAS cellstress_io)

@@ -4,4 +4,4 @@ add_executable(stresscorr
   figures.cpp
 )
 target_link_libraries(stresscorr PRIVATE cellstress::analysis cellstress::stats cellstress::io cellstress_version
-  Boost::program_options nlohmann_json::nlohmann_json)
+  cellstress::cli nlohmann_json::nlohmann_json)

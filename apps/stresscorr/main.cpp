@@ -9,7 +9,7 @@
 
 #include "cellstress/analysis/cell_folders.hpp"
 #include "cellstress/analysis/system_analysis.hpp"
-#include "cellstress/io/input_error.hpp"
+#include "cellstress/cli/cli.hpp"
 #include "cellstress/io/progress.hpp"
 #include "cellstress/version.hpp"
 #include "figures.hpp"
@@ -17,6 +17,7 @@
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
+namespace cli = cellstress::cli;
 using namespace stresscorr;
 
 namespace {
@@ -57,30 +58,18 @@ int run(int argc, char** argv) {
   all.add(visible).add(hidden);
   po::positional_options_description positional;
   positional.add("dir", -1);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "stresscorr: " << e.what() << "\n(stresscorr --help for the options)\n";
-    return 2;
-  }
+  const po::variables_map vm = cli::parse_command_line(argc, argv, all, positional);
   if (vm.count("help")) {
     std::cout << visible << "\n";
-    return 0;
+    return cli::exit_success;
   }
   if (vm.count("version")) {
     std::cout << "stresscorr " << cellstress::version << "\n";
-    return 0;
+    return cli::exit_success;
   }
-  if (dirs.empty() || outdir.empty()) {
-    std::cerr << "stresscorr: give at least one cellify output folder and -o OUTDIR (stresscorr --help)\n";
-    return 2;
-  }
-  if (options.min_cells < 3 || options.bootstrap_resamples < 2) {
-    std::cerr << "stresscorr: --min-cells must be >= 3 and --bootstrap >= 2\n";
-    return 2;
-  }
+  if (dirs.empty() || outdir.empty()) throw cli::UsageError("give at least one cellify output folder and -o OUTDIR");
+  if (options.min_cells < 3 || options.bootstrap_resamples < 2)
+    throw cli::UsageError("--min-cells must be >= 3 and --bootstrap >= 2");
 
   Grouping grouping;
   if (!protocol.empty()) grouping.protocol = protocol;
@@ -88,15 +77,11 @@ int run(int argc, char** argv) {
   for (auto& d : dirs) d = normalised(d);
   for (const auto& option : label_options) {
     const auto eq = option.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == option.size()) {
-      std::cerr << "stresscorr: --label needs DIR=LABEL, got '" << option << "'\n";
-      return 2;
-    }
+    if (eq == std::string::npos || eq == 0 || eq + 1 == option.size())
+      throw cli::UsageError("--label needs DIR=LABEL, got '" + option + "'");
     const std::string dir = normalised(option.substr(0, eq));
-    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) {
-      std::cerr << "stresscorr: --label " << option << ": " << dir << " is not one of the input folders\n";
-      return 2;
-    }
+    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end())
+      throw cli::UsageError("--label " + option + ": " + dir + " is not one of the input folders");
     grouping.labels[dir] = option.substr(eq + 1);
   }
 
@@ -139,20 +124,11 @@ int run(int argc, char** argv) {
             << scripts.size() << " figures\n";
   if (!problem.empty()) {
     std::cerr << "stresscorr: warning: " << problem << "\n";
-    if (require_figures) return 1;
+    if (require_figures) return cli::exit_run_failure;
   }
-  return 0;
+  return cli::exit_success;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const cellstress::io::InputError& e) {
-    std::cerr << "stresscorr: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "stresscorr: error: " << e.what() << "\n";
-  }
-  return 1;
-}
+int main(int argc, char** argv) { return cli::run_program("stresscorr", [&] { return run(argc, argv); }); }

@@ -49,7 +49,7 @@ void fill_cells(const io::Packing& p, const CellDecomposition& d, std::size_t fi
     row.theta_s_boundary = boundary.theta;
     row.h_boundary = boundary.h;
     const std::size_t walk_begin = d.faces.face_start[c];
-    row.discs.resize(d.faces.face_start[c + 1] - walk_begin);  // one allocation per row slot, kept between blocks
+    row.discs.resize(d.faces.face_start[c + 1] - walk_begin);
     for (std::size_t k = 0; k < row.discs.size(); ++k)
       row.discs[k] = p.discs[d.embedding.source[d.faces.walk[walk_begin + k]]].id;
   }

@@ -110,9 +110,12 @@ std::string header_of(const Column<Row> (&columns)[N]) {
 // ---- Writing --------------------------------------------------------------
 
 // Text assembled in a growing buffer that is reused from block to block.
+// Its field calls are forced inline: they run once per number of the tables
+// (about 1.5 million for 50,000 discs), and a call each costs more than the
+// buffer check inside.
 class RowText {
  public:
-  void number(double x) {
+  [[gnu::always_inline]] void number(double x) {
     char* at = field(number_text_room);
     size_ = static_cast<std::size_t>(write_shortest(at, x) - buffer_.data());
   }
@@ -123,12 +126,13 @@ class RowText {
     std::memcpy(buffer_.data() + size_, buffer_.data() + begin, length);
     size_ += length;
   }
-  void integer(std::int64_t x) {
+  [[gnu::always_inline]] void integer(std::int64_t x) {
     char* at = field(number_text_room);
     size_ = static_cast<std::size_t>(write_integer(at, x) - buffer_.data());
   }
   // Space-separated integers in one field.
-  void list(const std::vector<std::int64_t>& items) {
+  template <class Items>
+  void list(const Items& items) {
     field(0);
     bool first = true;
     for (std::int64_t x : items) {
@@ -149,8 +153,9 @@ class RowText {
 
  private:
   void reserve(std::size_t width) {
-    if (size_ + width > buffer_.size()) buffer_.resize(std::max(2 * buffer_.size(), size_ + width));
+    if (size_ + width > buffer_.size()) grow(width);
   }
+  [[gnu::noinline]] void grow(std::size_t width) { buffer_.resize(std::max(2 * buffer_.size(), size_ + width)); }
   // Room for a separator and `width` characters; returns where they go.
   char* field(std::size_t width) {
     reserve(width + 1);
@@ -182,8 +187,10 @@ constexpr std::size_t copy_source() {
 
 // Column K of a row. The columns are known at compile time, so a row is
 // formatted by straight-line code, as fast as writing each field by hand.
-template <class Row, std::size_t K, std::size_t N>
-void format_field(RowText& text, const Row& row, std::size_t (&begin)[N], std::size_t (&end)[N]) {
+// begin and end: where each number's text of this row is, one per column.
+template <class Row, std::size_t K>
+void format_field(RowText& text, const Row& row, std::size_t* begin, std::size_t* end) {
+  constexpr std::size_t N = std::size(columns_v<Row>);
   constexpr Column<Row> column = columns_v<Row>[K];
   if constexpr (column.type == Type::integer) {
     text.integer(row.*column.integer);

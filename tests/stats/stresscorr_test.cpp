@@ -208,7 +208,7 @@ TEST(Stresscorr, FoldersWithTheSameProtocolAndMuArePooledAsSeeds) {
 
 TEST(Stresscorr, UnlabelledFolderWithoutProtocolIsAnErrorUnlessLabelled) {
   const Outcome bad = stresscorr("mixed", in_data("tiny_iso") + " " + in_data("tiny_no_protocol"));
-  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("tiny_no_protocol/summary.json: no 'protocol' key"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("--label"), std::string::npos);
   EXPECT_FALSE(fs::exists(bad.out / "fits.json"));
@@ -237,7 +237,7 @@ TEST(Stresscorr, BadInputNamesFileLineAndProblem) {
   };
   for (const auto& [folder, message] : cases) {
     const Outcome run = stresscorr(folder, in_data(folder));
-    EXPECT_EQ(run.status, 1) << folder;
+    EXPECT_EQ(run.status, 2) << folder;
     EXPECT_NE(run.err.find(message), std::string::npos) << folder << ": " << run.err;
     EXPECT_FALSE(fs::exists(run.out / "fits.json")) << folder;
   }

@@ -34,6 +34,8 @@
 #include <variant>
 #include <vector>
 
+#include <boost/container/small_vector.hpp>
+
 namespace cellstress::io {
 
 inline constexpr std::string_view cells_file = "cells.csv";
@@ -56,7 +58,9 @@ struct CellRow {
   bool simple = false, contractible = false;
   double theta_c_centres = NAN, aspect_centres = NAN, theta_c_contacts = NAN, aspect_contacts = NAN;
   double theta_s_discs = NAN, h_discs = NAN, theta_s_boundary = NAN, h_boundary = NAN;
-  std::vector<std::int64_t> discs;  // boundary discs' ids, in walk order
+  // Boundary discs' ids, in walk order. Held in the row up to order 12 (nearly
+  // every cell): a heap block per row cost the writer 2 % of cellify's work.
+  boost::container::small_vector<std::int64_t, 12> discs;
 };
 
 // The fields and column names of theta_c_<shape> and theta_s_<stress>, by
