@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
     std::cerr << "compress: " << solver::to_string(params.protocol) << " mu " << params.mu << ", N "
               << params.n_discs << ", dt " << fmt("%.4g", run->dt()) << " (" << params.dt_fraction
               << " of the stiffest contact time " << fmt("%.4g", run->dt() / params.dt_fraction)
-              << "), box " << fmt("%.6g", run->engine().lx) << " x " << fmt("%.6g", run->engine().ly) << ", "
+              << "), box " << fmt("%.6g", run->engine().lx()) << " x " << fmt("%.6g", run->engine().ly()) << ", "
               << threads << " thread(s)\n";
 
     io::Progress progress("compress", static_cast<double>(params.max_steps), "steps");
@@ -296,10 +296,10 @@ int main(int argc, char** argv) {
     }
     io::save_native_packing(solver::to_packing(*run, record), output);
     const long steps = run->state().step - first_step;
-    progress.finish(run->state().stop_reason + ", phi " + fmt("%.5f", run->phi()));
+    progress.finish(solver::to_string(run->state().stop_reason) + ", phi " + fmt("%.5f", run->phi()));
     std::cerr << "steps " << steps << ", wall " << fmt("%.2f", wall) << " s, disc-steps/s "
               << fmt("%.3e", steps * static_cast<double>(params.n_discs) / std::max(wall, 1e-9)) << ", stop "
-              << run->state().stop_reason << ", I at load end "
+              << solver::to_string(run->state().stop_reason) << ", I at load end "
               << (run->state().inertial_at_load_end < 0 ? std::string("(not reached)")
                                                         : fmt("%.2e", run->state().inertial_at_load_end))
               << ", Ek/elastic " << fmt("%.2e", run->ek_to_elastic()) << "\n";

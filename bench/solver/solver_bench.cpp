@@ -60,18 +60,18 @@ int main(int argc, char** argv) {
     const bool iso = argc < 6 || std::string(argv[5]) == "iso";
     solver::Compression run(params, solver::start_from_packing(packing));
     solver::Engine engine = run.engine();
-    const double scale = std::exp(-erate * engine.settings.dt);  // fix deform trate: L(t) = L0 exp(-erate t)
+    const double scale = std::exp(-erate * engine.settings().dt);  // fix deform trate: L(t) = L0 exp(-erate t)
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < steps; ++k) engine.step(iso ? scale : 1.0, scale);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     double area = 0;
-    for (double r : engine.r) area += M_PI * r * r;
+    for (double r : engine.r()) area += M_PI * r * r;
     const double n = static_cast<double>(engine.size());
     std::printf("disc-steps/s %.4g wall %.3f steps %ld N %zu threads %d phi %.5f rebuilds %ld pairs/disc %.2f "
                 "contacts/disc %.2f\n",
-                steps * n / wall, wall, steps, engine.size(), omp_get_max_threads(), area / (engine.lx * engine.ly),
-                engine.rebuilds, static_cast<double>(engine.pair_count()) / n,
-                static_cast<double>(engine.totals.contacts) / n);
+                steps * n / wall, wall, steps, engine.size(), omp_get_max_threads(), area / (engine.lx() * engine.ly()),
+                engine.rebuilds(), static_cast<double>(engine.pair_count()) / n,
+                static_cast<double>(engine.totals().contacts) / n);
     return 0;
   } catch (const std::exception& error) {
     std::cerr << "solver_bench: " << error.what() << "\n";

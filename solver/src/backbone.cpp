@@ -7,10 +7,9 @@ namespace cellstress::solver {
 
 Backbone find_backbone(const Engine& engine, int min_contacts) {
   const std::size_t n = engine.size();
-  const std::vector<std::int32_t> first = engine.pair_first();
   std::vector<std::pair<std::size_t, std::size_t>> edges;
-  for (std::size_t p = 0; p < engine.pair_count(); ++p)
-    if (engine.pfn[p] > 0) edges.emplace_back(first[p], static_cast<std::size_t>(engine.pj[p]));
+  for (const PairView& pair : engine.pairs())
+    if (pair.contact()) edges.emplace_back(pair.i, pair.j);
 
   Backbone backbone;
   backbone.member.assign(n, true);

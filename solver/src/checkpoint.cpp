@@ -5,10 +5,10 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
-#include <type_traits>
 
 #include "cellstress/io/atomic_file.hpp"
 #include "cellstress/io/input_error.hpp"
+#include "checkpoint_stream.hpp"
 
 namespace cellstress::solver {
 namespace {
@@ -25,76 +25,13 @@ std::uint64_t fnv1a(const char* data, std::size_t size) {
   return h;
 }
 
-class Writer {
- public:
-  template <class T>
-  void put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void put(const std::string& s) {
-    put(static_cast<std::uint64_t>(s.size()));
-    bytes_.append(s);
-  }
-  template <class T>
-  void put(const std::vector<T>& a) {
-    put(static_cast<std::uint64_t>(a.size()));
-    bytes_.append(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(T));
-  }
-  const std::string& bytes() const { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-class Reader {
- public:
-  Reader(const std::string& path, const std::string& bytes, std::size_t begin, std::size_t end)
-      : path_(path), bytes_(bytes), pos_(begin), end_(end) {}
-  template <class T>
-  void get(T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    need(sizeof v);
-    std::memcpy(&v, bytes_.data() + pos_, sizeof v);
-    pos_ += sizeof v;
-  }
-  void get(std::string& s) {
-    std::uint64_t n = 0;
-    get(n);
-    need(n);
-    s.assign(bytes_.data() + pos_, n);
-    pos_ += n;
-  }
-  template <class T>
-  void get(std::vector<T>& a) {
-    std::uint64_t n = 0;
-    get(n);
-    if (n > (end_ - pos_) / sizeof(T)) fail("array length beyond the end of the file");
-    a.resize(n);
-    std::memcpy(a.data(), bytes_.data() + pos_, n * sizeof(T));
-    pos_ += n * sizeof(T);
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw io::InputError(path_, "corrupt checkpoint: " + what);
-  }
-  bool at_end() const { return pos_ == end_; }
-
- private:
-  void need(std::size_t n) const {
-    if (n > end_ - pos_) fail("truncated");
-  }
-  const std::string& path_;
-  const std::string& bytes_;
-  std::size_t pos_, end_;
-};
-
-// Parameters, state and engine in one fixed order, for both directions.
-// Version 1 ends with the engine's totals; version 2 adds the polish
+// Parameters and protocol state in one fixed order, for both directions;
+// the engine's state (Engine::write_checkpoint) comes between `head` and
+// `tail`. Version 1 ends with the engine's state; version 2 adds the polish
 // parameters and bookkeeping, version 3 the polish's iteration limit. A
 // version-1 run was made without the polish and continues without it.
-template <class Io, class P, class S, class E>
-void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
-  auto& f = io;
+template <class Field, class P, class S>
+void head(Field& f, P& p, S& s) {
   int protocol = static_cast<int>(p.protocol);
   f(protocol);
   p.protocol = static_cast<Protocol>(protocol);
@@ -104,13 +41,22 @@ void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
   f(p.ek_over_kn), f(p.max_steps);
   int phase = static_cast<int>(s.phase);
   f(phase);
+  if (phase < static_cast<int>(Phase::disperse) || phase > static_cast<int>(Phase::hold))
+    CheckpointReader::fail("unknown phase " + std::to_string(phase));
   s.phase = static_cast<Phase>(phase);
-  f(s.step), f(s.strain_rate), f(s.rate_level), f(s.steps_at_level), f(s.inertial_at_load_end), f(s.stop_reason);
-  f(e.x), f(e.y), f(e.vx), f(e.vy), f(e.omega), f(e.r), f(e.fx), f(e.fy), f(e.torque), f(e.mass), f(e.inertia);
-  f(e.id), f(e.lx), f(e.ly), f(e.row), f(e.pj), f(e.psx), f(e.psy), f(e.pxi), f(e.pout);
-  f(e.pfn), f(e.x_ref), f(e.y_ref), f(e.lx_ref), f(e.ly_ref), f(e.rebuilds);
-  f(e.totals.sxx), f(e.totals.syy), f(e.totals.sxy), f(e.totals.syx), f(e.totals.kinetic), f(e.totals.elastic);
-  f(e.totals.contacts), f(e.totals.max_overlap);
+  f(s.step), f(s.strain_rate), f(s.rate_level), f(s.steps_at_level), f(s.inertial_at_load_end);
+  // The stop reason by its name, empty while running (as since version 1).
+  std::string stop_reason = s.stop_reason == StopReason::running ? "" : to_string(s.stop_reason);
+  f(stop_reason);
+  s.stop_reason = StopReason::running;
+  for (StopReason reason : {StopReason::stable, StopReason::max_steps})
+    if (stop_reason == to_string(reason)) s.stop_reason = reason;
+  if (s.stop_reason == StopReason::running && !stop_reason.empty())
+    CheckpointReader::fail("unknown stop reason '" + stop_reason + "'");
+}
+
+template <class Field, class P, class S>
+void tail(Field& f, P& p, S& s, std::uint32_t version) {
   if (version < 2) {
     p.polish = false;
     return;
@@ -128,12 +74,13 @@ void fields(Io& io, P& p, S& s, E& e, std::uint32_t version) {
 }  // namespace
 
 void save_checkpoint(const Compression& run, const std::string& path) {
-  Writer w;
+  CheckpointWriter w;
   Params p = run.params();
   CompressionState s = run.state();
-  Engine e = run.engine();
-  auto put = [&w](auto& v) { w.put(v); };
-  fields(put, p, s, e, checkpoint_version);
+  auto put = [&w](const auto& v) { w.put(v); };
+  head(put, p, s);
+  run.engine().write_checkpoint(w);
+  tail(put, p, s, checkpoint_version);
   const std::string& payload = w.bytes();
   io::write_file_atomically(path, [&](std::ostream& out) {
     out.write(magic, sizeof magic);
@@ -166,28 +113,26 @@ Compression load_checkpoint(const std::string& path) {
   if (size != bytes.size() - header - 8) throw io::InputError(path, "corrupt checkpoint: truncated or padded");
   std::memcpy(&sum, bytes.data() + header + size, 8);
   if (sum != fnv1a(bytes.data() + header, size)) throw io::InputError(path, "corrupt checkpoint: checksum mismatch");
-  Reader r(path, bytes, header, header + size);
-  Params p;
-  CompressionState s;
-  Engine e;
-  auto get = [&r](auto& v) { r.get(v); };
-  fields(get, p, s, e, version);
-  if (!r.at_end()) r.fail("unread bytes at the end");
-  const std::size_t n = e.x.size();
-  const bool sizes_ok = e.y.size() == n && e.r.size() == n && e.id.size() == n && e.row.size() == n + 1 &&
-                        e.x_ref.size() == n && static_cast<std::size_t>(e.row.back()) == e.pj.size() &&
-                        e.pxi.size() == e.pj.size() && static_cast<long>(n) == p.n_discs;
-  if (!sizes_ok) r.fail("inconsistent array sizes");
-  for (auto j : e.pj)
-    if (j < 0 || static_cast<std::size_t>(j) >= n) r.fail("neighbour index out of range");
   try {
-    validate(p);
-  } catch (const std::invalid_argument& error) {
-    r.fail(std::string("invalid parameters: ") + error.what());
+    CheckpointReader r(bytes, header, header + size);
+    Params p;
+    CompressionState s;
+    Engine e;
+    auto get = [&r](auto& v) { r.get(v); };
+    head(get, p, s);
+    e.read_checkpoint(r, engine_settings(p));  // the physical parameters are all in the head
+    tail(get, p, s, version);
+    if (!r.at_end()) r.fail("unread bytes at the end");
+    if (static_cast<long>(e.size()) != p.n_discs) r.fail("inconsistent array sizes");
+    try {
+      validate(p);
+    } catch (const std::invalid_argument& error) {
+      r.fail(std::string("invalid parameters: ") + error.what());
+    }
+    return Compression(p, std::move(e), std::move(s));
+  } catch (const CheckpointFormatError& error) {
+    throw io::InputError(path, std::string("corrupt checkpoint: ") + error.what());
   }
-  e.settings = engine_settings(p);
-  e.restore_derived();
-  return Compression(p, std::move(e), std::move(s));
 }
 
 }  // namespace cellstress::solver

@@ -17,6 +17,15 @@ std::string to_string(Phase phase) {
   return "?";
 }
 
+std::string to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::running: return "running";
+    case StopReason::stable: return "stable";
+    case StopReason::max_steps: return "max-steps";
+  }
+  return "?";
+}
+
 namespace {
 
 // Steps of loading at one rate, below the held band, after which the rate doubles.
@@ -81,19 +90,19 @@ Compression::Compression(const Params& params, const StartDiscs& start) : params
   engine_.init(engine_settings(params_), start.lx, start.ly, start.x, start.y, start.r, start.id);
   if (!start.vx.empty()) {
     // init sorted the discs: put the velocities where their discs went
-    std::vector<std::size_t> index_of(n);
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return start.id[a] < start.id[b]; });
+    std::vector<double> vx(n), vy(n), omega(n);
     for (std::size_t k = 0; k < n; ++k) {
-      const auto it = std::lower_bound(order.begin(), order.end(), engine_.id[k],
+      const auto it = std::lower_bound(order.begin(), order.end(), engine_.id()[k],
                                        [&](std::size_t a, std::int64_t v) { return start.id[a] < v; });
       const std::size_t src = *it;
-      engine_.vx[k] = start.vx[src];
-      engine_.vy[k] = start.vy[src];
-      engine_.omega[k] = start.omega.empty() ? 0.0 : start.omega[src];
+      vx[k] = start.vx[src];
+      vy[k] = start.vy[src];
+      omega[k] = start.omega.empty() ? 0.0 : start.omega[src];
     }
-    engine_.compute_forces(1, 1, 0);
+    engine_.set_velocities(std::move(vx), std::move(vy), std::move(omega));
   }
 }
 
@@ -104,24 +113,24 @@ Compression::Compression(const Params& params, Engine engine, CompressionState s
 
 double Compression::phi() const {
   double a = 0;
-  for (double ri : engine_.r) a += M_PI * ri * ri;
-  return a / (engine_.lx * engine_.ly);
+  for (double ri : engine_.r()) a += M_PI * ri * ri;
+  return a / (engine_.lx() * engine_.ly());
 }
-double Compression::pressure() const { return 0.5 * (engine_.totals.sxx + engine_.totals.syy); }
+double Compression::pressure() const { return 0.5 * (engine_.totals().sxx + engine_.totals().syy); }
 double Compression::driven_stress() const {
-  return params_.protocol == Protocol::iso ? pressure() : engine_.totals.syy;
+  return params_.protocol == Protocol::iso ? pressure() : engine_.totals().syy;
 }
-double Compression::ek_per_disc() const { return engine_.totals.kinetic / static_cast<double>(engine_.size()); }
+double Compression::ek_per_disc() const { return engine_.totals().kinetic / static_cast<double>(engine_.size()); }
 double Compression::ek_threshold() const { return params_.ek_over_kn * params_.kn; }
 double Compression::ek_to_elastic() const {
-  return engine_.totals.elastic > 0 ? engine_.totals.kinetic / engine_.totals.elastic : INFINITY;
+  return engine_.totals().elastic > 0 ? engine_.totals().kinetic / engine_.totals().elastic : INFINITY;
 }
 double Compression::inertial_number() const {
   const double s = driven_stress();
   return s > 0 ? std::fabs(state_.strain_rate) * 2 * std::sqrt(params_.density / s) : INFINITY;
 }
 double Compression::mean_contacts() const {
-  return 2.0 * static_cast<double>(engine_.totals.contacts) / static_cast<double>(engine_.size());
+  return 2.0 * static_cast<double>(engine_.totals().contacts) / static_cast<double>(engine_.size());
 }
 
 void Compression::control() {
@@ -186,7 +195,7 @@ bool Compression::in_hold_band() const {
 
 long Compression::confirm_steps() const {
   const double sound_speed = 2 * std::sqrt(params_.kn / mean_mass(params_));
-  const double crossing = std::max(engine_.lx, engine_.ly) / sound_speed;
+  const double crossing = std::max(engine_.lx(), engine_.ly()) / sound_speed;
   return std::max(1L, static_cast<long>(std::ceil(params_.confirm_crossings * crossing / dt())));
 }
 
@@ -232,7 +241,7 @@ void Compression::check_stop() {
   const bool resting = ek_per_disc() < ek_threshold();
   if (!resting) state_.windows_at_rest = 0;
   if (!params_.polish) {
-    if (loaded && resting) state_.stop_reason = "stable";
+    if (loaded && resting) state_.stop_reason = StopReason::stable;
   } else if (state_.confirm_until >= 0) {
     if (!resting || !in_hold_band()) {
       // The polished state did not stay at rest: back to the dynamics.
@@ -241,25 +250,25 @@ void Compression::check_stop() {
       state_.next_polish_step = state_.step + confirm_steps();
     } else if (state_.step >= state_.confirm_until) {
       state_.confirm_until = -1;
-      if (try_polish(false)) state_.stop_reason = "stable";
+      if (try_polish(false)) state_.stop_reason = StopReason::stable;
     }
   } else if (loaded && state_.step >= state_.next_polish_step) {
     const bool early = params_.polish_at_ek_over_kn > 0 && ek_per_disc() < params_.polish_at_ek_over_kn * params_.kn;
     if (resting) {
       if (try_polish(true) || state_.windows_at_rest >= params_.polish_attempts_at_rest)
-        state_.stop_reason = "stable";
+        state_.stop_reason = StopReason::stable;
     } else if (early && in_hold_band() && try_polish(false)) {
       state_.confirm_until = state_.step + confirm_steps();
     }
   }
-  if (state_.stop_reason.empty() && params_.max_steps > 0 && state_.step >= params_.max_steps)
-    state_.stop_reason = "max-steps";
+  if (!done() && params_.max_steps > 0 && state_.step >= params_.max_steps) state_.stop_reason = StopReason::max_steps;
 }
 
 void Compression::set_max_steps(long max_steps) {
   params_.max_steps = max_steps;
   validate(params_);
-  if (state_.stop_reason == "max-steps" && (max_steps == 0 || state_.step < max_steps)) state_.stop_reason.clear();
+  if (state_.stop_reason == StopReason::max_steps && (max_steps == 0 || state_.step < max_steps))
+    state_.stop_reason = StopReason::running;
 }
 
 bool Compression::advance() {

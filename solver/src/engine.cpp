@@ -1,5 +1,7 @@
 #include "cellstress/solver/engine.hpp"
 
+#include "checkpoint_stream.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -86,29 +88,29 @@ double contact_time(double kn, double r_min, double density) {
 
 void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vector<double> x0, std::vector<double> y0,
                   std::vector<double> r0, std::vector<std::int64_t> ids) {
-  settings = s;
-  lx = box_x;
-  ly = box_y;
-  x = std::move(x0);
-  y = std::move(y0);
-  r = std::move(r0);
-  id = std::move(ids);
-  const std::size_t n = x.size();
-  if (y.size() != n || r.size() != n || id.size() != n) throw std::invalid_argument("Engine::init: array sizes differ");
-  vx.assign(n, 0);
-  vy.assign(n, 0);
-  omega.assign(n, 0);
-  fx.assign(n, 0);
-  fy.assign(n, 0);
-  torque.assign(n, 0);
-  mass.resize(n);
-  inertia.resize(n);
+  settings_ = s;
+  lx_ = box_x;
+  ly_ = box_y;
+  x_ = std::move(x0);
+  y_ = std::move(y0);
+  r_ = std::move(r0);
+  id_ = std::move(ids);
+  const std::size_t n = x_.size();
+  if (y_.size() != n || r_.size() != n || id_.size() != n) throw std::invalid_argument("Engine::init: array sizes differ");
+  vx_.assign(n, 0);
+  vy_.assign(n, 0);
+  omega_.assign(n, 0);
+  fx_.assign(n, 0);
+  fy_.assign(n, 0);
+  torque_.assign(n, 0);
+  mass_.resize(n);
+  inertia_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    mass[i] = s.density * M_PI * r[i] * r[i];
-    inertia[i] = 0.5 * mass[i] * r[i] * r[i];
+    mass_[i] = s.density * M_PI * r_[i] * r_[i];
+    inertia_[i] = 0.5 * mass_[i] * r_[i] * r_[i];
   }
-  r_max_ = n ? *std::max_element(r.begin(), r.end()) : 0;
-  row.assign(n + 1, 0);
+  r_max_ = n ? *std::max_element(r_.begin(), r_.end()) : 0;
+  row_.assign(n + 1, 0);
   rebuild();
   compute_forces(1, 1, 0);
 }
@@ -116,14 +118,14 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
 void Engine::derive_constants() {
   const std::size_t n = size();
   disc_masses_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) disc_masses_[i] = {mass[i], inertia[i]};
+  for (std::size_t i = 0; i < n; ++i) disc_masses_[i] = {mass_[i], inertia_[i]};
   pair_key_.resize(pair_count());
   for (std::size_t i = 0; i < n; ++i)
-    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) {
-      const double mj = mass[pj[p]];
-      const double gamma_n = settings.law.normal_dashpot(mass[i] * mj / (mass[i] + mj));
-      pair_key_[p] = PairKey{{static_cast<double>(psx[p]), static_cast<double>(psy[p])}, gamma_n,
-                             static_cast<std::int32_t>(i), pj[p]};
+    for (std::int64_t p = row_[i]; p < row_[i + 1]; ++p) {
+      const double mj = mass_[pj_[p]];
+      const double gamma_n = settings_.law.normal_dashpot(mass_[i] * mj / (mass_[i] + mj));
+      pair_key_[p] = PairKey{{static_cast<double>(psx_[p]), static_cast<double>(psy_[p])}, gamma_n,
+                             static_cast<std::int32_t>(i), pj_[p]};
     }
   disc_view_.resize(n);
   disc_sum_.resize(n);
@@ -133,7 +135,7 @@ void Engine::derive_constants() {
 
 void Engine::mirror_discs(std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i)
-    disc_view_[i] = DiscView{{x[i], y[i]}, {vx[i], vy[i]}, omega[i], r[i], 1 / mass[i], 1 / inertia[i]};
+    disc_view_[i] = DiscView{{x_[i], y_[i]}, {vx_[i], vy_[i]}, omega_[i], r_[i], 1 / mass_[i], 1 / inertia_[i]};
 }
 
 void Engine::prepare_blocks(int blocks) {
@@ -151,7 +153,7 @@ void Engine::cut_blocks() {
   const std::size_t n = size(), tiles = tile_totals_.size(), blocks = block_share_.size();
   auto work_before_tile = [&](std::size_t t) {
     const std::size_t i = std::min(n, t * tile_discs);
-    return static_cast<double>(row[i]) + static_cast<double>(i);
+    return static_cast<double>(row_[i]) + static_cast<double>(i);
   };
   block_begin_.assign(blocks + 1, n);
   block_begin_[0] = 0;
@@ -169,18 +171,18 @@ void Engine::assign_ghosts() {
   for (std::size_t b = 0; b < parts_.size(); ++b) {
     BlockPart& part = parts_[b];
     const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
-    const std::int64_t own_pairs_begin = row[begin];
+    const std::int64_t own_pairs_begin = row_[begin];
     part.ghost_pairs.clear();
     for (std::size_t j = begin; j < end; ++j)
-      for (std::int64_t q = col[j]; q < col[j + 1] && col_pair[q] < own_pairs_begin; ++q)
-        part.ghost_pairs.push_back(col_pair[q]);
+      for (std::int64_t q = col_[j]; q < col_[j + 1] && col_pair_[q] < own_pairs_begin; ++q)
+        part.ghost_pairs.push_back(col_pair_[q]);
     std::sort(part.ghost_pairs.begin(), part.ghost_pairs.end());
     part.ghost_springs.resize(part.ghost_pairs.size());
-    part.work = static_cast<double>(end - begin) + static_cast<double>(row[end] - own_pairs_begin) +
+    part.work = static_cast<double>(end - begin) + static_cast<double>(row_[end] - own_pairs_begin) +
                 static_cast<double>(part.ghost_pairs.size());
     std::int64_t tile_pairs = 0;
     for (std::size_t i = begin; i < end; i += tile_discs)
-      tile_pairs = std::max(tile_pairs, row[std::min(end, i + tile_discs)] - row[i]);
+      tile_pairs = std::max(tile_pairs, row_[std::min(end, i + tile_discs)] - row_[i]);
     part.contacts.resize(static_cast<std::size_t>(tile_pairs) + 1);
   }
   copy_ghost_springs();
@@ -204,35 +206,103 @@ void Engine::balance_blocks() {
 
 void Engine::copy_ghost_springs() {
   for (auto& part : parts_)
-    for (std::size_t g = 0; g < part.ghost_pairs.size(); ++g) part.ghost_springs[g] = pxi[part.ghost_pairs[g]];
+    for (std::size_t g = 0; g < part.ghost_pairs.size(); ++g) part.ghost_springs[g] = pxi_[part.ghost_pairs[g]];
 }
 
 bool Engine::skin_used_up(double max_d2, double box_x, double box_y) const {
-  const double s_min = std::min({box_x / lx_ref, box_y / ly_ref, 1.0});
-  const double s_max = std::max({box_x / lx_ref, box_y / ly_ref, 1.0});
-  const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max_ + settings.skin);
-  return 2 * std::sqrt(max_d2) + affine >= settings.skin;
+  const double s_min = std::min({box_x / lx_ref_, box_y / ly_ref_, 1.0});
+  const double s_max = std::max({box_x / lx_ref_, box_y / ly_ref_, 1.0});
+  const double affine = std::max(1 - s_min, s_max - 1) * (2 * r_max_ + settings_.skin);
+  return 2 * std::sqrt(max_d2) + affine >= settings_.skin;
 }
 
-std::vector<std::int32_t> Engine::pair_first() const {
-  std::vector<std::int32_t> first(pair_count());
+std::vector<PairView> Engine::pairs() const {
+  std::vector<PairView> out(pair_count());
   for (std::size_t i = 0; i < size(); ++i)
-    for (std::int64_t p = row[i]; p < row[i + 1]; ++p) first[p] = static_cast<std::int32_t>(i);
-  return first;
+    for (std::int64_t p = row_[i]; p < row_[i + 1]; ++p)
+      out[p] = PairView{i, static_cast<std::size_t>(pj_[p]), psx_[p], psy_[p], pxi_[p], pfn_[p], pout_[p]};
+  return out;
+}
+
+void Engine::set_positions(std::vector<double> x, std::vector<double> y) {
+  if (x.size() != size() || y.size() != size()) throw std::invalid_argument("Engine::set_positions: sizes differ");
+  x_ = std::move(x);
+  y_ = std::move(y);
+  compute_forces(1, 1, 0);
+}
+
+void Engine::set_velocities(std::vector<double> vx, std::vector<double> vy, std::vector<double> omega) {
+  if (vx.size() != size() || vy.size() != size() || omega.size() != size())
+    throw std::invalid_argument("Engine::set_velocities: sizes differ");
+  vx_ = std::move(vx);
+  vy_ = std::move(vy);
+  omega_ = std::move(omega);
+  compute_forces(1, 1, 0);
+}
+
+void Engine::set_springs(std::vector<double> springs) {
+  if (springs.size() != pair_count()) throw std::invalid_argument("Engine::set_springs: size differs");
+  pxi_ = std::move(springs);
+  compute_forces(1, 1, 0);
+}
+
+void Engine::set_static_state(std::vector<double> x, std::vector<double> y, std::vector<double> springs) {
+  if (x.size() != size() || y.size() != size() || springs.size() != pair_count())
+    throw std::invalid_argument("Engine::set_static_state: sizes differ");
+  x_ = std::move(x);
+  y_ = std::move(y);
+  pxi_ = std::move(springs);
+  std::fill(vx_.begin(), vx_.end(), 0.0);
+  std::fill(vy_.begin(), vy_.end(), 0.0);
+  std::fill(omega_.begin(), omega_.end(), 0.0);
+  compute_forces(1, 1, 0);
+}
+
+template <class Self, class Field>
+void Engine::checkpoint_fields(Self& e, Field&& f) {
+  f(e.x_), f(e.y_), f(e.vx_), f(e.vy_), f(e.omega_), f(e.r_), f(e.fx_), f(e.fy_), f(e.torque_), f(e.mass_);
+  f(e.inertia_), f(e.id_), f(e.lx_), f(e.ly_), f(e.row_), f(e.pj_), f(e.psx_), f(e.psy_), f(e.pxi_), f(e.pout_);
+  f(e.pfn_), f(e.x_ref_), f(e.y_ref_), f(e.lx_ref_), f(e.ly_ref_), f(e.rebuilds_);
+  auto& t = e.totals_;
+  f(t.sxx), f(t.syy), f(t.sxy), f(t.syx), f(t.kinetic), f(t.elastic), f(t.contacts), f(t.max_overlap);
+}
+
+void Engine::write_checkpoint(CheckpointWriter& out) const {
+  checkpoint_fields(*this, [&out](const auto& v) { out.put(v); });
+}
+
+void Engine::read_checkpoint(CheckpointReader& in, const EngineSettings& s) {
+  Engine e;
+  checkpoint_fields(e, [&in](auto& v) { in.get(v); });
+  const std::size_t n = e.x_.size();
+  const bool sizes_ok = e.y_.size() == n && e.vx_.size() == n && e.vy_.size() == n && e.omega_.size() == n &&
+                        e.r_.size() == n && e.fx_.size() == n && e.fy_.size() == n && e.torque_.size() == n &&
+                        e.mass_.size() == n && e.inertia_.size() == n && e.id_.size() == n &&
+                        e.row_.size() == n + 1 && e.x_ref_.size() == n && e.y_ref_.size() == n &&
+                        e.row_.front() == 0 && std::is_sorted(e.row_.begin(), e.row_.end()) &&
+                        static_cast<std::size_t>(e.row_.back()) == e.pj_.size() && e.psx_.size() == e.pj_.size() &&
+                        e.psy_.size() == e.pj_.size() && e.pxi_.size() == e.pj_.size() &&
+                        e.pout_.size() == e.pj_.size() && e.pfn_.size() == e.pj_.size();
+  if (!sizes_ok) CheckpointReader::fail("inconsistent array sizes");
+  for (auto j : e.pj_)
+    if (j < 0 || static_cast<std::size_t>(j) >= n) CheckpointReader::fail("neighbour index out of range");
+  e.settings_ = s;
+  e.restore_derived();
+  *this = std::move(e);
 }
 
 void Engine::rebuild() {
   const std::size_t n = size();
   // Springs to carry over, in terms of the discs' identities.
   std::vector<HistoryItem> history;
-  for (std::size_t i = 0; i + 1 < row.size(); ++i)
-    for (std::int64_t p = row[i]; p < row[i + 1]; ++p)
-      if (pxi[p] != 0) history.push_back({static_cast<std::int64_t>(i), pj[p], psx[p], psy[p], pxi[p]});
+  for (std::size_t i = 0; i + 1 < row_.size(); ++i)
+    for (std::int64_t p = row_[i]; p < row_[i + 1]; ++p)
+      if (pxi_[p] != 0) history.push_back({static_cast<std::int64_t>(i), pj_[p], psx_[p], psy_[p], pxi_[p]});
 
   std::vector<int> wx(n), wy(n);
   for (std::size_t i = 0; i < n; ++i) {
-    wx[i] = wrap(x[i], lx);
-    wy[i] = wrap(y[i], ly);
+    wx[i] = wrap(x_[i], lx_);
+    wy[i] = wrap(y_[i], ly_);
   }
   for (auto& h : history) {
     h.sx += wx[h.j] - wx[h.i];
@@ -240,12 +310,12 @@ void Engine::rebuild() {
   }
 
   // Cell order: counting sort by cell (stable, so a sorted state stays as it is).
-  const double cut = 2 * r_max_ + settings.skin;
-  const int ncx = std::max(1, static_cast<int>(lx / cut)), ncy = std::max(1, static_cast<int>(ly / cut));
+  const double cut = 2 * r_max_ + settings_.skin;
+  const int ncx = std::max(1, static_cast<int>(lx_ / cut)), ncy = std::max(1, static_cast<int>(ly_ / cut));
   std::vector<int> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const int cx = std::min(ncx - 1, static_cast<int>(x[i] / lx * ncx));
-    const int cy = std::min(ncy - 1, static_cast<int>(y[i] / ly * ncy));
+    const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / lx_ * ncx));
+    const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / ly_ * ncy));
     cell[i] = cy * ncx + cx;
   }
   std::vector<std::size_t> cell_start(static_cast<std::size_t>(ncx) * ncy + 1, 0);
@@ -258,8 +328,8 @@ void Engine::rebuild() {
   }
   std::vector<std::int64_t> new_index(n);
   for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::int64_t>(k);
-  for (auto* a : {&x, &y, &vx, &vy, &omega, &r, &fx, &fy, &torque, &mass, &inertia}) permute(*a, order);
-  permute(id, order);
+  for (auto* a : {&x_, &y_, &vx_, &vy_, &omega_, &r_, &fx_, &fy_, &torque_, &mass_, &inertia_}) permute(*a, order);
+  permute(id_, order);
   for (auto& h : history) {
     h.i = new_index[h.i];
     h.j = new_index[h.j];
@@ -268,32 +338,32 @@ void Engine::rebuild() {
 
   build_pairs();
 
-  pxi.assign(pair_count(), 0);
+  pxi_.assign(pair_count(), 0);
   for (const auto& h : history) {
-    for (std::int64_t p = row[h.i]; p < row[h.i + 1]; ++p) {
-      if (pj[p] == h.j && psx[p] == h.sx && psy[p] == h.sy) {
-        pxi[p] = h.xi;
+    for (std::int64_t p = row_[h.i]; p < row_[h.i + 1]; ++p) {
+      if (pj_[p] == h.j && psx_[p] == h.sx && psy_[p] == h.sy) {
+        pxi_[p] = h.xi;
         break;
       }
     }
   }
   const std::size_t np = pair_count();
-  pout.assign(np, PairOutput{});
-  pfn.assign(np, 0);
+  pout_.assign(np, PairOutput{});
+  pfn_.assign(np, 0);
   rebuild_columns();
   derive_constants();
-  x_ref = x;
-  y_ref = y;
-  lx_ref = lx;
-  ly_ref = ly;
-  ++rebuilds;
+  x_ref_ = x_;
+  y_ref_ = y_;
+  lx_ref_ = lx_;
+  ly_ref_ = ly_;
+  ++rebuilds_;
 }
 
 void Engine::build_pairs() {
   const std::size_t n = size();
-  const double skin = settings.skin;
+  const double skin = settings_.skin;
   const double cut = 2 * r_max_ + skin;
-  const int ncx = std::max(1, static_cast<int>(lx / cut)), ncy = std::max(1, static_cast<int>(ly / cut));
+  const int ncx = std::max(1, static_cast<int>(lx_ / cut)), ncy = std::max(1, static_cast<int>(ly_ / cut));
   // With three cells or more per side every pair has at most one image in
   // range and cells give it; a smaller box is searched over all images.
   const bool use_cells = ncx >= 3 && ncy >= 3;
@@ -301,13 +371,13 @@ void Engine::build_pairs() {
   if (use_cells) {
     cell_start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      const int cx = std::min(ncx - 1, static_cast<int>(x[i] / lx * ncx));
-      const int cy = std::min(ncy - 1, static_cast<int>(y[i] / ly * ncy));
+      const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / lx_ * ncx));
+      const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / ly_ * ncy));
       ++cell_start[cy * ncx + cx + 1];
     }
     std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
   }
-  const int kx = static_cast<int>(std::ceil(cut / lx)) + 1, ky = static_cast<int>(std::ceil(cut / ly)) + 1;
+  const int kx = static_cast<int>(std::ceil(cut / lx_)) + 1, ky = static_cast<int>(std::ceil(cut / ly_)) + 1;
 
   const int nthreads = n >= parallel_threshold ? omp_get_max_threads() : 1;
   std::vector<std::vector<std::int32_t>> part_j(nthreads);
@@ -322,8 +392,8 @@ void Engine::build_pairs() {
     auto& lsx = part_sx[t];
     auto& lsy = part_sy[t];
     auto consider = [&](std::size_t i, std::size_t j, int sx, int sy) {
-      const double dx = x[j] + sx * lx - x[i], dy = y[j] + sy * ly - y[i];
-      const double c = r[i] + r[j] + skin;
+      const double dx = x_[j] + sx * lx_ - x_[i], dy = y_[j] + sy * ly_ - y_[i];
+      const double c = r_[i] + r_[j] + skin;
       if (dx * dx + dy * dy < c * c) {
         lj.push_back(static_cast<std::int32_t>(j));
         lsx.push_back(static_cast<std::int8_t>(sx));
@@ -335,8 +405,8 @@ void Engine::build_pairs() {
     for (std::size_t i = begin; i < end; ++i) {
       std::int64_t c = 0;
       if (use_cells) {
-        const int cx = std::min(ncx - 1, static_cast<int>(x[i] / lx * ncx));
-        const int cy = std::min(ncy - 1, static_cast<int>(y[i] / ly * ncy));
+        const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / lx_ * ncx));
+        const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / ly_ * ncy));
         for (int oy = -1; oy <= 1; ++oy) {
           int ny = cy + oy, sy = 0;
           if (ny < 0) ny += ncy, sy = -1;
@@ -360,32 +430,32 @@ void Engine::build_pairs() {
       count[i + 1] = c;
     }
   }
-  row.assign(n + 1, 0);
-  std::partial_sum(count.begin(), count.end(), row.begin());
-  pj.clear();
-  psx.clear();
-  psy.clear();
+  row_.assign(n + 1, 0);
+  std::partial_sum(count.begin(), count.end(), row_.begin());
+  pj_.clear();
+  psx_.clear();
+  psy_.clear();
   for (int t = 0; t < nthreads; ++t) {
-    pj.insert(pj.end(), part_j[t].begin(), part_j[t].end());
-    psx.insert(psx.end(), part_sx[t].begin(), part_sx[t].end());
-    psy.insert(psy.end(), part_sy[t].begin(), part_sy[t].end());
+    pj_.insert(pj_.end(), part_j[t].begin(), part_j[t].end());
+    psx_.insert(psx_.end(), part_sx[t].begin(), part_sx[t].end());
+    psy_.insert(psy_.end(), part_sy[t].begin(), part_sy[t].end());
   }
 }
 
 void Engine::restore_derived() {
-  r_max_ = size() ? *std::max_element(r.begin(), r.end()) : 0;
+  r_max_ = size() ? *std::max_element(r_.begin(), r_.end()) : 0;
   rebuild_columns();
   derive_constants();
 }
 
 void Engine::rebuild_columns() {
   const std::size_t n = size();
-  col.assign(n + 1, 0);
-  for (auto j : pj) ++col[j + 1];
-  std::partial_sum(col.begin(), col.end(), col.begin());
-  col_pair.assign(pj.size(), 0);
-  std::vector<std::int64_t> fill(col.begin(), col.end() - 1);
-  for (std::size_t p = 0; p < pj.size(); ++p) col_pair[fill[pj[p]]++] = static_cast<std::int64_t>(p);
+  col_.assign(n + 1, 0);
+  for (auto j : pj_) ++col_[j + 1];
+  std::partial_sum(col_.begin(), col_.end(), col_.begin());
+  col_pair_.assign(pj_.size(), 0);
+  std::vector<std::int64_t> fill(col_.begin(), col_.end() - 1);
+  for (std::size_t p = 0; p < pj_.size(); ++p) col_pair_[fill[pj_[p]]++] = static_cast<std::int64_t>(p);
 }
 
 void Engine::step(double scale_x, double scale_y) {
@@ -393,9 +463,9 @@ void Engine::step(double scale_x, double scale_y) {
   prepare_blocks(threads);
   if (threads > 1 && ++steps_since_balance_ >= balance_interval) balance_blocks();
   // Affine image of the reference positions after this step's box change.
-  const double ax = lx * scale_x / lx_ref, ay = ly * scale_y / ly_ref;
-  const double box_x = lx * scale_x, box_y = ly * scale_y;
-  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, 0.5 * settings.dt, box_x, box_y};
+  const double ax = lx_ * scale_x / lx_ref_, ay = ly_ * scale_y / ly_ref_;
+  const double box_x = lx_ * scale_x, box_y = ly_ * scale_y;
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, 0.5 * settings_.dt, box_x, box_y};
   // What each thread of the team does. One thread calls it outside a
   // parallel region, where the barriers and the single cost nothing (an
   // inactive region and its barrier cost about 2 us per step in libgomp);
@@ -419,8 +489,8 @@ void Engine::step(double scale_x, double scale_y) {
 #pragma omp barrier
 #pragma omp single
       {
-        lx = box_x;
-        ly = box_y;
+        lx_ = box_x;
+        ly_ = box_y;
         rebuild();
         prepare_blocks(threads);
       }
@@ -439,15 +509,15 @@ void Engine::step(double scale_x, double scale_y) {
   } else {
     phases();
   }
-  lx = box_x;
-  ly = box_y;
+  lx_ = box_x;
+  ly_ = box_y;
   sum_totals();
 }
 
 void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   const int threads = team_size(size());
   prepare_blocks(threads);
-  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick, lx, ly};
+  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick, lx_, ly_};
   mirror_discs(0, size());  // positions, velocities or springs may have been set from outside
   copy_ghost_springs();
 #pragma omp parallel num_threads(threads) if (threads > 1)
@@ -457,19 +527,19 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
 
 __attribute__((target_clones("avx2", "default")))
 void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
-  const double dt = settings.dt, half = 0.5 * dt;
+  const double dt = settings_.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
   for (std::size_t i = block_begin_[b]; i < block_begin_[b + 1]; ++i) {
     DiscView& view = disc_view_[i];  // radius and inverse masses stay
-    const double wx = vx[i] += fx[i] * half * view.inv_mass;
-    const double wy = vy[i] += fy[i] * half * view.inv_mass;
-    const double w = omega[i] += torque[i] * half * view.inv_inertia;
-    const double px = x[i] = (x[i] + wx * dt) * scale_x;
-    const double py = y[i] = (y[i] + wy * dt) * scale_y;
+    const double wx = vx_[i] += fx_[i] * half * view.inv_mass;
+    const double wy = vy_[i] += fy_[i] * half * view.inv_mass;
+    const double w = omega_[i] += torque_[i] * half * view.inv_inertia;
+    const double px = x_[i] = (x_[i] + wx * dt) * scale_x;
+    const double py = y_[i] = (y_[i] + wy * dt) * scale_y;
     view.position = Vec2{px, py};
     view.velocity = Vec2{wx, wy};
     view.omega = w;
-    const double dx = px - x_ref[i] * ax, dy = py - y_ref[i] * ay;
+    const double dx = px - x_ref_[i] * ax, dy = py - y_ref_[i] * ay;
     max_d2 = std::max(max_d2, dx * dx + dy * dy);
   }
   parts_[b].max_d2 = max_d2;
@@ -489,14 +559,14 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
     F[1] -= alpha * std::fabs(F[1]) * sign(di.velocity[1]);
     T -= alpha * std::fabs(T) * sign(di.omega);
   }
-  fx[i] = F[0];
-  fy[i] = F[1];
-  torque[i] = T;
+  fx_[i] = F[0];
+  fy_[i] = F[1];
+  torque_[i] = T;
   const Vec2 v = di.velocity + F * kick * di.inv_mass;
   const double w = di.omega + T * kick * di.inv_inertia;
-  vx[i] = v[0];
-  vy[i] = v[1];
-  omega[i] = w;
+  vx_[i] = v[0];
+  vy_[i] = v[1];
+  omega_[i] = w;
   return 0.5 * (c.mass * dot(v, v) + c.inertia * w * w);
 }
 
@@ -548,13 +618,13 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   const DiscView* disc = disc_view_.data();
   const PairKey* key = pair_key_.data();
   DiscSum* gathered = disc_sum_.data();
-  double* spring = pxi.data();
-  double* normal = pfn.data();
-  PairOutput* out = pout.data();
+  double* spring = pxi_.data();
+  double* normal = pfn_.data();
+  PairOutput* out = pout_.data();
   BlockPart& part = parts_[b];
   std::int64_t* contact = part.contacts.data();
-  const LinearCoulombLaw law = settings.law;
-  const PairConstants constants{law, settings.dt, law.tangential_dashpot_ratio(), {pass.box_x, pass.box_y}, {pass.ex, pass.ey}};
+  const LinearCoulombLaw law = settings_.law;
+  const PairConstants constants{law, settings_.dt, law.tangential_dashpot_ratio(), {pass.box_x, pass.box_y}, {pass.ex, pass.ey}};
   const Vec2 box = constants.box;
 
   for (std::size_t i = begin; i < end; ++i) gathered[i] = DiscSum{};
@@ -594,7 +664,7 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   // Tile by tile: the pairs of the tile's discs in two passes (a tile's
   // pairs stay in the L2 cache between them), then its discs, whose sums are
   // complete (a disc's other pairs are in earlier tiles or are ghosts).
-  const Damping damping{settings.drag_rate, settings.local_damping, pass.kick};
+  const Damping damping{settings_.drag_rate, settings_.local_damping, pass.kick};
   for (std::size_t tile_begin = begin; tile_begin < end;) {
     const std::size_t tile_end = std::min(end, (tile_begin / tile_discs + 1) * tile_discs);
     // Sums over the contacts: -(dx fx, dy fy), -(dx fy, dy fx), (overlap^2, xi^2), largest overlap.
@@ -605,7 +675,7 @@ void Engine::pair_block(std::size_t b, const ForcePass& pass) {
     // are listed; the others lose it and their normal force. (Their stored
     // forces are left as they were: only contacts, pfn > 0, are read.)
     std::size_t touching = 0;
-    for (std::int64_t p = row[tile_begin]; p < row[tile_end]; ++p) {
+    for (std::int64_t p = row_[tile_begin]; p < row_[tile_end]; ++p) {
       const PairKey k = key[p];
       const bool touch = touches(k, disc[k.i], disc[k.j], box);
       contact[touching] = p;
@@ -675,12 +745,12 @@ void Engine::sum_totals() {
     sum.contacts += t.contacts;
     sum.max_overlap = std::max(sum.max_overlap, t.max_overlap);
   }
-  const double area = lx * ly;
+  const double area = lx_ * ly_;
   sum.sxx /= area;
   sum.syy /= area;
   sum.sxy /= area;
   sum.syx /= area;
-  totals = sum;
+  totals_ = sum;
 }
 
 }  // namespace cellstress::solver

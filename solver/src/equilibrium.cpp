@@ -15,9 +15,9 @@ namespace {
 
 // A pair of the engine's list with at least one backbone disc.
 struct StaticPair {
-  std::size_t p, i, j;
-  double xi0;         // spring at the start
-  bool had_contact;   // in contact at the start (otherwise its spring stays 0)
+  std::size_t p;      // index in the engine's list
+  PairView pair;      // at the start: its spring xi_0 and whether it was a contact
+                      // (otherwise its spring stays 0)
 };
 
 // What a pair does at the current trial positions.
@@ -37,13 +37,10 @@ class StaticProblem {
     for (std::size_t i = 0; i < n; ++i)
       if (member[i]) slot_[i] = 3 * discs_++;
     unknowns_ = 3 * discs_;
-    const std::vector<std::int32_t> first = e.pair_first();
-    for (std::size_t p = 0; p < e.pair_count(); ++p) {
-      const std::size_t i = first[p], j = e.pj[p];
-      if (slot_[i] < 0 && slot_[j] < 0) continue;
-      pairs_.push_back(StaticPair{p, i, j, e.pxi[p], e.pfn[p] > 0});
-    }
-    rbar_ = n ? std::accumulate(e.r.begin(), e.r.end(), 0.0) / static_cast<double>(n) : 1;
+    const std::vector<PairView> pairs = e.pairs();
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (slot_[pairs[p].i] >= 0 || slot_[pairs[p].j] >= 0) pairs_.push_back(StaticPair{p, pairs[p]});
+    rbar_ = n ? std::accumulate(e.r().begin(), e.r().end(), 0.0) / static_cast<double>(n) : 1;
     states_.resize(pairs_.size());
   }
 
@@ -55,18 +52,19 @@ class StaticProblem {
   // backbone disc into residual; returns the mean contact force.
   double evaluate(const std::vector<double>& q, std::vector<double>& residual) {
     residual.assign(unknowns(), 0);
-    const LinearCoulombLaw& law = e_.settings.law;
+    const LinearCoulombLaw& law = e_.settings().law;
+    const std::vector<double>&x = e_.x(), &y = e_.y(), &r = e_.r();
     double force_sum = 0;
     long count = 0;
     for (std::size_t c = 0; c < pairs_.size(); ++c) {
-      const StaticPair& sp = pairs_[c];
+      const PairView& pair = pairs_[c].pair;
       PairState& s = states_[c];
       s = PairState{};
-      const long si = slot_[sp.i], sj = slot_[sp.j];
+      const long si = slot_[pair.i], sj = slot_[pair.j];
       auto at = [&](long slot, int k) { return slot < 0 ? 0.0 : q[slot + k]; };
-      const double dx = e_.x[sp.j] + at(sj, 0) + e_.psx[sp.p] * e_.lx - e_.x[sp.i] - at(si, 0);
-      const double dy = e_.y[sp.j] + at(sj, 1) + e_.psy[sp.p] * e_.ly - e_.y[sp.i] - at(si, 1);
-      const double rsum = e_.r[sp.i] + e_.r[sp.j];
+      const double dx = x[pair.j] + at(sj, 0) + pair.sx * e_.lx() - x[pair.i] - at(si, 0);
+      const double dy = y[pair.j] + at(sj, 1) + pair.sy * e_.ly() - y[pair.i] - at(si, 1);
+      const double rsum = r[pair.i] + r[pair.j];
       const double d2 = dx * dx + dy * dy;
       if (d2 >= rsum * rsum) continue;
       s.active = true;
@@ -74,10 +72,10 @@ class StaticProblem {
       const double inv = 1 / s.dist;
       s.nx = dx * inv, s.ny = dy * inv, s.tx = -s.ny, s.ty = s.nx;
       const double overlap = rsum - s.dist;
-      s.ai = e_.r[sp.i] - 0.5 * overlap;
-      s.aj = e_.r[sp.j] - 0.5 * overlap;
+      s.ai = r[pair.i] - 0.5 * overlap;
+      s.aj = r[pair.j] - 0.5 * overlap;
       s.fn = law.kn * overlap;
-      if (sp.had_contact) {
+      if (pair.contact()) {
         // Trial spring: the tangential slip since the start, with the
         // starting tangent and lever arms (the same linear map of q in every
         // evaluation); beyond the Coulomb limit the contact slides and the
@@ -85,7 +83,7 @@ class StaticProblem {
         const StartGeometry& g = start_geometry(c);
         const double slip = (at(si, 0) - at(sj, 0)) * g.tx + (at(si, 1) - at(sj, 1)) * g.ty + g.ai * at(si, 2) +
                             g.aj * at(sj, 2);
-        s.xi = sp.xi0 + slip;
+        s.xi = pair.spring + slip;
         s.ft = -law.kt * s.xi;
         if (std::fabs(s.ft) > law.mu * s.fn) {
           s.sliding = s.ft > 0 ? 1 : -1;
@@ -108,21 +106,21 @@ class StaticProblem {
   // tangential force follows the normal one).
   void stiffness(std::vector<SuiteSparse_long>& ri, std::vector<SuiteSparse_long>& ci, std::vector<double>& v,
                  double shift, bool full) const {
-    const LinearCoulombLaw& law = e_.settings.law;
+    const LinearCoulombLaw& law = e_.settings().law;
     std::vector<double> diag(unknowns(), 0);
     ri.clear(), ci.clear(), v.clear();
     for (std::size_t c = 0; c < pairs_.size(); ++c) {
-      const StaticPair& sp = pairs_[c];
+      const PairView& pair = pairs_[c].pair;
       const PairState& s = states_[c];
       if (!s.active) continue;
-      const long si = slot_[sp.i], sj = slot_[sp.j];
+      const long si = slot_[pair.i], sj = slot_[pair.j];
       const long slot[6] = {si, si + 1, si + 2, sj, sj + 1, sj + 2};
       const bool known[6] = {si >= 0, si >= 0, si >= 0, sj >= 0, sj >= 0, sj >= 0};
       const double w[6] = {s.nx, s.ny, 0, -s.nx, -s.ny, 0};
       const double wt[6] = {s.tx, s.ty, 0, -s.tx, -s.ty, 0};
       const double b[6] = {s.tx, s.ty, s.ai, -s.tx, -s.ty, s.aj};
       const double geometric = s.fn / s.dist;
-      const double kt = s.sliding == 0 && sp.had_contact ? law.kt : 0.0;
+      const double kt = s.sliding == 0 && pair.contact() ? law.kt : 0.0;
       const double follower = full ? s.sliding * law.mu * law.kn : 0.0;
       for (int a = 0; a < 6; ++a) {
         if (!known[a]) continue;
@@ -174,14 +172,16 @@ class StaticProblem {
     return out;
   }
 
-  // Positions, springs (states_ of the last evaluate) into the engine.
+  // Positions and springs (states_ of the last evaluate) into the engine, at rest.
   void write_back(Engine& e, const std::vector<double>& q) const {
+    std::vector<double> x = e.x(), y = e.y(), springs = e.springs();
     for (std::size_t i = 0; i < e.size(); ++i) {
       if (slot_[i] < 0) continue;
-      e.x[i] += q[slot_[i]];
-      e.y[i] += q[slot_[i] + 1];
+      x[i] += q[slot_[i]];
+      y[i] += q[slot_[i] + 1];
     }
-    for (std::size_t c = 0; c < pairs_.size(); ++c) e.pxi[pairs_[c].p] = states_[c].active ? states_[c].xi : 0.0;
+    for (std::size_t c = 0; c < pairs_.size(); ++c) springs[pairs_[c].p] = states_[c].active ? states_[c].xi : 0.0;
+    e.set_static_state(std::move(x), std::move(y), std::move(springs));
   }
 
  private:
@@ -192,11 +192,12 @@ class StaticProblem {
     if (start_.empty()) {
       start_.resize(pairs_.size());
       for (std::size_t k = 0; k < pairs_.size(); ++k) {
-        const StaticPair& sp = pairs_[k];
+        const PairView& pair = pairs_[k].pair;
+        const std::vector<double>& r = e_.r();
         double dx, dy;
-        e_.branch(sp.i, sp.p, dx, dy);
-        const double dist = std::hypot(dx, dy), overlap = e_.r[sp.i] + e_.r[sp.j] - dist;
-        start_[k] = StartGeometry{-dy / dist, dx / dist, e_.r[sp.i] - 0.5 * overlap, e_.r[sp.j] - 0.5 * overlap};
+        e_.branch(pair, dx, dy);
+        const double dist = std::hypot(dx, dy), overlap = r[pair.i] + r[pair.j] - dist;
+        start_[k] = StartGeometry{-dy / dist, dx / dist, r[pair.i] - 0.5 * overlap, r[pair.j] - 0.5 * overlap};
       }
     }
     return start_[c];
@@ -271,31 +272,30 @@ bool below(const EquilibriumResidual& r, double limit) { return r.force < limit 
 
 double round_off_floor(const Engine& engine, double mean_contact_force) {
   if (!(mean_contact_force > 0)) return 0;
-  double largest = std::max(engine.lx, engine.ly);
+  double largest = std::max(engine.lx(), engine.ly());
   for (std::size_t i = 0; i < engine.size(); ++i)
-    largest = std::max({largest, std::fabs(engine.x[i]), std::fabs(engine.y[i])});
+    largest = std::max({largest, std::fabs(engine.x()[i]), std::fabs(engine.y()[i])});
   const double ulp = std::nextafter(largest, std::numeric_limits<double>::infinity()) - largest;
-  return 4 * engine.settings.law.kn * ulp / mean_contact_force;
+  return 4 * engine.settings().law.kn * ulp / mean_contact_force;
 }
 
 namespace {
 
 // engine_residual on a backbone already found.
 EquilibriumResidual residual_on(const Engine& engine, const Backbone& backbone) {
-  const std::vector<std::int32_t> first = engine.pair_first();
   double force_sum = 0, rsum = 0;
   long count = 0;
-  for (std::size_t p = 0; p < engine.pair_count(); ++p) {
-    if (!(engine.pfn[p] > 0) || !(backbone.member[first[p]] || backbone.member[engine.pj[p]])) continue;
-    force_sum += std::hypot(engine.pout[p].fx, engine.pout[p].fy);
+  for (const PairView& pair : engine.pairs()) {
+    if (!pair.contact() || !(backbone.member[pair.i] || backbone.member[pair.j])) continue;
+    force_sum += std::hypot(pair.force.fx, pair.force.fy);
     ++count;
   }
   EquilibriumResidual out;
   for (std::size_t i = 0; i < engine.size(); ++i) {
-    rsum += engine.r[i];
+    rsum += engine.r()[i];
     if (!backbone.member[i]) continue;
-    out.force = std::max(out.force, std::hypot(engine.fx[i], engine.fy[i]));
-    out.torque = std::max(out.torque, std::fabs(engine.torque[i]));
+    out.force = std::max(out.force, std::hypot(engine.fx()[i], engine.fy()[i]));
+    out.torque = std::max(out.torque, std::fabs(engine.torque()[i]));
   }
   if (count > 0) {
     const double mean_force = force_sum / static_cast<double>(count);
@@ -386,7 +386,7 @@ bool newton_iterations(StaticProblem& problem, double limit, int max_iterations,
 std::vector<std::int64_t> member_ids(const Engine& engine, const Backbone& backbone) {
   std::vector<std::int64_t> ids;
   for (std::size_t i = 0; i < engine.size(); ++i)
-    if (backbone.member[i]) ids.push_back(engine.id[i]);
+    if (backbone.member[i]) ids.push_back(engine.id()[i]);
   std::sort(ids.begin(), ids.end());
   return ids;
 }
@@ -403,7 +403,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   }
   const Engine saved = engine;
   CholmodSession session;
-  const LinearCoulombLaw& law = engine.settings.law;
+  const LinearCoulombLaw law = engine.settings().law;
   double limit = 0;
   // Rounds: a pinned rattler that the polished backbone comes to touch joins
   // the backbone with the force it was pinned under (at N = 50,000, five
@@ -437,16 +437,12 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
       break;
     }
     problem.write_back(engine, q);
-    std::fill(engine.vx.begin(), engine.vx.end(), 0.0);
-    std::fill(engine.vy.begin(), engine.vy.end(), 0.0);
-    std::fill(engine.omega.begin(), engine.omega.end(), 0.0);
-    engine.compute_forces(1, 1, 0);
     // The engine's own forces are the judge, on the backbone of the polished state.
     Backbone polished = find_backbone(engine, options.min_contacts);
     report.after = residual_on(engine, polished);
     bool coulomb = true;
-    for (std::size_t p = 0; p < engine.pair_count(); ++p)
-      coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12);
+    for (const PairView& pair : engine.pairs())
+      coulomb = coulomb && std::fabs(law.kt * pair.spring) <= law.mu * pair.fn * (1 + 1e-12);
     report.converged = below(report.after, limit) && coulomb;
     if (report.converged || !coulomb) {
       if (!coulomb) report.message = "Coulomb violated";

@@ -56,15 +56,15 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   const Engine& e = run.engine();
   const std::size_t n = e.size();
   io::Packing packing;
-  packing.lx = e.lx;
-  packing.ly = e.ly;
+  packing.lx = e.lx();
+  packing.ly = e.ly();
   packing.has_velocities = true;
   packing.has_forces = true;
 
   // Output in id order; wrapped positions and the box lengths each disc moved by.
   std::vector<std::size_t> by_id(n);
   std::iota(by_id.begin(), by_id.end(), 0);
-  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return e.id[a] < e.id[b]; });
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return e.id()[a] < e.id()[b]; });
   std::vector<std::size_t> out_index(n);
   std::vector<int> wx(n), wy(n);
   packing.discs.resize(n);
@@ -72,42 +72,40 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
     const std::size_t i = by_id[k];
     out_index[i] = k;
     io::Disc& d = packing.discs[k];
-    d.id = e.id[i];
-    d.x = e.x[i];
-    d.y = e.y[i];
-    wx[i] = static_cast<int>(std::floor(d.x / e.lx));
-    wy[i] = static_cast<int>(std::floor(d.y / e.ly));
-    d.x -= wx[i] * e.lx;
-    d.y -= wy[i] * e.ly;
-    if (d.x >= e.lx) d.x = 0;  // round-off just below lx
-    if (d.y >= e.ly) d.y = 0;
-    d.r = e.r[i];
-    d.vx = e.vx[i];
-    d.vy = e.vy[i];
-    d.omega = e.omega[i];
+    d.id = e.id()[i];
+    d.x = e.x()[i];
+    d.y = e.y()[i];
+    wx[i] = static_cast<int>(std::floor(d.x / e.lx()));
+    wy[i] = static_cast<int>(std::floor(d.y / e.ly()));
+    d.x -= wx[i] * e.lx();
+    d.y -= wy[i] * e.ly();
+    if (d.x >= e.lx()) d.x = 0;  // round-off just below lx
+    if (d.y >= e.ly()) d.y = 0;
+    d.r = e.r()[i];
+    d.vx = e.vx()[i];
+    d.vy = e.vy()[i];
+    d.omega = e.omega()[i];
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::int64_t p = e.row[i]; p < e.row[i + 1]; ++p) {
-      if (!(e.pfn[p] > 0)) continue;
-      const std::size_t j = e.pj[p];
-      double dx, dy;
-      e.branch(i, p, dx, dy);
-      const double dist = std::hypot(dx, dy);
-      const double overlap = e.r[i] + e.r[j] - dist;
-      const double a = e.r[i] - 0.5 * overlap;
-      io::Contact c;
-      c.i = out_index[i];
-      c.j = out_index[j];
-      c.sx = e.psx[p] + wx[j] - wx[i];
-      c.sy = e.psy[p] + wy[j] - wy[i];
-      c.fx = e.pout[p].fx;
-      c.fy = e.pout[p].fy;
-      c.has_point = true;
-      const io::Disc& di = packing.discs[c.i];
-      c.px = di.x + a * dx / dist;
-      c.py = di.y + a * dy / dist;
-      packing.contacts.push_back(c);
-    }
+  for (const PairView& pair : e.pairs()) {
+    if (!pair.contact()) continue;
+    const std::size_t i = pair.i, j = pair.j;
+    double dx, dy;
+    e.branch(pair, dx, dy);
+    const double dist = std::hypot(dx, dy);
+    const double overlap = e.r()[i] + e.r()[j] - dist;
+    const double a = e.r()[i] - 0.5 * overlap;
+    io::Contact c;
+    c.i = out_index[i];
+    c.j = out_index[j];
+    c.sx = pair.sx + wx[j] - wx[i];
+    c.sy = pair.sy + wy[j] - wy[i];
+    c.fx = pair.force.fx;
+    c.fy = pair.force.fy;
+    c.has_point = true;
+    const io::Disc& di = packing.discs[c.i];
+    c.px = di.x + a * dx / dist;
+    c.py = di.y + a * dy / dist;
+    packing.contacts.push_back(c);
   }
 
   // Distance from static equilibrium: the largest net force and torque on a
@@ -117,8 +115,8 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   if (!packing.contacts.empty()) mean_force /= static_cast<double>(packing.contacts.size());
   double max_force = 0, max_torque = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    max_force = std::max(max_force, std::hypot(e.fx[i], e.fy[i]));
-    max_torque = std::max(max_torque, std::fabs(e.torque[i]));
+    max_force = std::max(max_force, std::hypot(e.fx()[i], e.fy()[i]));
+    max_torque = std::max(max_torque, std::fabs(e.torque()[i]));
   }
 
   const CompressionState& s = run.state();
@@ -128,17 +126,17 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   meta("start", record.start);
   meta("threads", std::to_string(record.threads));
   meta("kt", text(run.params().kt()));
-  meta("damping-ratio", text(run.engine().settings.law.zeta));
-  meta("drag-rate", text(run.engine().settings.drag_rate));
+  meta("damping-ratio", text(run.engine().settings().law.zeta));
+  meta("drag-rate", text(run.engine().settings().drag_rate));
   meta("dt", text(run.dt()));
   meta("final-phi", text(run.phi()));
-  meta("Sigma-xx", text(e.totals.sxx));
-  meta("Sigma-yy", text(e.totals.syy));
-  meta("Sigma-xy", text(0.5 * (e.totals.sxy + e.totals.syx)));
+  meta("Sigma-xx", text(e.totals().sxx));
+  meta("Sigma-yy", text(e.totals().syy));
+  meta("Sigma-xy", text(0.5 * (e.totals().sxy + e.totals().syx)));
   meta("Sigma-over-kn-driven", text(run.driven_stress() / run.params().kn));
   meta("steps", std::to_string(s.step));
   meta("wall-seconds", text(record.wall_seconds));
-  meta("stop-reason", s.stop_reason.empty() ? "running" : s.stop_reason);
+  meta("stop-reason", to_string(s.stop_reason));
   meta("phase", to_string(s.phase));
   meta("ek-per-disc-over-kn", text(run.ek_per_disc() / run.params().kn));
   meta("ek-over-elastic", text(run.ek_to_elastic()));

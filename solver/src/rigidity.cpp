@@ -23,8 +23,9 @@ RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& opt
     if (backbone.member[i]) row_of[i] = per_disc * discs++;
   report.dof = per_disc * discs;
   report.trivial_modes = discs > 0 ? 2 : 0;
-  const double rbar = n ? std::accumulate(engine.r.begin(), engine.r.end(), 0.0) / static_cast<double>(n) : 1;
-  const double mu = engine.settings.law.mu;
+  const std::vector<double>& radius = engine.r();
+  const double rbar = n ? std::accumulate(radius.begin(), radius.end(), 0.0) / static_cast<double>(n) : 1;
+  const double mu = engine.settings().law.mu;
 
   std::vector<SuiteSparse_long> ri, ci;
   std::vector<double> v;
@@ -40,23 +41,22 @@ RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& opt
       v.push_back(entries[k]);
     }
   };
-  const std::vector<std::int32_t> first = engine.pair_first();
-  for (std::size_t p = 0; p < engine.pair_count(); ++p) {
-    const std::size_t i = first[p], j = engine.pj[p];
-    if (!(engine.pfn[p] > 0) || !backbone.member[i] || !backbone.member[j]) continue;
+  for (const PairView& pair : engine.pairs()) {
+    const std::size_t i = pair.i, j = pair.j;
+    if (!pair.contact() || !backbone.member[i] || !backbone.member[j]) continue;
     ++report.contacts;
     double dx, dy;
-    engine.branch(i, p, dx, dy);
-    const double dist = std::hypot(dx, dy), overlap = engine.r[i] + engine.r[j] - dist;
+    engine.branch(pair, dx, dy);
+    const double dist = std::hypot(dx, dy), overlap = radius[i] + radius[j] - dist;
     const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
-    const double ai = engine.r[i] - 0.5 * overlap, aj = engine.r[j] - 0.5 * overlap;
+    const double ai = radius[i] - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
     if (options.frictionless) {
       add(i, -nx, -ny, 0), add(j, nx, ny, 0);
       ++column;
       continue;
     }
-    const double ft = engine.pout[p].fx * tx + engine.pout[p].fy * ty;
-    if (std::fabs(ft) >= mu * engine.pfn[p] * (1 - 1e-9)) {
+    const double ft = pair.force.fx * tx + pair.force.fy * ty;
+    if (std::fabs(ft) >= mu * pair.fn * (1 - 1e-9)) {
       // Sliding: one unknown fn, force fn (-n + s mu t) on i.
       ++report.sliding;
       const double s = ft > 0 ? mu : -mu;

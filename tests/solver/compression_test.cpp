@@ -45,19 +45,21 @@ Params needs_polish(Protocol protocol, double mu, long n, std::uint64_t seed) {
 void expect_same_state(const Engine& a, const Engine& b) {
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.pair_count(), b.pair_count());
-  EXPECT_EQ(a.lx, b.lx);
-  EXPECT_EQ(a.ly, b.ly);
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.vx, b.vx);
-  EXPECT_EQ(a.vy, b.vy);
-  EXPECT_EQ(a.omega, b.omega);
-  EXPECT_EQ(a.pxi, b.pxi);
-  EXPECT_EQ(a.pfn, b.pfn);
+  EXPECT_EQ(a.lx(), b.lx());
+  EXPECT_EQ(a.ly(), b.ly());
+  EXPECT_EQ(a.id(), b.id());
+  EXPECT_EQ(a.x(), b.x());
+  EXPECT_EQ(a.y(), b.y());
+  EXPECT_EQ(a.vx(), b.vx());
+  EXPECT_EQ(a.vy(), b.vy());
+  EXPECT_EQ(a.omega(), b.omega());
+  const std::vector<PairView> pa = a.pairs(), pb = b.pairs();
   for (std::size_t p = 0; p < a.pair_count(); ++p) {
-    EXPECT_EQ(a.pout[p].fx, b.pout[p].fx);
-    EXPECT_EQ(a.pout[p].ti, b.pout[p].ti);
+    EXPECT_EQ(pa[p].j, pb[p].j);
+    EXPECT_EQ(pa[p].spring, pb[p].spring);
+    EXPECT_EQ(pa[p].fn, pb[p].fn);
+    EXPECT_EQ(pa[p].force.fx, pb[p].force.fx);
+    EXPECT_EQ(pa[p].force.ti, pb[p].force.ti);
   }
 }
 
@@ -66,10 +68,9 @@ void expect_same_state(const Engine& a, const Engine& b) {
 // connected component.
 double backbone_z(const Engine& e) {
   const std::size_t n = e.size();
-  const auto first = e.pair_first();
   std::vector<std::pair<std::size_t, std::size_t>> edges;
-  for (std::size_t p = 0; p < e.pair_count(); ++p)
-    if (e.pfn[p] > 0) edges.emplace_back(first[p], static_cast<std::size_t>(e.pj[p]));
+  for (const PairView& pair : e.pairs())
+    if (pair.contact()) edges.emplace_back(pair.i, pair.j);
   std::vector<bool> alive(n, true);
   for (bool changed = true; changed;) {
     changed = false;
@@ -155,8 +156,8 @@ TEST(Params, ImpossibleValuesAreRejectedWithTheirName) {
 TEST(Compression, RandomStartHasTheBoxOfPhi0) {
   const Compression run(small(Protocol::iso, 0.5, 300, 7));
   EXPECT_NEAR(run.phi(), 0.7, 1e-12);
-  EXPECT_EQ(run.engine().lx, run.engine().ly);
-  for (double r : run.engine().r) {
+  EXPECT_EQ(run.engine().lx(), run.engine().ly());
+  for (double r : run.engine().r()) {
     EXPECT_GE(r, 0.667);
     EXPECT_LE(r, 1.333);
   }
@@ -169,7 +170,7 @@ TEST(Compression, SameSeedGivesTheSameStateBitForBit) {
   expect_same_state(a.engine(), b.engine());
   p.seed = 12;
   const Compression c = run_to_end(p);
-  EXPECT_NE(a.engine().x, c.engine().x);
+  EXPECT_NE(a.engine().x(), c.engine().x());
 }
 
 TEST(Compression, AnyThreadCountGivesTheSameStateBitForBit) {
@@ -184,12 +185,12 @@ TEST(Compression, AnyThreadCountGivesTheSameStateBitForBit) {
     runs.push_back(run_to_end(p));
   }
   omp_set_num_threads(1);
-  ASSERT_GT(runs[0].engine().rebuilds, 1);
-  ASSERT_GT(runs[0].engine().totals.contacts, 1000);
+  ASSERT_GT(runs[0].engine().rebuilds(), 1);
+  ASSERT_GT(runs[0].engine().totals().contacts, 1000);
   for (int k : {1, 2}) {
     SCOPED_TRACE(k + 1);
     expect_same_state(runs[0].engine(), runs[k].engine());
-    const Totals &a = runs[0].engine().totals, &b = runs[k].engine().totals;
+    const Totals &a = runs[0].engine().totals(), &b = runs[k].engine().totals();
     EXPECT_EQ(a.sxx, b.sxx);
     EXPECT_EQ(a.sxy, b.sxy);
     EXPECT_EQ(a.kinetic, b.kinetic);
@@ -276,7 +277,7 @@ TEST(Compression, PolishedStopIsBalancedAtRestAboveSigmaC) {
     p.polish_at_ek_over_kn = early;
     const Compression run = run_to_end(p);
     const CompressionState& s = run.state();
-    ASSERT_EQ(s.stop_reason, "stable");
+    ASSERT_EQ(s.stop_reason, StopReason::stable);
     EXPECT_TRUE(s.last_polish.converged);
     EXPECT_GE(s.polish_attempts, 1);
     const EquilibriumResidual residual = engine_residual(run.engine());
@@ -308,7 +309,7 @@ TEST(Compression, ManyContactsAtTheCoulombLimitArePolishedAtTheFirstTry) {
   Params p = needs_polish(Protocol::aniso, 0.01, 300, 1);
   const Compression run = run_to_end(p);
   const CompressionState& s = run.state();
-  ASSERT_EQ(s.stop_reason, "stable");
+  ASSERT_EQ(s.stop_reason, StopReason::stable);
   EXPECT_TRUE(s.last_polish.converged) << s.last_polish.message;
   EXPECT_EQ(s.polish_attempts, 1);
   EXPECT_GT(s.last_polish.iterations, 5);
@@ -320,9 +321,9 @@ TEST(Compression, ManyContactsAtTheCoulombLimitArePolishedAtTheFirstTry) {
   EXPECT_GE(run.driven_stress(), p.sigma_c());
   const Engine& e = run.engine();
   long at_limit = 0;
-  for (std::size_t k = 0; k < e.pair_count(); ++k) {
-    if (!(e.pfn[k] > 0)) continue;
-    const double tangential = std::fabs(e.settings.law.kt * e.pxi[k]), limit = p.mu * e.pfn[k];
+  for (const PairView& pair : e.pairs()) {
+    if (!pair.contact()) continue;
+    const double tangential = std::fabs(e.settings().law.kt * pair.spring), limit = p.mu * pair.fn;
     EXPECT_LE(tangential, limit * (1 + 1e-12));
     at_limit += tangential >= limit * (1 - 1e-9);
   }
@@ -392,7 +393,7 @@ TEST(Compression, AfterAFailedPolishAtRestThePolishRunsAgainOnceTheResidualFell4
   Compression run(p);
   const WindowsAtRest seen = check_windows_at_rest(run);
   const CompressionState& s = run.state();
-  ASSERT_EQ(s.stop_reason, "stable");
+  ASSERT_EQ(s.stop_reason, StopReason::stable);
   EXPECT_TRUE(s.last_polish.converged) << s.last_polish.message;
   EXPECT_GT(seen.skipped, 0);
   EXPECT_GT(seen.rerun, 0);
@@ -408,7 +409,7 @@ TEST(Compression, AfterPolishAttemptsAtRestWindowsTheRunStopsUnpolished) {
   Compression run(p);
   const WindowsAtRest seen = check_windows_at_rest(run);
   const CompressionState& s = run.state();
-  ASSERT_EQ(s.stop_reason, "stable");
+  ASSERT_EQ(s.stop_reason, StopReason::stable);
   EXPECT_FALSE(s.last_polish.converged);
   EXPECT_EQ(s.windows_at_rest, 3);
   EXPECT_GT(seen.skipped, 0);
@@ -425,7 +426,7 @@ TEST(Compression, WithoutPolishTheResidualIsThatOfTheDynamics) {
   Params p = needs_polish(Protocol::iso, 0.5, 160, 1);
   p.polish = false;
   const Compression run = run_to_end(p);
-  ASSERT_EQ(run.state().stop_reason, "stable");
+  ASSERT_EQ(run.state().stop_reason, StopReason::stable);
   EXPECT_EQ(run.state().polish_attempts, 0);
   EXPECT_GT(run.ek_per_disc(), 0.0);
   EXPECT_GT(engine_residual(run.engine()).force, 1e-7);
@@ -448,7 +449,7 @@ TEST(Checkpoint, ResumeInsideTheConfirmationWindowEqualsUninterruptedRun) {
   while (resumed.advance()) {
   }
   EXPECT_EQ(resumed.state().step, whole.state().step);
-  EXPECT_EQ(resumed.state().stop_reason, "stable");
+  EXPECT_EQ(resumed.state().stop_reason, StopReason::stable);
   EXPECT_EQ(resumed.state().last_polish.after.force, whole.state().last_polish.after.force);
   expect_same_state(whole.engine(), resumed.engine());
   std::remove(path.c_str());
@@ -504,7 +505,7 @@ TEST(Checkpoint, VersionOneFilesResumeWithoutThePolish) {
 TEST(Checkpoint, VersionTwoFilesResumeWithTheirIterationLimit) {
   Params p = small(Protocol::iso, 0.5, 160, 1);
   const Compression whole = run_to_end(p);
-  ASSERT_EQ(whole.state().stop_reason, "stable");
+  ASSERT_EQ(whole.state().stop_reason, StopReason::stable);
   Compression first(p);
   for (long k = 0; k < whole.state().step / 2; ++k) first.advance();
   const std::string path = ::testing::TempDir() + "version2_test.ckpt";
@@ -533,7 +534,7 @@ TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
   const Jammed c = GetParam();
   const Params p = small(c.protocol, c.mu, 160, 1);
   const Compression run = run_to_end(p);
-  EXPECT_EQ(run.state().stop_reason, "stable");
+  EXPECT_EQ(run.state().stop_reason, StopReason::stable);
   EXPECT_LT(run.ek_per_disc(), 1e-17 * p.kn);
   EXPECT_GE(run.driven_stress(), 1e-5 * p.kn);
   EXPECT_LT(run.state().inertial_at_load_end, 2e-3);
@@ -541,16 +542,16 @@ TEST_P(JammedPacking, MeetsTheStopCriteriaWithTheExpectedCoordination) {
   const Engine& e = run.engine();
   double mean_force = 0, max_net = 0;
   long contacts = 0;
-  for (std::size_t p = 0; p < e.pair_count(); ++p)
-    if (e.pfn[p] > 0) mean_force += std::hypot(e.pout[p].fx, e.pout[p].fy), ++contacts;
+  for (const PairView& pair : e.pairs())
+    if (pair.contact()) mean_force += std::hypot(pair.force.fx, pair.force.fy), ++contacts;
   ASSERT_GT(contacts, 0);
   mean_force /= static_cast<double>(contacts);
-  for (std::size_t i = 0; i < e.size(); ++i) max_net = std::max(max_net, std::hypot(e.fx[i], e.fy[i]));
+  for (std::size_t i = 0; i < e.size(); ++i) max_net = std::max(max_net, std::hypot(e.fx()[i], e.fy()[i]));
   EXPECT_LT(max_net, 1e-3 * mean_force);
   const double z = backbone_z(run.engine());
   EXPECT_GT(z, c.z_low);
   EXPECT_LT(z, c.z_high);
-  const Totals& t = run.engine().totals;
+  const Totals& t = run.engine().totals();
   if (c.check_anisotropy) {
     EXPECT_LT(t.sxx / t.syy, 1.0);
   }

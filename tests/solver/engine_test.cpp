@@ -39,12 +39,12 @@ std::vector<std::int64_t> ids(std::size_t n) {
 // Index of the disc with the given id (the engine sorts discs).
 std::size_t find(const Engine& e, std::int64_t id) {
   for (std::size_t i = 0; i < e.size(); ++i)
-    if (e.id[i] == id) return i;
+    if (e.id()[i] == id) return i;
   ADD_FAILURE() << "no disc " << id;
   return 0;
 }
 
-double total_energy(const Engine& e) { return e.totals.kinetic + e.totals.elastic; }
+double total_energy(const Engine& e) { return e.totals().kinetic + e.totals().elastic; }
 
 // A dense random system with velocities (overlapping discs, forces at work).
 Engine random_dense(double mu, double restitution, unsigned seed, std::size_t n = 60) {
@@ -60,12 +60,13 @@ Engine random_dense(double mu, double restitution, unsigned seed, std::size_t n 
   for (std::size_t i = 0; i < n; ++i) x[i] = side * u(rng), y[i] = side * u(rng);
   Engine e;
   e.init(settings(mu, restitution), side, side, x, y, r, ids(n));
+  std::vector<double> vx(n), vy(n), omega(n);
   for (std::size_t i = 0; i < n; ++i) {
-    e.vx[i] = 2 * u(rng) - 1;
-    e.vy[i] = 2 * u(rng) - 1;
-    e.omega[i] = 2 * u(rng) - 1;
+    vx[i] = 2 * u(rng) - 1;
+    vy[i] = 2 * u(rng) - 1;
+    omega[i] = 2 * u(rng) - 1;
   }
-  e.compute_forces(1, 1, 0);
+  e.set_velocities(vx, vy, omega);
   return e;
 }
 
@@ -152,18 +153,20 @@ TEST(ContactLaw, EveryLaneOfAVectorEvaluationGivesTheScalarLawsBits) {
 double measured_restitution(double e, double dt_fraction) {
   Engine eng;
   eng.init(settings(0.5, e, dt_fraction), 40, 40, {10.0, 12.2}, {20.0, 20.0}, {1.0, 1.0}, ids(2));
-  eng.vx[find(eng, 1)] = 1;
-  eng.vx[find(eng, 2)] = -1;
+  std::vector<double> vx(2, 0.0);
+  vx[find(eng, 1)] = 1;
+  vx[find(eng, 2)] = -1;
+  eng.set_velocities(vx, {0.0, 0.0}, {0.0, 0.0});
   bool touched = false;
   for (int k = 0; k < 1000000; ++k) {
     eng.step(1, 1);
-    if (eng.totals.contacts > 0) touched = true;
-    if (touched && eng.totals.contacts == 0) break;
+    if (eng.totals().contacts > 0) touched = true;
+    if (touched && eng.totals().contacts == 0) break;
   }
   EXPECT_TRUE(touched);
-  EXPECT_EQ(eng.totals.contacts, 0);
-  EXPECT_NEAR(eng.vx[0] + eng.vx[1], 0.0, 1e-12);  // momentum
-  return (eng.vx[find(eng, 2)] - eng.vx[find(eng, 1)]) / 2.0;
+  EXPECT_EQ(eng.totals().contacts, 0);
+  EXPECT_NEAR(eng.vx()[0] + eng.vx()[1], 0.0, 1e-12);  // momentum
+  return (eng.vx()[find(eng, 2)] - eng.vx()[find(eng, 1)]) / 2.0;
 }
 
 TEST(Engine, HeadOnCollisionHasTheAnalyticRestitution) {
@@ -191,12 +194,13 @@ Engine lattice(double mu, double restitution, unsigned seed) {
     }
   Engine e;
   e.init(settings(mu, restitution), 2.0 * side, 2.0 * side, x, y, r, ids(x.size()));
+  std::vector<double> vx(e.size()), vy(e.size()), omega(e.size());
   for (std::size_t i = 0; i < e.size(); ++i) {
-    e.vx[i] = 20 * (u(rng) - 0.5);
-    e.vy[i] = 20 * (u(rng) - 0.5);
-    e.omega[i] = 20 * (u(rng) - 0.5);
+    vx[i] = 20 * (u(rng) - 0.5);
+    vy[i] = 20 * (u(rng) - 0.5);
+    omega[i] = 20 * (u(rng) - 0.5);
   }
-  e.compute_forces(1, 1, 0);
+  e.set_velocities(vx, vy, omega);
   return e;
 }
 
@@ -208,7 +212,7 @@ TEST(Engine, EnergyIsConservedWithoutDamping) {
     e.step(1, 1);
     worst = std::max(worst, std::fabs(total_energy(e) - e0));
   }
-  EXPECT_GT(e.totals.kinetic, 0.1 * e0);  // energy moves between kinetic and elastic
+  EXPECT_GT(e.totals().kinetic, 0.1 * e0);  // energy moves between kinetic and elastic
   EXPECT_LT(worst, 3e-3 * e0) << "E0 " << e0;
 }
 
@@ -231,21 +235,20 @@ TEST(Engine, ForcesAndTorquesBalanceNewtonsThirdLaw) {
   for (int k = 0; k < 300; ++k) e.step(1, 1);  // build up tangential springs
   double sum_fx = 0, sum_fy = 0, sum_t = 0, scale = 0;
   for (std::size_t i = 0; i < e.size(); ++i) {
-    sum_fx += e.fx[i];
-    sum_fy += e.fy[i];
-    sum_t += e.torque[i];
-    scale += std::fabs(e.fx[i]) + std::fabs(e.fy[i]);
+    sum_fx += e.fx()[i];
+    sum_fy += e.fy()[i];
+    sum_t += e.torque()[i];
+    scale += std::fabs(e.fx()[i]) + std::fabs(e.fy()[i]);
   }
   // Orbital moment of the pair forces about the origin, through branch vectors.
   double orbital = 0;
   long sliding_or_sticking = 0;
-  const auto first = e.pair_first();
-  for (std::size_t p = 0; p < e.pair_count(); ++p) {
-    if (!(e.pfn[p] > 0)) continue;  // forces are stored for contacts only
+  for (const PairView& pair : e.pairs()) {
+    if (!pair.contact()) continue;  // forces are stored for contacts only
     double dx, dy;
-    e.branch(first[p], p, dx, dy);
-    orbital -= dx * e.pout[p].fy - dy * e.pout[p].fx;  // the force on j is -F_i at offset d from i
-    if (e.pout[p].ti != 0) ++sliding_or_sticking;
+    e.branch(pair, dx, dy);
+    orbital -= dx * pair.force.fy - dy * pair.force.fx;  // the force on j is -F_i at offset d from i
+    if (pair.force.ti != 0) ++sliding_or_sticking;
   }
   ASSERT_GT(scale, 0);
   ASSERT_GT(sliding_or_sticking, 10);
@@ -259,13 +262,13 @@ TEST(Engine, AffineRescalingKeepsScaledCoordinates) {
   Engine e;
   e.init(settings(0.5, 0.5), 30, 20, {1.0, 12.0, 25.0}, {3.0, 17.0, 9.0}, {1.0, 0.8, 1.2}, ids(3));
   std::vector<double> sx(3), sy(3);
-  for (std::size_t i = 0; i < 3; ++i) sx[i] = e.x[i] / e.lx, sy[i] = e.y[i] / e.ly;
+  for (std::size_t i = 0; i < 3; ++i) sx[i] = e.x()[i] / e.lx(), sy[i] = e.y()[i] / e.ly();
   for (int k = 0; k < 100; ++k) e.step(0.999, 0.998);
-  EXPECT_NEAR(e.lx, 30 * std::pow(0.999, 100), 1e-12);
-  EXPECT_NEAR(e.ly, 20 * std::pow(0.998, 100), 1e-12);
+  EXPECT_NEAR(e.lx(), 30 * std::pow(0.999, 100), 1e-12);
+  EXPECT_NEAR(e.ly(), 20 * std::pow(0.998, 100), 1e-12);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR(e.x[i] / e.lx, sx[i], 1e-14);
-    EXPECT_NEAR(e.y[i] / e.ly, sy[i], 1e-14);
+    EXPECT_NEAR(e.x()[i] / e.lx(), sx[i], 1e-14);
+    EXPECT_NEAR(e.y()[i] / e.ly(), sy[i], 1e-14);
   }
 }
 
@@ -274,19 +277,19 @@ TEST(Engine, DiscTouchesItsOwnImagesInASmallBox) {
   Engine e;
   e.init(settings(0.5, 0.5), 1.8, 1.9, {0.5}, {0.7}, {1.0}, ids(1));
   int contacts = 0;
-  for (std::size_t p = 0; p < e.pair_count(); ++p)
-    if (e.pfn[p] > 0) {
+  for (const PairView& pair : e.pairs())
+    if (pair.contact()) {
       ++contacts;
-      EXPECT_EQ(e.pj[p], 0);
-      EXPECT_TRUE((e.psx[p] == 1 && e.psy[p] == 0) || (e.psx[p] == 0 && e.psy[p] == 1));
+      EXPECT_EQ(pair.j, 0u);
+      EXPECT_TRUE((pair.sx == 1 && pair.sy == 0) || (pair.sx == 0 && pair.sy == 1));
     }
   EXPECT_EQ(contacts, 2);  // each image pair once
-  EXPECT_EQ(e.fx[0], 0.0);
-  EXPECT_EQ(e.fy[0], 0.0);
+  EXPECT_EQ(e.fx()[0], 0.0);
+  EXPECT_EQ(e.fy()[0], 0.0);
   // Stress: Sxx = kn (2 - 1.8) * 1.8 / A, Syy = kn (2 - 1.9) * 1.9 / A.
   const double area = 1.8 * 1.9;
-  EXPECT_NEAR(e.totals.sxx, 1e7 * 0.2 * 1.8 / area, 1e-6);
-  EXPECT_NEAR(e.totals.syy, 1e7 * 0.1 * 1.9 / area, 1e-6);
+  EXPECT_NEAR(e.totals().sxx, 1e7 * 0.2 * 1.8 / area, 1e-6);
+  EXPECT_NEAR(e.totals().syy, 1e7 * 0.1 * 1.9 / area, 1e-6);
 }
 
 TEST(Engine, TwoDiscsTouchThroughTwoImages) {
@@ -294,9 +297,9 @@ TEST(Engine, TwoDiscsTouchThroughTwoImages) {
   Engine e;
   e.init(settings(0.5, 0.5), 3.6, 10, {0.2, 2.0}, {5.0, 5.0}, {1.0, 1.0}, ids(2));
   int contacts = 0;
-  for (std::size_t p = 0; p < e.pair_count(); ++p) contacts += e.pfn[p] > 0;
+  for (const PairView& pair : e.pairs()) contacts += pair.contact();
   EXPECT_EQ(contacts, 2);
-  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(e.fx[i], 0.0, 1e-6);  // pushed equally from both sides
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(e.fx()[i], 0.0, 1e-6);  // pushed equally from both sides
 }
 
 TEST(Engine, TangentialSpringSurvivesWrapAndRebuild) {
@@ -306,8 +309,9 @@ TEST(Engine, TangentialSpringSurvivesWrapAndRebuild) {
   auto make = [](double x0) {
     Engine e;
     e.init(settings(10.0, 0.5), 40, 3.98, {x0, x0}, {0.5, 2.49}, {1.0, 1.0}, ids(2));
-    for (std::size_t i = 0; i < 2; ++i) e.vx[i] = 50;
-    e.omega[find(e, 1)] = 0.3;
+    std::vector<double> omega(2, 0.0);
+    omega[find(e, 1)] = 0.3;
+    e.set_velocities({50.0, 50.0}, {0.0, 0.0}, omega);
     return e;
   };
   Engine crossing = make(39.0), inside = make(5.0);
@@ -315,16 +319,16 @@ TEST(Engine, TangentialSpringSurvivesWrapAndRebuild) {
     crossing.step(1, 1);
     inside.step(1, 1);
   }
-  EXPECT_GT(crossing.rebuilds, 2);
-  EXPECT_EQ(crossing.totals.contacts, 2);
+  EXPECT_GT(crossing.rebuilds(), 2);
+  EXPECT_EQ(crossing.totals().contacts, 2);
   auto spring = [](const Engine& e) {
     double xi = 0;
-    for (std::size_t p = 0; p < e.pair_count(); ++p) xi += std::fabs(e.pxi[p]);
+    for (double spring : e.springs()) xi += std::fabs(spring);
     return xi;
   };
   ASSERT_GT(spring(inside), 0.0);
   EXPECT_NEAR(spring(crossing), spring(inside), 1e-9 * spring(inside));
-  EXPECT_NEAR(crossing.omega[find(crossing, 1)], inside.omega[find(inside, 1)], 1e-9);
+  EXPECT_NEAR(crossing.omega()[find(crossing, 1)], inside.omega()[find(inside, 1)], 1e-9);
 }
 
 TEST(Engine, StepsInsideACallersParallelRegionAsOutsideIt) {
@@ -334,13 +338,13 @@ TEST(Engine, StepsInsideACallersParallelRegionAsOutsideIt) {
   const Engine start = random_dense(0.5, 0.5, 7, 200);
   Engine alone = start;
   for (int k = 0; k < 400; ++k) alone.step(1, 1);
-  ASSERT_GT(alone.rebuilds, start.rebuilds);
+  ASSERT_GT(alone.rebuilds(), start.rebuilds());
   std::vector<Engine> copies(2, start);
 #pragma omp parallel num_threads(2)
   for (int k = 0; k < 400; ++k) copies[omp_get_thread_num()].step(1, 1);
   for (const Engine& copy : copies) {
-    EXPECT_EQ(copy.rebuilds, alone.rebuilds);
-    EXPECT_EQ(copy.x, alone.x);
-    EXPECT_EQ(copy.vx, alone.vx);
+    EXPECT_EQ(copy.rebuilds(), alone.rebuilds());
+    EXPECT_EQ(copy.x(), alone.x());
+    EXPECT_EQ(copy.vx(), alone.vx());
   }
 }

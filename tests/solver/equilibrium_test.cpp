@@ -20,15 +20,16 @@ namespace {
 void shake(Engine& e, double amount, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-amount, amount);
-  for (std::size_t i = 0; i < e.size(); ++i) e.x[i] += u(rng), e.y[i] += u(rng);
-  e.compute_forces(1, 1, 0);
+  std::vector<double> x = e.x(), y = e.y();
+  for (std::size_t i = 0; i < e.size(); ++i) x[i] += u(rng), y[i] += u(rng);
+  e.set_positions(x, y);
 }
 
 double largest_coulomb_excess(const Engine& e) {
   double worst = -INFINITY;
-  for (std::size_t p = 0; p < e.pair_count(); ++p) {
-    if (!(e.pfn[p] > 0)) continue;
-    worst = std::max(worst, std::fabs(e.settings.law.kt * e.pxi[p]) - e.settings.law.mu * e.pfn[p]);
+  for (const PairView& pair : e.pairs()) {
+    if (!pair.contact()) continue;
+    worst = std::max(worst, std::fabs(e.settings().law.kt * pair.spring) - e.settings().law.mu * pair.fn);
   }
   return worst;
 }
@@ -51,14 +52,14 @@ TEST(Equilibrium, ShakenFrictionlessLatticeReturnsToTheLattice) {
   EXPECT_EQ(report.contacts, 36 * 3);
   // The lattice, up to the free global translation.
   double mx = 0, my = 0;
-  for (std::size_t i = 0; i < e.size(); ++i) mx += e.x[i] - exact.x[i], my += e.y[i] - exact.y[i];
+  for (std::size_t i = 0; i < e.size(); ++i) mx += e.x()[i] - exact.x()[i], my += e.y()[i] - exact.y()[i];
   mx /= static_cast<double>(e.size()), my /= static_cast<double>(e.size());
   for (std::size_t i = 0; i < e.size(); ++i) {
-    ASSERT_EQ(e.id[i], exact.id[i]);
-    EXPECT_NEAR(e.x[i] - mx, exact.x[i], 1e-11);
-    EXPECT_NEAR(e.y[i] - my, exact.y[i], 1e-11);
+    ASSERT_EQ(e.id()[i], exact.id()[i]);
+    EXPECT_NEAR(e.x()[i] - mx, exact.x()[i], 1e-11);
+    EXPECT_NEAR(e.y()[i] - my, exact.y()[i], 1e-11);
   }
-  EXPECT_NEAR(e.totals.sxx, exact.totals.sxx, 1e-9 * exact.totals.sxx);
+  EXPECT_NEAR(e.totals().sxx, exact.totals().sxx, 1e-9 * exact.totals().sxx);
 }
 
 TEST(Equilibrium, ShakenFrictionalLatticeBalancesWithinCoulomb) {
@@ -68,9 +69,11 @@ TEST(Equilibrium, ShakenFrictionalLatticeBalancesWithinCoulomb) {
   // the Coulomb limit: sliding contacts).
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1e-2, 1e-2);
-  for (std::size_t p = 0; p < e.pair_count(); ++p)
-    if (e.pfn[p] > 0) e.pxi[p] = u(rng);
-  e.compute_forces(1, 1, 0);
+  std::vector<double> springs = e.springs();
+  const std::vector<PairView> pairs = e.pairs();
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    if (pairs[p].contact()) springs[p] = u(rng);
+  e.set_springs(springs);
   PolishOptions options;
   options.tolerance = 1e-12;
   const PolishReport report = polish_equilibrium(e, options);
@@ -80,8 +83,8 @@ TEST(Equilibrium, ShakenFrictionalLatticeBalancesWithinCoulomb) {
   EXPECT_LT(report.after.torque, 1e-12);
   EXPECT_GT(report.sliding, 0);
   EXPECT_LT(report.sliding, report.contacts);
-  EXPECT_LE(largest_coulomb_excess(e), 1e-12 * e.settings.law.kn * 0.02);
-  for (double v : e.vx) EXPECT_EQ(v, 0.0);
+  EXPECT_LE(largest_coulomb_excess(e), 1e-12 * e.settings().law.kn * 0.02);
+  for (double v : e.vx()) EXPECT_EQ(v, 0.0);
 }
 
 // skip_above: a state whose starting residual is above it is left as it
@@ -100,9 +103,9 @@ TEST(Equilibrium, AStateWhoseResidualGrewIsNotPolished) {
   EXPECT_GT(skipped.before.force, options.skip_above);
   EXPECT_EQ(skipped.after.force, skipped.before.force);
   EXPECT_EQ(skipped.contacts, 36 * 3);
-  EXPECT_EQ(e.x, shaken.x);
-  EXPECT_EQ(e.y, shaken.y);
-  EXPECT_EQ(e.pxi, shaken.pxi);
+  EXPECT_EQ(e.x(), shaken.x());
+  EXPECT_EQ(e.y(), shaken.y());
+  EXPECT_EQ(e.springs(), shaken.springs());
   options.skip_above = 2 * skipped.before.force;
   const PolishReport polished = polish_equilibrium(e, options);
   EXPECT_TRUE(polished.converged) << polished.message;
@@ -130,7 +133,7 @@ TEST(Equilibrium, PolishesJammedPackingsToTheRoundOffFloor) {
     while (run.advance()) {
     }
     Engine e = run.engine();
-    const Totals before = e.totals;
+    const Totals before = e.totals();
     PolishOptions options;
     options.tolerance = c.tolerance / 10;
     const PolishReport report = polish_equilibrium(e, options);
@@ -140,11 +143,11 @@ TEST(Equilibrium, PolishesJammedPackingsToTheRoundOffFloor) {
     EXPECT_TRUE(report.converged) << report.message;
     EXPECT_LT(report.after.force, c.tolerance);
     EXPECT_LT(report.after.torque, c.tolerance);
-    EXPECT_LE(largest_coulomb_excess(e), 1e-9 * e.settings.law.mu * p.sigma_c());
+    EXPECT_LE(largest_coulomb_excess(e), 1e-9 * e.settings().law.mu * p.sigma_c());
     const double change = std::max(report.before.force, report.before.torque) * 10 + 1e-9;
-    EXPECT_NEAR(e.totals.sxx, before.sxx, change * before.sxx);
-    EXPECT_NEAR(e.totals.syy, before.syy, change * before.syy);
-    std::printf("  stress change %.2e %.2e\n", e.totals.sxx / before.sxx - 1, e.totals.syy / before.syy - 1);
+    EXPECT_NEAR(e.totals().sxx, before.sxx, change * before.sxx);
+    EXPECT_NEAR(e.totals().syy, before.syy, change * before.syy);
+    std::printf("  stress change %.2e %.2e\n", e.totals().sxx / before.sxx - 1, e.totals().syy / before.syy - 1);
   }
 }
 
@@ -161,12 +164,12 @@ TEST(Equilibrium, RattlersThatTheBackboneComesToTouchAreBalancedInASecondRound) 
   const std::int64_t small_a = 15, small_b = 24;
   std::vector<double> x, y, r;
   for (std::size_t i = 0; i < lattice.size(); ++i) {
-    const double shift = lattice.id[i] == small_a ? 0.01 : lattice.id[i] == small_b ? -0.01 : 0.0;
-    x.push_back(lattice.x[i] + shift), y.push_back(lattice.y[i]);
+    const double shift = lattice.id()[i] == small_a ? 0.01 : lattice.id()[i] == small_b ? -0.01 : 0.0;
+    x.push_back(lattice.x()[i] + shift), y.push_back(lattice.y()[i]);
     r.push_back(shift != 0 ? 0.97 : 1.0);
   }
   Engine e;
-  e.init(s, lattice.lx, lattice.ly, x, y, r, lattice.id);
+  e.init(s, lattice.lx(), lattice.ly(), x, y, r, lattice.id());
   ASSERT_EQ(find_backbone(e).size, 34u);
   PolishOptions options;
   options.tolerance = 1e-12;
@@ -180,8 +183,8 @@ TEST(Equilibrium, RattlersThatTheBackboneComesToTouchAreBalancedInASecondRound) 
   const Backbone backbone = find_backbone(e);
   EXPECT_EQ(backbone.size, 36u);
   for (std::size_t i = 0; i < e.size(); ++i) {
-    if (e.id[i] != small_a && e.id[i] != small_b) continue;
-    EXPECT_TRUE(backbone.member[i]) << e.id[i];
-    EXPECT_LT(std::hypot(e.fx[i], e.fy[i]), 1e-12 * 1e7 * 0.02) << e.id[i];
+    if (e.id()[i] != small_a && e.id()[i] != small_b) continue;
+    EXPECT_TRUE(backbone.member[i]) << e.id()[i];
+    EXPECT_LT(std::hypot(e.fx()[i], e.fy()[i]), 1e-12 * 1e7 * 0.02) << e.id()[i];
   }
 }

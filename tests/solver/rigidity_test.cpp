@@ -102,7 +102,7 @@ TEST(Rigidity, SparseRankAgreesWithADenseSvdOnAJammedPacking) {
     Compression run(p);
     while (run.advance()) {
     }
-    ASSERT_EQ(run.state().stop_reason, "stable");
+    ASSERT_EQ(run.state().stop_reason, StopReason::stable);
     const Engine& e = run.engine();
     for (const bool frictionless : {false, true}) {
       const RigidityReport report = analyse(e, frictionless);
@@ -112,20 +112,19 @@ TEST(Rigidity, SparseRankAgreesWithADenseSvdOnAJammedPacking) {
       long rows = 0;
       for (std::size_t i = 0; i < e.size(); ++i)
         if (backbone.member[i]) row[i] = rows, rows += per_disc;
-      const double rbar = std::accumulate(e.r.begin(), e.r.end(), 0.0) / static_cast<double>(e.size());
+      const double rbar = std::accumulate(e.r().begin(), e.r().end(), 0.0) / static_cast<double>(e.size());
       std::vector<Eigen::VectorXd> columns;
       auto column = [&] { return Eigen::VectorXd::Zero(rows).eval(); };
-      const std::vector<std::int32_t> first = e.pair_first();
-      for (std::size_t k = 0; k < e.pair_count(); ++k) {
-        const std::size_t i = first[k], j = e.pj[k];
-        if (!(e.pfn[k] > 0) || !backbone.member[i] || !backbone.member[j]) continue;
+      for (const PairView& pair : e.pairs()) {
+        const std::size_t i = pair.i, j = pair.j;
+        if (!pair.contact() || !backbone.member[i] || !backbone.member[j]) continue;
         double dx, dy;
-        e.branch(i, k, dx, dy);
-        const double dist = std::hypot(dx, dy), overlap = e.r[i] + e.r[j] - dist;
+        e.branch(pair, dx, dy);
+        const double dist = std::hypot(dx, dy), overlap = e.r()[i] + e.r()[j] - dist;
         const Eigen::Vector2d n(dx / dist, dy / dist), t(-n.y(), n.x());
-        const double ai = e.r[i] - overlap / 2, aj = e.r[j] - overlap / 2;
-        const double ft = e.pout[k].fx * t.x() + e.pout[k].fy * t.y();
-        const bool sliding = std::fabs(ft) >= mu * e.pfn[k] * (1 - 1e-9);
+        const double ai = e.r()[i] - overlap / 2, aj = e.r()[j] - overlap / 2;
+        const double ft = pair.force.fx * t.x() + pair.force.fy * t.y();
+        const bool sliding = std::fabs(ft) >= mu * pair.fn * (1 - 1e-9);
         // force direction on i, torque arm factor
         auto add = [&](const Eigen::Vector2d& f, double torque_i, double torque_j) {
           Eigen::VectorXd c = column();

@@ -68,7 +68,7 @@ TEST(Trace, HasARowAtEveryIntervalAndAtTheStop) {
   EXPECT_EQ(table.numbers("z").back(), run.mean_contacts());
   EXPECT_EQ(table.numbers("driven_over_sigma_c").back(), run.driven_stress() / run.params().sigma_c());
   EXPECT_EQ(table.numbers("ek_per_disc_over_kn").back(), run.ek_per_disc() / run.params().kn);
-  EXPECT_EQ(table.integers("contacts").back(), run.engine().totals.contacts);
+  EXPECT_EQ(table.integers("contacts").back(), run.engine().totals().contacts);
   EXPECT_EQ(table.strings("phase").front(), "disperse");
   std::remove(path.c_str());
 }

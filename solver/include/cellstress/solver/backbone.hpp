@@ -1,8 +1,8 @@
 #pragma once
 // The load-bearing backbone of an engine state (METHOD.md section 2).
 //
-// Input: an Engine (its pair list and the normal forces pfn of the last
-// force evaluation; a contact is a pair with pfn > 0).
+// Input: an Engine (its pair list and the normal forces of the last
+// force evaluation; a contact is a pair with fn > 0).
 // Output: for every disc, whether it belongs to the backbone: discs with
 // fewer than min_contacts contacts among the remaining ones are removed
 // repeatedly (a contact with the disc's own image counts two), then the

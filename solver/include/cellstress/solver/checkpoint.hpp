@@ -1,8 +1,9 @@
 #pragma once
-// Checkpoints of a compression run: the full state (parameters, every disc
-// array in its current order, the neighbour list with the tangential
-// springs, the rebuild reference, the protocol state and step counter), so
-// that a resumed run is bit-identical to an uninterrupted one.
+// Checkpoints of a compression run: the full state (parameters, the protocol
+// state and step counter, and the engine's own part, which it writes and
+// reads itself: every disc array in its current order, the neighbour list
+// with the tangential springs, the rebuild reference), so that a resumed run
+// is bit-identical to an uninterrupted one.
 //
 // Binary, little-endian as on the machine that wrote it (checked by a
 // marker), versioned, with an FNV-1a checksum over the payload. Written

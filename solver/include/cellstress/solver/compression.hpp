@@ -19,9 +19,9 @@
 //              slows down each time it meets jamming. Meanwhile the
 //              damping drains the kinetic energy;
 // The run stops (stop_reason set) when Ek per disc < ek_over_kn kn rbar^2
-// and S >= Sigma_c ("stable"), or at the step limit ("max-steps"; a resumed
+// and S >= Sigma_c (stable), or at the step limit (max_steps; a resumed
 // run with a higher limit continues).
-// With params.polish, "stable" needs more: then the state is polished to
+// With params.polish, stable needs more: then the state is polished to
 // static equilibrium (equilibrium.hpp) and the run stops only if the polish
 // converged (residual below polish_tolerance or the round-off floor,
 // Coulomb satisfied) with S still >= Sigma_c; otherwise the run goes
@@ -54,8 +54,14 @@
 
 namespace cellstress::solver {
 
+// The values are those of the checkpoints.
 enum class Phase : int { disperse = 0, load = 1, hold = 2 };
+// Why a run stopped (running: it has not).
+enum class StopReason { running, stable, max_steps };
+// The names written to the trace, the packing's records and the log:
+// "disperse", "load", "hold"; "running", "stable", "max-steps".
 std::string to_string(Phase phase);
+std::string to_string(StopReason reason);
 
 struct CompressionState {
   Phase phase = Phase::disperse;
@@ -64,7 +70,7 @@ struct CompressionState {
   double rate_level = 0;             // current loading rate (0: not yet set)
   long steps_at_level = 0;           // steps loaded at rate_level since it last changed
   double inertial_at_load_end = -1;  // inertial number when S first reached Sigma_c (-1: not yet)
-  std::string stop_reason;           // "stable", "max-steps"; empty while running
+  StopReason stop_reason = StopReason::running;
   // Polish bookkeeping (params.polish).
   long confirm_until = -1;           // step at which the confirmation window ends (-1: not confirming)
   long next_polish_step = 0;         // no polish before this step (after a failed try)
@@ -93,7 +99,7 @@ class Compression {
 
   // Advances one step (no-op when done). Returns true while not done.
   bool advance();
-  bool done() const { return !state_.stop_reason.empty(); }
+  bool done() const { return state_.stop_reason != StopReason::running; }
   // Raises the step limit of a run stopped by it (for a resumed run).
   void set_max_steps(long max_steps);
 
@@ -101,7 +107,7 @@ class Compression {
   const Engine& engine() const { return engine_; }
   const CompressionState& state() const { return state_; }
 
-  double dt() const { return engine_.settings.dt; }
+  double dt() const { return engine_.settings().dt; }
   double phi() const;
   double driven_stress() const;    // ISO: (Sxx + Syy) / 2, ANISO: Syy
   double pressure() const;         // (Sxx + Syy) / 2

@@ -34,6 +34,7 @@
 // - Hot loops are compiled twice (plain x86-64 and AVX2, chosen at run
 //   time); no FMA, so both give the same bits.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -66,36 +67,21 @@ struct Totals {
   double max_overlap = 0;
 };
 
+// One pair of the neighbour list, as read from outside the engine.
+struct PairView {
+  std::size_t i = 0, j = 0;  // first member (the row owning the pair) and partner, current order
+  int sx = 0, sy = 0;        // image shift of j fixed at the last rebuild
+  double spring = 0;         // tangential spring elongation xi
+  double fn = 0;             // normal force of the last evaluation (> 0: a contact)
+  PairOutput force;          // last forces; read only for a contact (fn > 0)
+  bool contact() const { return fn > 0; }
+};
+
+class CheckpointWriter;
+class CheckpointReader;
+
 class Engine {
  public:
-  // Discs (all arrays indexed by current position in the sort order).
-  std::vector<double> x, y, vx, vy, omega, r;
-  std::vector<double> fx, fy, torque;  // forces of the last evaluation (damping included)
-  std::vector<double> mass, inertia;
-  std::vector<std::int64_t> id;
-  double lx = 0, ly = 0;
-
-  // Half neighbour list in CSR form: pairs of disc i are [row[i], row[i+1]).
-  // For a pair p: partner j, image shift, tangential spring, normal force
-  // (> 0 for a contact) and, for a contact only, its last forces (the pout
-  // of a pair not in contact is left from an earlier step: read pfn first).
-  std::vector<std::int64_t> row;
-  std::vector<std::int32_t> pj;
-  std::vector<std::int8_t> psx, psy;
-  std::vector<double> pxi;
-  std::vector<PairOutput> pout;
-  std::vector<double> pfn;
-  // Pairs in which disc j is the second member, ascending: [col[j], col[j+1]) of col_pair.
-  std::vector<std::int64_t> col, col_pair;
-
-  // Reference state of the last rebuild (non-affine displacement check).
-  std::vector<double> x_ref, y_ref;
-  double lx_ref = 0, ly_ref = 0;
-  long rebuilds = 0;
-
-  EngineSettings settings;
-  Totals totals;
-
   Engine() = default;
   // Takes the discs (centres anywhere, wrapped here), sets masses from
   // density, builds the neighbour list and evaluates the initial forces.
@@ -105,35 +91,101 @@ class Engine {
   // One velocity-Verlet step; box lengths are multiplied by (scale_x, scale_y).
   void step(double scale_x, double scale_y);
 
-  // Forces and totals for the current positions and velocities; the box
-  // lengths were just multiplied by (scale_x, scale_y) (1 when not). Then
-  // velocities are kicked by F kick / m (the second half of a step; 0 in init).
-  // Call it after changing positions or velocities from outside.
-  void compute_forces(double scale_x, double scale_y, double kick);
+  // Changes from outside, in the current disc order (sizes as size(), pair
+  // order as pairs()). Each re-evaluates the forces and totals at once (box
+  // fixed, no kick), so what is read afterwards belongs to the new state.
+  // The neighbour list stays: moves must stay well within the skin.
+  void set_positions(std::vector<double> x, std::vector<double> y);
+  void set_velocities(std::vector<double> vx, std::vector<double> vy, std::vector<double> omega);
+  void set_springs(std::vector<double> springs);
+  // Positions and springs of a static state, velocities zero (the polish).
+  void set_static_state(std::vector<double> x, std::vector<double> y, std::vector<double> springs);
 
-  std::size_t size() const { return x.size(); }
-  std::size_t pair_count() const { return pj.size(); }
-  // Branch vector of pair p (from i to the image of j), current positions.
-  void branch(std::size_t i, std::size_t p, double& dx, double& dy) const {
-    const std::size_t j = pj[p];
-    dx = x[j] + psx[p] * lx - x[i];
-    dy = y[j] + psy[p] * ly - y[i];
+  // Discs, indexed by the current sort order (it changes at every rebuild;
+  // id() keeps the identities). Positions are not wrapped between rebuilds.
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+  const std::vector<double>& vx() const { return vx_; }
+  const std::vector<double>& vy() const { return vy_; }
+  const std::vector<double>& omega() const { return omega_; }
+  const std::vector<double>& r() const { return r_; }
+  // Forces and torques of the last evaluation, damping included.
+  const std::vector<double>& fx() const { return fx_; }
+  const std::vector<double>& fy() const { return fy_; }
+  const std::vector<double>& torque() const { return torque_; }
+  const std::vector<std::int64_t>& id() const { return id_; }
+  double lx() const { return lx_; }
+  double ly() const { return ly_; }
+  const EngineSettings& settings() const { return settings_; }
+  const Totals& totals() const { return totals_; }
+  long rebuilds() const { return rebuilds_; }
+
+  std::size_t size() const { return x_.size(); }
+  std::size_t pair_count() const { return pj_.size(); }
+  // Every pair of the list, in pair order (by first member, then as listed).
+  std::vector<PairView> pairs() const;
+  // The tangential springs, in pair order.
+  const std::vector<double>& springs() const { return pxi_; }
+  // Branch vector of a pair (from i to the image of j), current positions.
+  void branch(const PairView& pair, double& dx, double& dy) const {
+    dx = x_[pair.j] + pair.sx * lx_ - x_[pair.i];
+    dy = y_[pair.j] + pair.sy * ly_ - y_[pair.i];
   }
-  // Disc i of pair p (the row owning it).
-  std::vector<std::int32_t> pair_first() const;
 
-  // Rebuilds the neighbour list now (wrap, sort, list, carry the springs over).
-  void rebuild();
-
-  // Recomputes what follows from the stored arrays (column index, largest
-  // radius, per-pair constants): after they were loaded from a checkpoint.
-  void restore_derived();
+  // The whole state (discs, list, springs, last forces, rebuild reference,
+  // totals) into and out of a checkpoint, in one fixed order. read_checkpoint
+  // checks the arrays' sizes and indices (CheckpointReader::fail otherwise)
+  // and recomputes what follows from them.
+  void write_checkpoint(CheckpointWriter& out) const;
+  void read_checkpoint(CheckpointReader& in, const EngineSettings& s);
 
  private:
+  // Discs (all arrays indexed by current position in the sort order).
+  std::vector<double> x_, y_, vx_, vy_, omega_, r_;
+  std::vector<double> fx_, fy_, torque_;  // forces of the last evaluation (damping included)
+  std::vector<double> mass_, inertia_;
+  std::vector<std::int64_t> id_;
+  double lx_ = 0, ly_ = 0;
+
+  // Half neighbour list in CSR form: pairs of disc i are [row_[i], row_[i+1]).
+  // For a pair p: partner j, image shift, tangential spring, normal force
+  // (> 0 for a contact) and, for a contact only, its last forces (the pout_
+  // of a pair not in contact is left from an earlier step: read pfn_ first).
+  std::vector<std::int64_t> row_;
+  std::vector<std::int32_t> pj_;
+  std::vector<std::int8_t> psx_, psy_;
+  std::vector<double> pxi_;
+  std::vector<PairOutput> pout_;
+  std::vector<double> pfn_;
+  // Pairs in which disc j is the second member, ascending: [col_[j], col_[j+1]) of col_pair_.
+  std::vector<std::int64_t> col_, col_pair_;
+
+  // Reference state of the last rebuild (non-affine displacement check).
+  std::vector<double> x_ref_, y_ref_;
+  double lx_ref_ = 0, ly_ref_ = 0;
+  long rebuilds_ = 0;
+
+  EngineSettings settings_;
+  Totals totals_;
+
+  // Forces and totals for the current positions and velocities; the box
+  // lengths were just multiplied by (scale_x, scale_y) (1 when not). Then
+  // velocities are kicked by F kick / m (the second half of a step; 0 after
+  // a change from outside).
+  void compute_forces(double scale_x, double scale_y, double kick);
+  // Rebuilds the neighbour list now (wrap, sort, list, carry the springs over).
+  void rebuild();
+  // Recomputes what follows from the stored arrays (column index, largest
+  // radius, per-pair constants): after they were read from a checkpoint.
+  void restore_derived();
+  // The fields of the checkpoint in their order, for both directions.
+  template <class Self, class Field>
+  static void checkpoint_fields(Self& self, Field&& field);
+
   // Two lanes (x, y) of one SSE2 register (GCC/Clang vector extension).
   using Vec2 = double __attribute__((vector_size(16)));
   // What the pair loop reads of a disc, in one cache line: a copy of the
-  // public arrays taken at the drift (mirror_discs after other changes),
+  // disc arrays taken at the drift (mirror_discs after other changes),
   // and the inverse mass and moment of inertia, which the drift and the kick
   // then read from the same line.
   struct alignas(64) DiscView {
@@ -187,7 +239,7 @@ class Engine {
   void build_pairs();
   void rebuild_columns();
   void derive_constants();  // disc masses, pair keys, disc views; blocks invalid
-  void mirror_discs(std::size_t begin, std::size_t end);  // disc views from the public arrays
+  void mirror_discs(std::size_t begin, std::size_t end);  // disc views from the disc arrays
   // Cuts the tiles into `blocks` blocks, block b with about the share
   // block_share_[b] of the pairs + discs (equal shares first), and lists
   // their ghosts; nothing to do while the blocks are valid.

@@ -3,7 +3,7 @@
 // SuiteSparseQR's rank-revealing sparse QR.
 //
 // Input: an Engine (positions, pair list, last forces: a contact is a pair
-// with pfn > 0). Only the backbone (backbone.hpp) is analysed; rattlers are
+// with fn > 0). Only the backbone (backbone.hpp) is analysed; rattlers are
 // excluded, with their contacts.
 // The equilibrium matrix A has one row per force and torque balance of a
 // backbone disc (3 per disc; 2 when frictionless, where torques vanish
