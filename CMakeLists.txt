@@ -15,6 +15,10 @@ option(CELLSTRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(CELLSTRESS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(CELLSTRESS_TESTS "Build the tests" ON)
 option(CELLSTRESS_BENCH "Build the benchmarks" ON)
+option(CELLSTRESS_PORTABLE_SIMD "The engine's hot loop without x86 builtins or run-time clones (same bits)" OFF)
+if(CELLSTRESS_PORTABLE_SIMD)
+  add_compile_definitions(CELLSTRESS_PORTABLE_SIMD)
+endif()
 
 if(CELLSTRESS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

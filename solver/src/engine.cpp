@@ -1,5 +1,6 @@
 #include "cellstress/solver/engine.hpp"
 
+#include "cellstress/mechanics/lanes.hpp"
 #include "checkpoint_stream.hpp"
 
 #include <omp.h>
@@ -13,6 +14,14 @@
 
 namespace cellstress::solver {
 namespace {
+
+// The hot loops (drift, pairs) twice on x86: plain x86-64 and AVX2, chosen
+// at run time; once, for the compiler's target, on the portable path.
+#if CELLSTRESS_X86_LANES
+#define HOT_LOOP __attribute__((target_clones("avx2", "default")))
+#else
+#define HOT_LOOP
+#endif
 
 // Below this many discs a parallel region costs more than it saves.
 constexpr std::size_t parallel_threshold = 2048;
@@ -525,7 +534,7 @@ void Engine::compute_forces(double scale_x, double scale_y, double kick) {
   sum_totals();
 }
 
-__attribute__((target_clones("avx2", "default")))
+HOT_LOOP
 void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double ax, double ay) {
   const double dt = settings_.dt, half = 0.5 * dt;
   double max_d2 = 0;  // largest squared non-affine displacement since the rebuild
@@ -574,9 +583,14 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
                                                                          Vec4 xi, const PairConstants& c) {
   // Four (x, y) pairs to the vector of the x and the vector of the y.
   auto transpose = [](Vec2 a0, Vec2 a1, Vec2 a2, Vec2 a3, Vec4& first, Vec4& second) {
+#if CELLSTRESS_X86_LANES
     const Vec4 even = __builtin_shufflevector(a0, a2, 0, 1, 2, 3), odd = __builtin_shufflevector(a1, a3, 0, 1, 2, 3);
     first = __builtin_shufflevector(even, odd, 0, 4, 2, 6);
     second = __builtin_shufflevector(even, odd, 1, 5, 3, 7);
+#else
+    first = Vec4{a0[0], a1[0], a2[0], a3[0]};
+    second = Vec4{a0[1], a1[1], a2[1], a3[1]};
+#endif
   };
   const DiscView &i0 = disc[k[0].i], &i1 = disc[k[1].i], &i2 = disc[k[2].i], &i3 = disc[k[3].i];
   const DiscView &j0 = disc[k[0].j], &j1 = disc[k[1].j], &j2 = disc[k[2].j], &j3 = disc[k[3].j];
@@ -592,9 +606,8 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
 
   const Vec4 dx = (pjx + sx * c.box[0]) - pix, dy = (pjy + sy * c.box[1]) - piy;
   const Vec4 d2 = dx * dx + dy * dy;
-  // Two SSE2 square roots (baseline x86-64): std::sqrt would set errno.
-  const Vec2 root_low = __builtin_ia32_sqrtpd(Vec2{d2[0], d2[1]}), root_high = __builtin_ia32_sqrtpd(Vec2{d2[2], d2[3]});
-  const Vec4 dist{root_low[0], root_low[1], root_high[0], root_high[1]};
+  Vec4 dist;
+  mechanics::square_root(d2, dist);
   const Vec4 inverse = 1 / dist;
   const Vec4 nx = dx * inverse, ny = dy * inverse;  // normal, from i to j
   const Vec4 tx = -ny, ty = nx;                     // tangent
@@ -612,7 +625,7 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
   return PairBatch{dx, dy, f.ft * tx - f.fn * nx, f.ft * ty - f.fn * ny, ai * f.ft, aj * f.ft, f.fn, overlap, xi};
 }
 
-__attribute__((target_clones("avx2", "default")))
+HOT_LOOP
 void Engine::pair_block(std::size_t b, const ForcePass& pass) {
   const std::size_t begin = block_begin_[b], end = block_begin_[b + 1];
   const DiscView* disc = disc_view_.data();

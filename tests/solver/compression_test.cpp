@@ -579,3 +579,45 @@ INSTANTIATE_TEST_SUITE_P(StudyExtremes, JammedPacking,
                              if (c == '.') c = 'p';
                            return name;
                          });
+
+namespace {
+
+// FNV-1a over the bits of an engine's state: box, every disc array, springs
+// and pair forces.
+std::uint64_t state_hash(const Engine& e) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&h](double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xff;
+      h *= 1099511628211ull;
+    }
+  };
+  add(e.lx()), add(e.ly());
+  for (const std::vector<double>* a : {&e.x(), &e.y(), &e.vx(), &e.vy(), &e.omega(), &e.fx(), &e.fy(), &e.torque()})
+    for (double v : *a) add(v);
+  for (const PairView& pair : e.pairs()) {
+    add(pair.spring), add(pair.fn);
+    if (pair.contact()) add(pair.force.fx), add(pair.force.fy), add(pair.force.ti), add(pair.force.tj);
+  }
+  return h;
+}
+
+}  // namespace
+
+// The bits of a short seeded run (gas to first contacts, with rebuilds),
+// pinned: every build of the engine (the x86 lanes with their AVX2 clone,
+// the portable lanes of CELLSTRESS_PORTABLE_SIMD) must end in this state,
+// as every thread count does (above). A change of the number needs a
+// reason: the trajectories of compress change with it.
+TEST(Compression, AShortSeededRunEndsInThePinnedState) {
+  Params p = small(Protocol::iso, 0.5, 600, 1);
+  p.max_steps = 1500;
+  const Compression run = run_to_end(p);
+  ASSERT_EQ(run.state().step, 1500);
+  ASSERT_GT(run.engine().rebuilds(), 1);
+  const std::uint64_t hash = state_hash(run.engine());
+  ASSERT_GT(run.engine().totals().contacts, 300);
+  EXPECT_EQ(hash, 0x2b0ff6e61edad6e6ull) << std::hex << "0x" << hash;
+}

@@ -31,8 +31,10 @@
 //   and pairs (stress, energies) go tile by tile, the tiles' sums in order.
 //   Together: the same state gives the same result bit for bit, whatever
 //   the number of threads and wherever the blocks' boundaries fall.
-// - Hot loops are compiled twice (plain x86-64 and AVX2, chosen at run
-//   time); no FMA, so both give the same bits.
+// - Hot loops are compiled twice on x86 (plain x86-64 and AVX2, chosen at
+//   run time); no FMA, so both give the same bits. The portable path
+//   (CMake option CELLSTRESS_PORTABLE_SIMD, and any other processor) uses
+//   GCC vector extensions and std::sqrt only, once, with the same bits.
 
 #include <cstddef>
 #include <cstdint>
