@@ -2,7 +2,6 @@ add_library(cellstress_solver
   src/params.cpp
   src/engine.cpp
   src/compression.cpp
-  src/backbone.cpp
   src/equilibrium.cpp
   src/rigidity.cpp
 )

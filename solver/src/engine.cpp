@@ -43,8 +43,7 @@ double dot(Vec2 a, Vec2 b) {
 template <class Key, class View>
 [[gnu::always_inline]] inline bool touches(const Key& k, const View& di, const View& dj, Vec2 box) {
   const Vec2 d = dj.position + k.shift * box - di.position;
-  const double rsum = di.r + dj.r;
-  return dot(d, d) < rsum * rsum;
+  return mechanics::overlapping(d[0], d[1], di.r, dj.r);
 }
 
 // v if keep, else +0, without a branch.
@@ -56,15 +55,6 @@ double kept_or_zero(double v, bool keep) {
   return v;
 }
 
-// Wraps v into [0, l) and returns the number of box lengths removed.
-int wrap(double& v, double l) {
-  const double k = std::floor(v / l);
-  v -= k * l;
-  if (v >= l) v -= l;  // round-off just below l
-  if (v < 0) v = 0;
-  return static_cast<int>(k);
-}
-
 template <class T>
 void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
   std::vector<T> out(a.size());
@@ -74,17 +64,16 @@ void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
 
 struct HistoryItem {
   std::int64_t i, j;
-  int sx, sy;
+  mechanics::Image image;  // of j
   double xi;
 };
 
 // A pair is stored once: from the lower index, and for a disc touching its
-// own image with the shift pointing to +x (or +y when sx == 0).
+// own image with the image after (0, 0) (+x, or +y when its x is 0).
 void canonicalize(HistoryItem& h) {
-  if (h.i > h.j || (h.i == h.j && (h.sx < 0 || (h.sx == 0 && h.sy < 0)))) {
+  if (h.i > h.j || (h.i == h.j && h.image < mechanics::Image{})) {
     std::swap(h.i, h.j);  // the spring elongation is symmetric under the swap
-    h.sx = -h.sx;
-    h.sy = -h.sy;
+    h.image = -h.image;
   }
 }
 
@@ -229,7 +218,15 @@ std::vector<PairView> Engine::pairs() const {
   std::vector<PairView> out(pair_count());
   for (std::size_t i = 0; i < size(); ++i)
     for (std::int64_t p = row_[i]; p < row_[i + 1]; ++p)
-      out[p] = PairView{i, static_cast<std::size_t>(pj_[p]), psx_[p], psy_[p], pxi_[p], pfn_[p], pout_[p]};
+      out[p] = PairView{i, static_cast<std::size_t>(pj_[p]), image_of(p), pxi_[p], pfn_[p], pout_[p]};
+  return out;
+}
+
+std::vector<mechanics::DiscPair> Engine::contacts() const {
+  std::vector<mechanics::DiscPair> out;
+  for (std::size_t i = 0; i < size(); ++i)
+    for (std::int64_t p = row_[i]; p < row_[i + 1]; ++p)
+      if (pfn_[p] > 0) out.push_back({i, static_cast<std::size_t>(pj_[p])});
   return out;
 }
 
@@ -306,17 +303,18 @@ void Engine::rebuild() {
   std::vector<HistoryItem> history;
   for (std::size_t i = 0; i + 1 < row_.size(); ++i)
     for (std::int64_t p = row_[i]; p < row_[i + 1]; ++p)
-      if (pxi_[p] != 0) history.push_back({static_cast<std::int64_t>(i), pj_[p], psx_[p], psy_[p], pxi_[p]});
+      if (pxi_[p] != 0) history.push_back({static_cast<std::int64_t>(i), pj_[p], image_of(p), pxi_[p]});
 
-  std::vector<int> wx(n), wy(n);
+  // Into the box; a pair's image of j moves with the periods each disc came back by.
+  const mechanics::PeriodicBox periodic = box();
+  std::vector<mechanics::Image> came_from(n);
   for (std::size_t i = 0; i < n; ++i) {
-    wx[i] = wrap(x_[i], lx_);
-    wy[i] = wrap(y_[i], ly_);
+    const mechanics::WrappedPoint wrapped = periodic.wrap(x_[i], y_[i]);
+    x_[i] = wrapped.position.x;
+    y_[i] = wrapped.position.y;
+    came_from[i] = wrapped.image;
   }
-  for (auto& h : history) {
-    h.sx += wx[h.j] - wx[h.i];
-    h.sy += wy[h.j] - wy[h.i];
-  }
+  for (auto& h : history) h.image = h.image + came_from[h.j] - came_from[h.i];
 
   // Cell order: counting sort by cell (stable, so a sorted state stays as it is).
   const double cut = 2 * r_max_ + settings_.skin;
@@ -350,7 +348,7 @@ void Engine::rebuild() {
   pxi_.assign(pair_count(), 0);
   for (const auto& h : history) {
     for (std::int64_t p = row_[h.i]; p < row_[h.i + 1]; ++p) {
-      if (pj_[p] == h.j && psx_[p] == h.sx && psy_[p] == h.sy) {
+      if (pj_[p] == h.j && image_of(p) == h.image) {
         pxi_[p] = h.xi;
         break;
       }
@@ -605,24 +603,18 @@ void Engine::drift_block(std::size_t b, double scale_x, double scale_y, double a
   const Vec4 gamma_n{k[0].gamma_n, k[1].gamma_n, k[2].gamma_n, k[3].gamma_n};
 
   const Vec4 dx = (pjx + sx * c.box[0]) - pix, dy = (pjy + sy * c.box[1]) - piy;
-  const Vec4 d2 = dx * dx + dy * dy;
-  Vec4 dist;
-  mechanics::square_root(d2, dist);
-  const Vec4 inverse = 1 / dist;
-  const Vec4 nx = dx * inverse, ny = dy * inverse;  // normal, from i to j
-  const Vec4 tx = -ny, ty = nx;                     // tangent
-  const Vec4 overlap = ri + rj - dist;
-  const Vec4 ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;  // lever arms to the contact point
+  const mechanics::PairGeometryOf<Vec4> g = mechanics::pair_geometry(dx, dy, ri, rj);
   const Vec4 dvx = vix - vjx, dvy = viy - vjy;
-  PairMotionOf<Vec4> motion;
-  motion.overlap = overlap;
-  motion.vn = dvx * nx + dvy * ny;
-  motion.vt = (dvx * tx + dvy * ty) + wi * ai + wj * aj;
+  mechanics::PairMotionOf<Vec4> motion;
+  motion.overlap = g.overlap;
+  motion.vn = dvx * g.nx + dvy * g.ny;
+  motion.vt = (dvx * g.tx + dvy * g.ty) + wi * g.arm_i + wj * g.arm_j;
   motion.gamma_n = gamma_n;
   motion.gamma_t = gamma_n * c.tangential_ratio;
-  const Vec4 affine_t = -((c.affine[0] * dx) * tx + (c.affine[1] * dy) * ty);
-  const PairForceOf<Vec4> f = c.law.evaluate(motion, xi, c.dt, affine_t);
-  return PairBatch{dx, dy, f.ft * tx - f.fn * nx, f.ft * ty - f.fn * ny, ai * f.ft, aj * f.ft, f.fn, overlap, xi};
+  const Vec4 affine_t = -((c.affine[0] * dx) * g.tx + (c.affine[1] * dy) * g.ty);
+  const mechanics::PairForceOf<Vec4> f = c.law.evaluate(motion, xi, c.dt, affine_t);
+  return PairBatch{dx,         dy,         f.ft * g.tx - f.fn * g.nx, f.ft * g.ty - f.fn * g.ny, g.arm_i * f.ft,
+                   g.arm_j * f.ft, f.fn, g.overlap, xi};
 }
 
 HOT_LOOP

@@ -7,7 +7,6 @@
 
 #include <SuiteSparseQR.hpp>
 
-#include "cellstress/solver/backbone.hpp"
 #include "cholmod_session.hpp"
 
 namespace cellstress::solver {
@@ -23,14 +22,13 @@ struct StaticPair {
 // What a pair does at the current trial positions.
 struct PairState {
   bool active = false;  // overlapping
-  int sliding = 0;      // 0: sticking; +1 / -1: ft = sliding mu fn (the trial spring force beyond the limit)
-  double nx = 0, ny = 0, tx = 0, ty = 0, dist = 0, ai = 0, aj = 0;
-  double fn = 0, ft = 0, xi = 0;
+  mechanics::PairGeometry geometry{};
+  mechanics::StaticContactForce force;  // sliding: the trial spring force was beyond the limit
 };
 
 class StaticProblem {
  public:
-  StaticProblem(const Engine& e, const std::vector<bool>& member) : e_(e) {
+  StaticProblem(const Engine& e, const std::vector<char>& member) : e_(e) {
     const std::size_t n = e.size();
     // Unknowns dx, dy, dtheta of the k-th backbone disc at 3k, 3k+1, 3k+2; -1: pinned.
     slot_.assign(n, -1);
@@ -54,6 +52,7 @@ class StaticProblem {
     residual.assign(unknowns(), 0);
     const LinearCoulombLaw& law = e_.settings().law;
     const std::vector<double>&x = e_.x(), &y = e_.y(), &r = e_.r();
+    const mechanics::PeriodicBox box = e_.box();
     double force_sum = 0;
     long count = 0;
     for (std::size_t c = 0; c < pairs_.size(); ++c) {
@@ -62,39 +61,29 @@ class StaticProblem {
       s = PairState{};
       const long si = slot_[pair.i], sj = slot_[pair.j];
       auto at = [&](long slot, int k) { return slot < 0 ? 0.0 : q[slot + k]; };
-      const double dx = x[pair.j] + at(sj, 0) + pair.sx * e_.lx() - x[pair.i] - at(si, 0);
-      const double dy = y[pair.j] + at(sj, 1) + pair.sy * e_.ly() - y[pair.i] - at(si, 1);
-      const double rsum = r[pair.i] + r[pair.j];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= rsum * rsum) continue;
+      const mechanics::Vector2 t = box.translation(pair.image);
+      const double dx = x[pair.j] + at(sj, 0) + t.x - x[pair.i] - at(si, 0);
+      const double dy = y[pair.j] + at(sj, 1) + t.y - y[pair.i] - at(si, 1);
+      if (!mechanics::overlapping(dx, dy, r[pair.i], r[pair.j])) continue;
       s.active = true;
-      s.dist = std::sqrt(d2);
-      const double inv = 1 / s.dist;
-      s.nx = dx * inv, s.ny = dy * inv, s.tx = -s.ny, s.ty = s.nx;
-      const double overlap = rsum - s.dist;
-      s.ai = r[pair.i] - 0.5 * overlap;
-      s.aj = r[pair.j] - 0.5 * overlap;
-      s.fn = law.kn * overlap;
+      const mechanics::PairGeometry& g = s.geometry = mechanics::pair_geometry(dx, dy, r[pair.i], r[pair.j]);
       if (pair.contact()) {
         // Trial spring: the tangential slip since the start, with the
         // starting tangent and lever arms (the same linear map of q in every
         // evaluation); beyond the Coulomb limit the contact slides and the
         // spring keeps the elongation of the limit force, as in the engine.
-        const StartGeometry& g = start_geometry(c);
-        const double slip = (at(si, 0) - at(sj, 0)) * g.tx + (at(si, 1) - at(sj, 1)) * g.ty + g.ai * at(si, 2) +
-                            g.aj * at(sj, 2);
-        s.xi = pair.spring + slip;
-        s.ft = -law.kt * s.xi;
-        if (std::fabs(s.ft) > law.mu * s.fn) {
-          s.sliding = s.ft > 0 ? 1 : -1;
-          s.ft = s.sliding * law.mu * s.fn;
-          s.xi = law.kt > 0 ? -s.ft / law.kt : 0.0;
-        }
+        const StartGeometry& g0 = start_geometry(c);
+        const double slip = (at(si, 0) - at(sj, 0)) * g0.tx + (at(si, 1) - at(sj, 1)) * g0.ty + g0.ai * at(si, 2) +
+                            g0.aj * at(sj, 2);
+        s.force = law.static_force(g.overlap, pair.spring + slip);
+      } else {
+        s.force = law.static_force(g.overlap);
       }
-      const double fx = -s.fn * s.nx + s.ft * s.tx, fy = -s.fn * s.ny + s.ft * s.ty;
-      if (si >= 0) residual[si] += fx, residual[si + 1] += fy, residual[si + 2] += s.ai * s.ft;
-      if (sj >= 0) residual[sj] -= fx, residual[sj + 1] -= fy, residual[sj + 2] += s.aj * s.ft;
-      force_sum += std::hypot(s.fn, s.ft);
+      const mechanics::StaticContactForce& f = s.force;
+      const double fx = -f.fn * g.nx + f.ft * g.tx, fy = -f.fn * g.ny + f.ft * g.ty;
+      if (si >= 0) residual[si] += fx, residual[si + 1] += fy, residual[si + 2] += g.arm_i * f.ft;
+      if (sj >= 0) residual[sj] -= fx, residual[sj + 1] -= fy, residual[sj + 2] += g.arm_j * f.ft;
+      force_sum += std::hypot(f.fn, f.ft);
       ++count;
     }
     return count ? force_sum / static_cast<double>(count) : 0.0;
@@ -116,18 +105,12 @@ class StaticProblem {
       const long si = slot_[pair.i], sj = slot_[pair.j];
       const long slot[6] = {si, si + 1, si + 2, sj, sj + 1, sj + 2};
       const bool known[6] = {si >= 0, si >= 0, si >= 0, sj >= 0, sj >= 0, sj >= 0};
-      const double w[6] = {s.nx, s.ny, 0, -s.nx, -s.ny, 0};
-      const double wt[6] = {s.tx, s.ty, 0, -s.tx, -s.ty, 0};
-      const double b[6] = {s.tx, s.ty, s.ai, -s.tx, -s.ty, s.aj};
-      const double geometric = s.fn / s.dist;
-      const double kt = s.sliding == 0 && pair.contact() ? law.kt : 0.0;
-      const double follower = full ? s.sliding * law.mu * law.kn : 0.0;
+      const mechanics::StaticStiffness stiffness = law.static_stiffness(s.geometry, s.force, pair.contact(), full);
       for (int a = 0; a < 6; ++a) {
         if (!known[a]) continue;
         for (int c2 = 0; c2 < 6; ++c2) {
           if (!known[c2] || (!full && slot[a] > slot[c2])) continue;
-          const double k =
-              law.kn * w[a] * w[c2] - geometric * wt[a] * wt[c2] + kt * b[a] * b[c2] - follower * b[a] * w[c2];
+          const double k = stiffness.entry(a, c2);
           if (k == 0) continue;
           ri.push_back(slot[a]);
           ci.push_back(slot[c2]);
@@ -149,7 +132,7 @@ class StaticProblem {
 
   long sliding_contacts() const {
     long count = 0;
-    for (const PairState& s : states_) count += s.active && s.sliding != 0;
+    for (const PairState& s : states_) count += s.active && s.force.sliding != 0;
     return count;
   }
   long active_contacts() const {
@@ -180,7 +163,8 @@ class StaticProblem {
       x[i] += q[slot_[i]];
       y[i] += q[slot_[i] + 1];
     }
-    for (std::size_t c = 0; c < pairs_.size(); ++c) springs[pairs_[c].p] = states_[c].active ? states_[c].xi : 0.0;
+    for (std::size_t c = 0; c < pairs_.size(); ++c)
+      springs[pairs_[c].p] = states_[c].active ? states_[c].force.xi : 0.0;
     e.set_static_state(std::move(x), std::move(y), std::move(springs));
   }
 
@@ -194,8 +178,8 @@ class StaticProblem {
       for (std::size_t k = 0; k < pairs_.size(); ++k) {
         const PairView& pair = pairs_[k].pair;
         const std::vector<double>& r = e_.r();
-        double dx, dy;
-        e_.branch(pair, dx, dy);
+        const mechanics::Vector2 d = e_.branch(pair);
+        const double dx = d.x, dy = d.y;
         const double dist = std::hypot(dx, dy), overlap = r[pair.i] + r[pair.j] - dist;
         start_[k] = StartGeometry{-dy / dist, dx / dist, r[pair.i] - 0.5 * overlap, r[pair.j] - 0.5 * overlap};
       }
@@ -270,6 +254,23 @@ bool below(const EquilibriumResidual& r, double limit) { return r.force < limit 
 
 }  // namespace
 
+NetForces net_forces_of_discs(const Engine& engine, const std::vector<char>& discs) {
+  NetForces out;
+  double force_sum = 0;
+  for (const PairView& pair : engine.pairs()) {
+    if (!pair.contact() || !(discs[pair.i] || discs[pair.j])) continue;
+    force_sum += std::hypot(pair.force.fx, pair.force.fy);
+    ++out.contacts;
+  }
+  if (out.contacts > 0) out.mean_contact_force = force_sum / static_cast<double>(out.contacts);
+  for (std::size_t i = 0; i < engine.size(); ++i) {
+    if (!discs[i]) continue;
+    out.max_force = std::max(out.max_force, std::hypot(engine.fx()[i], engine.fy()[i]));
+    out.max_torque = std::max(out.max_torque, std::fabs(engine.torque()[i]));
+  }
+  return out;
+}
+
 double round_off_floor(const Engine& engine, double mean_contact_force) {
   if (!(mean_contact_force > 0)) return 0;
   double largest = std::max(engine.lx(), engine.ly());
@@ -282,26 +283,13 @@ double round_off_floor(const Engine& engine, double mean_contact_force) {
 namespace {
 
 // engine_residual on a backbone already found.
-EquilibriumResidual residual_on(const Engine& engine, const Backbone& backbone) {
-  double force_sum = 0, rsum = 0;
-  long count = 0;
-  for (const PairView& pair : engine.pairs()) {
-    if (!pair.contact() || !(backbone.member[pair.i] || backbone.member[pair.j])) continue;
-    force_sum += std::hypot(pair.force.fx, pair.force.fy);
-    ++count;
-  }
-  EquilibriumResidual out;
-  for (std::size_t i = 0; i < engine.size(); ++i) {
-    rsum += engine.r()[i];
-    if (!backbone.member[i]) continue;
-    out.force = std::max(out.force, std::hypot(engine.fx()[i], engine.fy()[i]));
-    out.torque = std::max(out.torque, std::fabs(engine.torque()[i]));
-  }
-  if (count > 0) {
-    const double mean_force = force_sum / static_cast<double>(count);
-    const double rbar = rsum / static_cast<double>(engine.size());
-    out.force /= mean_force;
-    out.torque /= mean_force * rbar;
+EquilibriumResidual residual_on(const Engine& engine, const mechanics::Backbone& backbone) {
+  const NetForces net = net_forces_of_discs(engine, backbone.member);
+  EquilibriumResidual out{net.max_force, net.max_torque};
+  if (net.contacts > 0) {
+    const double rbar = std::accumulate(engine.r().begin(), engine.r().end(), 0.0) / static_cast<double>(engine.size());
+    out.force /= net.mean_contact_force;
+    out.torque /= net.mean_contact_force * rbar;
   }
   return out;
 }
@@ -309,7 +297,7 @@ EquilibriumResidual residual_on(const Engine& engine, const Backbone& backbone) 
 }  // namespace
 
 EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
-  return residual_on(engine, find_backbone(engine, min_contacts));
+  return residual_on(engine, mechanics::find_backbone(engine.size(), engine.contacts(), min_contacts));
 }
 
 namespace {
@@ -383,7 +371,7 @@ bool newton_iterations(StaticProblem& problem, double limit, int max_iterations,
 }
 
 // The ids of the backbone's discs, sorted (the engine may re-sort its discs).
-std::vector<std::int64_t> member_ids(const Engine& engine, const Backbone& backbone) {
+std::vector<std::int64_t> member_ids(const Engine& engine, const mechanics::Backbone& backbone) {
   std::vector<std::int64_t> ids;
   for (std::size_t i = 0; i < engine.size(); ++i)
     if (backbone.member[i]) ids.push_back(engine.id()[i]);
@@ -395,9 +383,9 @@ std::vector<std::int64_t> member_ids(const Engine& engine, const Backbone& backb
 
 PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   PolishReport report;
-  Backbone backbone = find_backbone(engine, options.min_contacts);
-  report.backbone = static_cast<long>(backbone.size);
-  if (backbone.size == 0) {
+  mechanics::Backbone backbone = mechanics::find_backbone(engine.size(), engine.contacts(), options.min_contacts);
+  report.backbone = static_cast<long>(backbone.n_discs);
+  if (backbone.n_discs == 0) {
     report.message = "no backbone";
     return report;
   }
@@ -438,7 +426,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
     }
     problem.write_back(engine, q);
     // The engine's own forces are the judge, on the backbone of the polished state.
-    Backbone polished = find_backbone(engine, options.min_contacts);
+    mechanics::Backbone polished = mechanics::find_backbone(engine.size(), engine.contacts(), options.min_contacts);
     report.after = residual_on(engine, polished);
     bool coulomb = true;
     for (const PairView& pair : engine.pairs())
@@ -453,7 +441,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
       break;
     }
     backbone = std::move(polished);
-    report.backbone = static_cast<long>(backbone.size);
+    report.backbone = static_cast<long>(backbone.n_discs);
     report.message = "the backbone kept changing";
   }
   if (report.converged) {

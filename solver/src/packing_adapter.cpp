@@ -66,21 +66,18 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   std::iota(by_id.begin(), by_id.end(), 0);
   std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return e.id()[a] < e.id()[b]; });
   std::vector<std::size_t> out_index(n);
-  std::vector<int> wx(n), wy(n);
+  std::vector<mechanics::Image> came_from(n);
+  const mechanics::PeriodicBox box = e.box();
   packing.discs.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];
     out_index[i] = k;
     io::Disc& d = packing.discs[k];
     d.id = e.id()[i];
-    d.x = e.x()[i];
-    d.y = e.y()[i];
-    wx[i] = static_cast<int>(std::floor(d.x / e.lx()));
-    wy[i] = static_cast<int>(std::floor(d.y / e.ly()));
-    d.x -= wx[i] * e.lx();
-    d.y -= wy[i] * e.ly();
-    if (d.x >= e.lx()) d.x = 0;  // round-off just below lx
-    if (d.y >= e.ly()) d.y = 0;
+    const mechanics::WrappedPoint wrapped = box.wrap(e.x()[i], e.y()[i]);
+    d.x = wrapped.position.x;
+    d.y = wrapped.position.y;
+    came_from[i] = wrapped.image;
     d.r = e.r()[i];
     d.vx = e.vx()[i];
     d.vy = e.vy()[i];
@@ -89,16 +86,17 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   for (const PairView& pair : e.pairs()) {
     if (!pair.contact()) continue;
     const std::size_t i = pair.i, j = pair.j;
-    double dx, dy;
-    e.branch(pair, dx, dy);
+    const mechanics::Vector2 branch = e.branch(pair);
+    const double dx = branch.x, dy = branch.y;
     const double dist = std::hypot(dx, dy);
     const double overlap = e.r()[i] + e.r()[j] - dist;
     const double a = e.r()[i] - 0.5 * overlap;
     io::Contact c;
     c.i = out_index[i];
     c.j = out_index[j];
-    c.sx = pair.sx + wx[j] - wx[i];
-    c.sy = pair.sy + wy[j] - wy[i];
+    const mechanics::Image image = pair.image + came_from[j] - came_from[i];
+    c.sx = image.x;
+    c.sy = image.y;
     c.fx = pair.force.fx;
     c.fy = pair.force.fy;
     c.has_point = true;
@@ -108,16 +106,10 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
     packing.contacts.push_back(c);
   }
 
-  // Distance from static equilibrium: the largest net force and torque on a
-  // disc, relative to the mean contact force (and times the mean radius).
-  double mean_force = 0;
-  for (const io::Contact& c : packing.contacts) mean_force += std::hypot(c.fx, c.fy);
-  if (!packing.contacts.empty()) mean_force /= static_cast<double>(packing.contacts.size());
-  double max_force = 0, max_torque = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    max_force = std::max(max_force, std::hypot(e.fx()[i], e.fy()[i]));
-    max_torque = std::max(max_torque, std::fabs(e.torque()[i]));
-  }
+  // Distance from static equilibrium: the largest net force and torque on
+  // any disc, relative to the mean force of all contacts.
+  const NetForces net = net_forces_of_discs(e, std::vector<char>(n, 1));
+  const double mean_force = net.mean_contact_force, max_force = net.max_force, max_torque = net.max_torque;
 
   const CompressionState& s = run.state();
   packing.metadata = parameter_records(run.params());

@@ -5,17 +5,16 @@
 #include <cmath>
 #include <numeric>
 
-#include "cellstress/solver/backbone.hpp"
 #include "cholmod_session.hpp"
 
 namespace cellstress::solver {
 
 RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& options) {
   RigidityReport report;
-  const Backbone backbone = find_backbone(engine, options.min_contacts);
+  const mechanics::Backbone backbone = mechanics::find_backbone(engine.size(), engine.contacts(), options.min_contacts);
   const std::size_t n = engine.size();
-  report.discs = static_cast<long>(backbone.size);
-  report.rattlers = static_cast<long>(n - backbone.size);
+  report.discs = static_cast<long>(backbone.n_discs);
+  report.rattlers = static_cast<long>(n - backbone.n_discs);
   const int per_disc = options.frictionless ? 2 : 3;
   std::vector<long> row_of(n, -1);
   long discs = 0;
@@ -45,10 +44,11 @@ RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& opt
     const std::size_t i = pair.i, j = pair.j;
     if (!pair.contact() || !backbone.member[i] || !backbone.member[j]) continue;
     ++report.contacts;
-    double dx, dy;
-    engine.branch(pair, dx, dy);
-    const double dist = std::hypot(dx, dy), overlap = radius[i] + radius[j] - dist;
-    const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
+    // Its own arithmetic (hypot, d / |d|), not pair_geometry's (sqrt, d * (1 / |d|)):
+    // the columns' last bits set the rank tolerance that the packing records.
+    const mechanics::Vector2 d = engine.branch(pair);
+    const double dist = std::hypot(d.x, d.y), overlap = radius[i] + radius[j] - dist;
+    const double nx = d.x / dist, ny = d.y / dist, tx = -ny, ty = nx;
     const double ai = radius[i] - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
     if (options.frictionless) {
       add(i, -nx, -ny, 0), add(j, nx, ny, 0);

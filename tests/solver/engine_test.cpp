@@ -167,8 +167,8 @@ TEST(Engine, ForcesAndTorquesBalanceNewtonsThirdLaw) {
   long sliding_or_sticking = 0;
   for (const PairView& pair : e.pairs()) {
     if (!pair.contact()) continue;  // forces are stored for contacts only
-    double dx, dy;
-    e.branch(pair, dx, dy);
+    const cellstress::mechanics::Vector2 d = e.branch(pair);
+    const double dx = d.x, dy = d.y;
     orbital -= dx * pair.force.fy - dy * pair.force.fx;  // the force on j is -F_i at offset d from i
     if (pair.force.ti != 0) ++sliding_or_sticking;
   }
@@ -203,7 +203,7 @@ TEST(Engine, DiscTouchesItsOwnImagesInASmallBox) {
     if (pair.contact()) {
       ++contacts;
       EXPECT_EQ(pair.j, 0u);
-      EXPECT_TRUE((pair.sx == 1 && pair.sy == 0) || (pair.sx == 0 && pair.sy == 1));
+      EXPECT_TRUE((pair.image == cellstress::mechanics::Image{1, 0}) || (pair.image == cellstress::mechanics::Image{0, 1}));
     }
   EXPECT_EQ(contacts, 2);  // each image pair once
   EXPECT_EQ(e.fx()[0], 0.0);
@@ -269,4 +269,40 @@ TEST(Engine, StepsInsideACallersParallelRegionAsOutsideIt) {
     EXPECT_EQ(copy.x(), alone.x());
     EXPECT_EQ(copy.vx(), alone.vx());
   }
+}
+
+TEST(Engine, ASpringSurvivesARebuildThatWrapsADiscOntoTheBoxEdge) {
+  // Disc 1 sits 1e-17 left of x = 0, where wrapping rounds onto the far
+  // edge: x + lx is lx in doubles. The wrap puts it at 0 of the image it
+  // is in (counting no period), so the pair with disc 2 keeps its image and
+  // its spring at the rebuild; counting a period there while placing the
+  // disc at 0 lost the spring. The discs are so heavy that the step moves
+  // neither; the box shrinks in y by more than the skin allows (rebuild).
+  EngineSettings s;
+  s.law.kn = 1e7;
+  s.law.kt = 2e6;
+  s.law.mu = 0.5;
+  s.dt = 1e-6;
+  s.density = 1e30;
+  Engine e;
+  e.init(s, 40, 40, {0.5, 2.4}, {20.0, 20.0}, {1.0, 1.0}, ids(2));
+  const std::size_t first = find(e, 1), second = find(e, 2);
+  std::vector<double> x(2), y(2, 20.0);
+  x[first] = -1e-17;
+  x[second] = 1.9;
+  ASSERT_EQ(x[first] + 40.0, 40.0);
+  e.set_positions(x, y);
+  std::vector<double> springs(e.pair_count(), 0.0);
+  const std::vector<PairView> pairs = e.pairs();
+  ASSERT_EQ(pairs.size(), 1u);
+  ASSERT_TRUE(pairs[0].contact());
+  springs[0] = 1e-3;
+  e.set_springs(springs);
+  const long rebuilds = e.rebuilds();
+  e.step(1, 0.8);
+  ASSERT_EQ(e.rebuilds(), rebuilds + 1);
+  EXPECT_EQ(e.x()[find(e, 1)], 0.0);
+  ASSERT_EQ(e.pair_count(), 1u);
+  EXPECT_TRUE(e.pairs()[0].contact());
+  EXPECT_NEAR(std::fabs(e.springs()[0]), 1e-3, 1e-12);
 }

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "cellstress/solver/backbone.hpp"
+#include "cellstress/mechanics/backbone.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "lattices.hpp"
 
@@ -170,7 +170,7 @@ TEST(Equilibrium, RattlersThatTheBackboneComesToTouchAreBalancedInASecondRound) 
   }
   Engine e;
   e.init(s, lattice.lx(), lattice.ly(), x, y, r, lattice.id());
-  ASSERT_EQ(find_backbone(e).size, 34u);
+  ASSERT_EQ(cellstress::mechanics::find_backbone(e.size(), e.contacts(), 2).n_discs, 34u);
   PolishOptions options;
   options.tolerance = 1e-12;
   const PolishReport report = polish_equilibrium(e, options);
@@ -180,8 +180,8 @@ TEST(Equilibrium, RattlersThatTheBackboneComesToTouchAreBalancedInASecondRound) 
   const EquilibriumResidual residual = engine_residual(e);
   EXPECT_LT(residual.force, 1e-12);
   EXPECT_LT(residual.torque, 1e-12);
-  const Backbone backbone = find_backbone(e);
-  EXPECT_EQ(backbone.size, 36u);
+  const cellstress::mechanics::Backbone backbone = cellstress::mechanics::find_backbone(e.size(), e.contacts(), 2);
+  EXPECT_EQ(backbone.n_discs, 36u);
   for (std::size_t i = 0; i < e.size(); ++i) {
     if (e.id()[i] != small_a && e.id()[i] != small_b) continue;
     EXPECT_TRUE(backbone.member[i]) << e.id()[i];

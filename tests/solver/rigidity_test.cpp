@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "cellstress/solver/backbone.hpp"
+#include "cellstress/mechanics/backbone.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "lattices.hpp"
 
@@ -106,7 +106,7 @@ TEST(Rigidity, SparseRankAgreesWithADenseSvdOnAJammedPacking) {
     const Engine& e = run.engine();
     for (const bool frictionless : {false, true}) {
       const RigidityReport report = analyse(e, frictionless);
-      const Backbone backbone = find_backbone(e, 2);
+      const cellstress::mechanics::Backbone backbone = cellstress::mechanics::find_backbone(e.size(), e.contacts(), 2);
       const int per_disc = frictionless ? 2 : 3;
       std::vector<long> row(e.size(), -1);
       long rows = 0;
@@ -118,8 +118,8 @@ TEST(Rigidity, SparseRankAgreesWithADenseSvdOnAJammedPacking) {
       for (const PairView& pair : e.pairs()) {
         const std::size_t i = pair.i, j = pair.j;
         if (!pair.contact() || !backbone.member[i] || !backbone.member[j]) continue;
-        double dx, dy;
-        e.branch(pair, dx, dy);
+        const cellstress::mechanics::Vector2 d = e.branch(pair);
+        const double dx = d.x, dy = d.y;
         const double dist = std::hypot(dx, dy), overlap = e.r()[i] + e.r()[j] - dist;
         const Eigen::Vector2d n(dx / dist, dy / dist), t(-n.y(), n.x());
         const double ai = e.r()[i] - overlap / 2, aj = e.r()[j] - overlap / 2;

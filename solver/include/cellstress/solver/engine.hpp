@@ -40,9 +40,16 @@
 #include <cstdint>
 #include <vector>
 
-#include "cellstress/solver/contact_law.hpp"
+#include "cellstress/mechanics/backbone.hpp"
+#include "cellstress/mechanics/box.hpp"
+#include "cellstress/mechanics/contact_law.hpp"
+#include "cellstress/mechanics/lanes.hpp"
+#include "cellstress/mechanics/pair_geometry.hpp"
 
 namespace cellstress::solver {
+
+using mechanics::LinearCoulombLaw;
+using mechanics::Vec4;
 
 struct EngineSettings {
   LinearCoulombLaw law;
@@ -72,7 +79,7 @@ struct Totals {
 // One pair of the neighbour list, as read from outside the engine.
 struct PairView {
   std::size_t i = 0, j = 0;  // first member (the row owning the pair) and partner, current order
-  int sx = 0, sy = 0;        // image shift of j fixed at the last rebuild
+  mechanics::Image image;    // image of j, fixed at the last rebuild
   double spring = 0;         // tangential spring elongation xi
   double fn = 0;             // normal force of the last evaluation (> 0: a contact)
   PairOutput force;          // last forces; read only for a contact (fn > 0)
@@ -118,6 +125,7 @@ class Engine {
   const std::vector<std::int64_t>& id() const { return id_; }
   double lx() const { return lx_; }
   double ly() const { return ly_; }
+  mechanics::PeriodicBox box() const { return {lx_, ly_}; }
   const EngineSettings& settings() const { return settings_; }
   const Totals& totals() const { return totals_; }
   long rebuilds() const { return rebuilds_; }
@@ -126,12 +134,13 @@ class Engine {
   std::size_t pair_count() const { return pj_.size(); }
   // Every pair of the list, in pair order (by first member, then as listed).
   std::vector<PairView> pairs() const;
+  // The contacts (pairs with fn > 0) in pair order, as find_backbone takes them.
+  std::vector<mechanics::DiscPair> contacts() const;
   // The tangential springs, in pair order.
   const std::vector<double>& springs() const { return pxi_; }
   // Branch vector of a pair (from i to the image of j), current positions.
-  void branch(const PairView& pair, double& dx, double& dy) const {
-    dx = x_[pair.j] + pair.sx * lx_ - x_[pair.i];
-    dy = y_[pair.j] + pair.sy * ly_ - y_[pair.i];
+  mechanics::Vector2 branch(const PairView& pair) const {
+    return mechanics::branch_vector(box(), {x_[pair.i], y_[pair.i]}, {x_[pair.j], y_[pair.j]}, pair.image);
   }
 
   // The whole state (discs, list, springs, last forces, rebuild reference,
@@ -180,6 +189,7 @@ class Engine {
   // Recomputes what follows from the stored arrays (column index, largest
   // radius, per-pair constants): after they were read from a checkpoint.
   void restore_derived();
+  mechanics::Image image_of(std::size_t p) const { return {psx_[p], psy_[p]}; }
   // The fields of the checkpoint in their order, for both directions.
   template <class Self, class Field>
   static void checkpoint_fields(Self& self, Field&& field);

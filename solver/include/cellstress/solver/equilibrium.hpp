@@ -33,6 +33,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "cellstress/solver/engine.hpp"
 
@@ -70,8 +71,21 @@ struct PolishReport {
   std::string message;     // why not converged (empty when converged)
 };
 
-// Residual of the engine's stored forces (fx, fy, torque) over the backbone.
-// Meaningful as a static residual only when the velocities are zero.
+// The net forces of a set of discs (discs[i] != 0), from the engine's
+// stored forces (fx, fy, torque: damping included, so a static residual
+// only when the velocities are zero): the largest net force and torque on
+// a disc of the set, and the mean force |f| of the contacts with at least
+// one disc in the set (0 when there are none).
+struct NetForces {
+  double max_force = 0, max_torque = 0;
+  double mean_contact_force = 0;
+  long contacts = 0;  // contacts touching the set
+};
+NetForces net_forces_of_discs(const Engine& engine, const std::vector<char>& discs);
+
+// net_forces_of_discs over the backbone (min_contacts its rattler
+// threshold), relative: force over the mean contact force, torque over the
+// mean contact force times the mean radius of all discs.
 EquilibriumResidual engine_residual(const Engine& engine, int min_contacts = 2);
 
 // Smallest residual the engine's force evaluation can resolve: the force of
