@@ -94,9 +94,7 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
     io::Contact c;
     c.i = out_index[i];
     c.j = out_index[j];
-    const mechanics::Image image = pair.image + came_from[j] - came_from[i];
-    c.sx = image.x;
-    c.sy = image.y;
+    c.image = pair.image + came_from[j] - came_from[i];
     c.fx = pair.force.fx;
     c.fy = pair.force.fy;
     c.has_point = true;

@@ -2,20 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <cstring>
+#include <utility>
 
+#include "bits.hpp"
 #include "cellstress/mechanics/pair_geometry.hpp"
 
 using namespace cellstress::mechanics;
-
-namespace {
-std::uint64_t bits(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-}  // namespace
 
 // Disc i (r 1.5) at (9, 1) in a 10 x 10 box; disc j (r 1.25) at (0.5, 3)
 // touches it through the image (1, 0): d = (1.5, 2), |d| = 2.5, overlap 0.25.
@@ -39,6 +31,8 @@ TEST(PairGeometry, BranchNormalTangentOverlapAndArmsOfAPairAcrossTheBoundary) {
   EXPECT_DOUBLE_EQ(9 + g.arm_i * g.nx, 10.5 - g.arm_j * g.nx);
   EXPECT_DOUBLE_EQ(1 + g.arm_i * g.ny, 3 - g.arm_j * g.ny);
   EXPECT_DOUBLE_EQ(9 + g.arm_i * g.nx, 9.825);
+  EXPECT_DOUBLE_EQ(g.contact_x, 0.825);
+  EXPECT_DOUBLE_EQ(g.contact_y, 1.1);
 }
 
 TEST(PairGeometry, EveryLaneGivesTheScalarBits) {
@@ -50,7 +44,8 @@ TEST(PairGeometry, EveryLaneGivesTheScalarBits) {
     for (auto [scalar, lane] : {std::pair{g.distance, lanes.distance[l]}, std::pair{g.nx, lanes.nx[l]},
                                 std::pair{g.ny, lanes.ny[l]}, std::pair{g.tx, lanes.tx[l]}, std::pair{g.ty, lanes.ty[l]},
                                 std::pair{g.overlap, lanes.overlap[l]}, std::pair{g.arm_i, lanes.arm_i[l]},
-                                std::pair{g.arm_j, lanes.arm_j[l]}})
+                                std::pair{g.arm_j, lanes.arm_j[l]}, std::pair{g.contact_x, lanes.contact_x[l]},
+                                std::pair{g.contact_y, lanes.contact_y[l]}})
       EXPECT_EQ(bits(scalar), bits(lane)) << "lane " << l;
   }
 }
