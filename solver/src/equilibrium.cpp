@@ -7,7 +7,6 @@
 
 #include <SuiteSparseQR.hpp>
 
-#include "cellstress/solver/backbone.hpp"
 #include "cholmod_session.hpp"
 
 namespace cellstress::solver {
@@ -15,35 +14,31 @@ namespace {
 
 // A pair of the engine's list with at least one backbone disc.
 struct StaticPair {
-  std::size_t p, i, j;
-  double xi0;         // spring at the start
-  bool had_contact;   // in contact at the start (otherwise its spring stays 0)
+  std::size_t p;      // index in the engine's list
+  PairView pair;      // at the start: its spring xi_0 and whether it was a contact
+                      // (otherwise its spring stays 0)
 };
 
 // What a pair does at the current trial positions.
 struct PairState {
   bool active = false;  // overlapping
-  int sliding = 0;      // 0: sticking; +1 / -1: ft = sliding mu fn (the trial spring force beyond the limit)
-  double nx = 0, ny = 0, tx = 0, ty = 0, dist = 0, ai = 0, aj = 0;
-  double fn = 0, ft = 0, xi = 0;
+  mechanics::PairGeometry geometry{};
+  mechanics::StaticContactForce force;  // sliding: the trial spring force was beyond the limit
 };
 
 class StaticProblem {
  public:
-  StaticProblem(const Engine& e, const std::vector<bool>& member) : e_(e) {
+  StaticProblem(const Engine& e, const std::vector<char>& member) : e_(e) {
     const std::size_t n = e.size();
     // Unknowns dx, dy, dtheta of the k-th backbone disc at 3k, 3k+1, 3k+2; -1: pinned.
     slot_.assign(n, -1);
     for (std::size_t i = 0; i < n; ++i)
       if (member[i]) slot_[i] = 3 * discs_++;
     unknowns_ = 3 * discs_;
-    const std::vector<std::int32_t> first = e.pair_first();
-    for (std::size_t p = 0; p < e.pair_count(); ++p) {
-      const std::size_t i = first[p], j = e.pj[p];
-      if (slot_[i] < 0 && slot_[j] < 0) continue;
-      pairs_.push_back(StaticPair{p, i, j, e.pxi[p], e.pfn[p] > 0});
-    }
-    rbar_ = n ? std::accumulate(e.r.begin(), e.r.end(), 0.0) / static_cast<double>(n) : 1;
+    const std::vector<PairView> pairs = e.pairs();
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (slot_[pairs[p].i] >= 0 || slot_[pairs[p].j] >= 0) pairs_.push_back(StaticPair{p, pairs[p]});
+    rbar_ = n ? std::accumulate(e.r().begin(), e.r().end(), 0.0) / static_cast<double>(n) : 1;
     states_.resize(pairs_.size());
   }
 
@@ -55,48 +50,40 @@ class StaticProblem {
   // backbone disc into residual; returns the mean contact force.
   double evaluate(const std::vector<double>& q, std::vector<double>& residual) {
     residual.assign(unknowns(), 0);
-    const LinearCoulombLaw& law = e_.settings.law;
+    const LinearCoulombLaw& law = e_.settings().law;
+    const std::vector<double>&x = e_.x(), &y = e_.y(), &r = e_.r();
+    const mechanics::PeriodicBox box = e_.box();
     double force_sum = 0;
     long count = 0;
     for (std::size_t c = 0; c < pairs_.size(); ++c) {
-      const StaticPair& sp = pairs_[c];
+      const PairView& pair = pairs_[c].pair;
       PairState& s = states_[c];
       s = PairState{};
-      const long si = slot_[sp.i], sj = slot_[sp.j];
+      const long si = slot_[pair.i], sj = slot_[pair.j];
       auto at = [&](long slot, int k) { return slot < 0 ? 0.0 : q[slot + k]; };
-      const double dx = e_.x[sp.j] + at(sj, 0) + e_.psx[sp.p] * e_.lx - e_.x[sp.i] - at(si, 0);
-      const double dy = e_.y[sp.j] + at(sj, 1) + e_.psy[sp.p] * e_.ly - e_.y[sp.i] - at(si, 1);
-      const double rsum = e_.r[sp.i] + e_.r[sp.j];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= rsum * rsum) continue;
+      const mechanics::Vector2 t = box.translation(pair.image);
+      const double dx = x[pair.j] + at(sj, 0) + t.x - x[pair.i] - at(si, 0);
+      const double dy = y[pair.j] + at(sj, 1) + t.y - y[pair.i] - at(si, 1);
+      if (!mechanics::overlapping(dx, dy, r[pair.i], r[pair.j])) continue;
       s.active = true;
-      s.dist = std::sqrt(d2);
-      const double inv = 1 / s.dist;
-      s.nx = dx * inv, s.ny = dy * inv, s.tx = -s.ny, s.ty = s.nx;
-      const double overlap = rsum - s.dist;
-      s.ai = e_.r[sp.i] - 0.5 * overlap;
-      s.aj = e_.r[sp.j] - 0.5 * overlap;
-      s.fn = law.kn * overlap;
-      if (sp.had_contact) {
+      const mechanics::PairGeometry& g = s.geometry = mechanics::pair_geometry(dx, dy, r[pair.i], r[pair.j]);
+      if (pair.contact()) {
         // Trial spring: the tangential slip since the start, with the
         // starting tangent and lever arms (the same linear map of q in every
         // evaluation); beyond the Coulomb limit the contact slides and the
         // spring keeps the elongation of the limit force, as in the engine.
-        const StartGeometry& g = start_geometry(c);
-        const double slip = (at(si, 0) - at(sj, 0)) * g.tx + (at(si, 1) - at(sj, 1)) * g.ty + g.ai * at(si, 2) +
-                            g.aj * at(sj, 2);
-        s.xi = sp.xi0 + slip;
-        s.ft = -law.kt * s.xi;
-        if (std::fabs(s.ft) > law.mu * s.fn) {
-          s.sliding = s.ft > 0 ? 1 : -1;
-          s.ft = s.sliding * law.mu * s.fn;
-          s.xi = law.kt > 0 ? -s.ft / law.kt : 0.0;
-        }
+        const StartGeometry& g0 = start_geometry(c);
+        const double slip = (at(si, 0) - at(sj, 0)) * g0.tx + (at(si, 1) - at(sj, 1)) * g0.ty + g0.ai * at(si, 2) +
+                            g0.aj * at(sj, 2);
+        s.force = law.static_force(g.overlap, pair.spring + slip);
+      } else {
+        s.force = law.static_force(g.overlap);
       }
-      const double fx = -s.fn * s.nx + s.ft * s.tx, fy = -s.fn * s.ny + s.ft * s.ty;
-      if (si >= 0) residual[si] += fx, residual[si + 1] += fy, residual[si + 2] += s.ai * s.ft;
-      if (sj >= 0) residual[sj] -= fx, residual[sj + 1] -= fy, residual[sj + 2] += s.aj * s.ft;
-      force_sum += std::hypot(s.fn, s.ft);
+      const mechanics::StaticContactForce& f = s.force;
+      const double fx = -f.fn * g.nx + f.ft * g.tx, fy = -f.fn * g.ny + f.ft * g.ty;
+      if (si >= 0) residual[si] += fx, residual[si + 1] += fy, residual[si + 2] += g.arm_i * f.ft;
+      if (sj >= 0) residual[sj] -= fx, residual[sj + 1] -= fy, residual[sj + 2] += g.arm_j * f.ft;
+      force_sum += std::hypot(f.fn, f.ft);
       ++count;
     }
     return count ? force_sum / static_cast<double>(count) : 0.0;
@@ -108,28 +95,22 @@ class StaticProblem {
   // tangential force follows the normal one).
   void stiffness(std::vector<SuiteSparse_long>& ri, std::vector<SuiteSparse_long>& ci, std::vector<double>& v,
                  double shift, bool full) const {
-    const LinearCoulombLaw& law = e_.settings.law;
+    const LinearCoulombLaw& law = e_.settings().law;
     std::vector<double> diag(unknowns(), 0);
     ri.clear(), ci.clear(), v.clear();
     for (std::size_t c = 0; c < pairs_.size(); ++c) {
-      const StaticPair& sp = pairs_[c];
+      const PairView& pair = pairs_[c].pair;
       const PairState& s = states_[c];
       if (!s.active) continue;
-      const long si = slot_[sp.i], sj = slot_[sp.j];
+      const long si = slot_[pair.i], sj = slot_[pair.j];
       const long slot[6] = {si, si + 1, si + 2, sj, sj + 1, sj + 2};
       const bool known[6] = {si >= 0, si >= 0, si >= 0, sj >= 0, sj >= 0, sj >= 0};
-      const double w[6] = {s.nx, s.ny, 0, -s.nx, -s.ny, 0};
-      const double wt[6] = {s.tx, s.ty, 0, -s.tx, -s.ty, 0};
-      const double b[6] = {s.tx, s.ty, s.ai, -s.tx, -s.ty, s.aj};
-      const double geometric = s.fn / s.dist;
-      const double kt = s.sliding == 0 && sp.had_contact ? law.kt : 0.0;
-      const double follower = full ? s.sliding * law.mu * law.kn : 0.0;
+      const mechanics::StaticStiffness stiffness = law.static_stiffness(s.geometry, s.force, pair.contact(), full);
       for (int a = 0; a < 6; ++a) {
         if (!known[a]) continue;
         for (int c2 = 0; c2 < 6; ++c2) {
           if (!known[c2] || (!full && slot[a] > slot[c2])) continue;
-          const double k =
-              law.kn * w[a] * w[c2] - geometric * wt[a] * wt[c2] + kt * b[a] * b[c2] - follower * b[a] * w[c2];
+          const double k = stiffness.entry(a, c2);
           if (k == 0) continue;
           ri.push_back(slot[a]);
           ci.push_back(slot[c2]);
@@ -151,7 +132,7 @@ class StaticProblem {
 
   long sliding_contacts() const {
     long count = 0;
-    for (const PairState& s : states_) count += s.active && s.sliding != 0;
+    for (const PairState& s : states_) count += s.active && s.force.sliding != 0;
     return count;
   }
   long active_contacts() const {
@@ -174,14 +155,17 @@ class StaticProblem {
     return out;
   }
 
-  // Positions, springs (states_ of the last evaluate) into the engine.
+  // Positions and springs (states_ of the last evaluate) into the engine, at rest.
   void write_back(Engine& e, const std::vector<double>& q) const {
+    std::vector<double> x = e.x(), y = e.y(), springs = e.springs();
     for (std::size_t i = 0; i < e.size(); ++i) {
       if (slot_[i] < 0) continue;
-      e.x[i] += q[slot_[i]];
-      e.y[i] += q[slot_[i] + 1];
+      x[i] += q[slot_[i]];
+      y[i] += q[slot_[i] + 1];
     }
-    for (std::size_t c = 0; c < pairs_.size(); ++c) e.pxi[pairs_[c].p] = states_[c].active ? states_[c].xi : 0.0;
+    for (std::size_t c = 0; c < pairs_.size(); ++c)
+      springs[pairs_[c].p] = states_[c].active ? states_[c].force.xi : 0.0;
+    e.set_static_state(std::move(x), std::move(y), std::move(springs));
   }
 
  private:
@@ -192,11 +176,12 @@ class StaticProblem {
     if (start_.empty()) {
       start_.resize(pairs_.size());
       for (std::size_t k = 0; k < pairs_.size(); ++k) {
-        const StaticPair& sp = pairs_[k];
-        double dx, dy;
-        e_.branch(sp.i, sp.p, dx, dy);
-        const double dist = std::hypot(dx, dy), overlap = e_.r[sp.i] + e_.r[sp.j] - dist;
-        start_[k] = StartGeometry{-dy / dist, dx / dist, e_.r[sp.i] - 0.5 * overlap, e_.r[sp.j] - 0.5 * overlap};
+        const PairView& pair = pairs_[k].pair;
+        const std::vector<double>& r = e_.r();
+        const mechanics::Vector2 d = e_.branch(pair);
+        const double dx = d.x, dy = d.y;
+        const double dist = std::hypot(dx, dy), overlap = r[pair.i] + r[pair.j] - dist;
+        start_[k] = StartGeometry{-dy / dist, dx / dist, r[pair.i] - 0.5 * overlap, r[pair.j] - 0.5 * overlap};
       }
     }
     return start_[c];
@@ -269,39 +254,42 @@ bool below(const EquilibriumResidual& r, double limit) { return r.force < limit 
 
 }  // namespace
 
+NetForces net_forces_of_discs(const Engine& engine, const std::vector<char>& discs) {
+  NetForces out;
+  double force_sum = 0;
+  for (const PairView& pair : engine.pairs()) {
+    if (!pair.contact() || !(discs[pair.i] || discs[pair.j])) continue;
+    force_sum += std::hypot(pair.force.fx, pair.force.fy);
+    ++out.contacts;
+  }
+  if (out.contacts > 0) out.mean_contact_force = force_sum / static_cast<double>(out.contacts);
+  for (std::size_t i = 0; i < engine.size(); ++i) {
+    if (!discs[i]) continue;
+    out.max_force = std::max(out.max_force, std::hypot(engine.fx()[i], engine.fy()[i]));
+    out.max_torque = std::max(out.max_torque, std::fabs(engine.torque()[i]));
+  }
+  return out;
+}
+
 double round_off_floor(const Engine& engine, double mean_contact_force) {
   if (!(mean_contact_force > 0)) return 0;
-  double largest = std::max(engine.lx, engine.ly);
+  double largest = std::max(engine.lx(), engine.ly());
   for (std::size_t i = 0; i < engine.size(); ++i)
-    largest = std::max({largest, std::fabs(engine.x[i]), std::fabs(engine.y[i])});
+    largest = std::max({largest, std::fabs(engine.x()[i]), std::fabs(engine.y()[i])});
   const double ulp = std::nextafter(largest, std::numeric_limits<double>::infinity()) - largest;
-  return 4 * engine.settings.law.kn * ulp / mean_contact_force;
+  return 4 * engine.settings().law.kn * ulp / mean_contact_force;
 }
 
 namespace {
 
 // engine_residual on a backbone already found.
-EquilibriumResidual residual_on(const Engine& engine, const Backbone& backbone) {
-  const std::vector<std::int32_t> first = engine.pair_first();
-  double force_sum = 0, rsum = 0;
-  long count = 0;
-  for (std::size_t p = 0; p < engine.pair_count(); ++p) {
-    if (!(engine.pfn[p] > 0) || !(backbone.member[first[p]] || backbone.member[engine.pj[p]])) continue;
-    force_sum += std::hypot(engine.pout[p].fx, engine.pout[p].fy);
-    ++count;
-  }
-  EquilibriumResidual out;
-  for (std::size_t i = 0; i < engine.size(); ++i) {
-    rsum += engine.r[i];
-    if (!backbone.member[i]) continue;
-    out.force = std::max(out.force, std::hypot(engine.fx[i], engine.fy[i]));
-    out.torque = std::max(out.torque, std::fabs(engine.torque[i]));
-  }
-  if (count > 0) {
-    const double mean_force = force_sum / static_cast<double>(count);
-    const double rbar = rsum / static_cast<double>(engine.size());
-    out.force /= mean_force;
-    out.torque /= mean_force * rbar;
+EquilibriumResidual residual_on(const Engine& engine, const mechanics::Backbone& backbone) {
+  const NetForces net = net_forces_of_discs(engine, backbone.member);
+  EquilibriumResidual out{net.max_force, net.max_torque};
+  if (net.contacts > 0) {
+    const double rbar = std::accumulate(engine.r().begin(), engine.r().end(), 0.0) / static_cast<double>(engine.size());
+    out.force /= net.mean_contact_force;
+    out.torque /= net.mean_contact_force * rbar;
   }
   return out;
 }
@@ -309,7 +297,7 @@ EquilibriumResidual residual_on(const Engine& engine, const Backbone& backbone) 
 }  // namespace
 
 EquilibriumResidual engine_residual(const Engine& engine, int min_contacts) {
-  return residual_on(engine, find_backbone(engine, min_contacts));
+  return residual_on(engine, mechanics::find_backbone(engine.size(), engine.contacts(), min_contacts));
 }
 
 namespace {
@@ -383,10 +371,10 @@ bool newton_iterations(StaticProblem& problem, double limit, int max_iterations,
 }
 
 // The ids of the backbone's discs, sorted (the engine may re-sort its discs).
-std::vector<std::int64_t> member_ids(const Engine& engine, const Backbone& backbone) {
+std::vector<std::int64_t> member_ids(const Engine& engine, const mechanics::Backbone& backbone) {
   std::vector<std::int64_t> ids;
   for (std::size_t i = 0; i < engine.size(); ++i)
-    if (backbone.member[i]) ids.push_back(engine.id[i]);
+    if (backbone.member[i]) ids.push_back(engine.id()[i]);
   std::sort(ids.begin(), ids.end());
   return ids;
 }
@@ -395,15 +383,15 @@ std::vector<std::int64_t> member_ids(const Engine& engine, const Backbone& backb
 
 PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
   PolishReport report;
-  Backbone backbone = find_backbone(engine, options.min_contacts);
-  report.backbone = static_cast<long>(backbone.size);
-  if (backbone.size == 0) {
+  mechanics::Backbone backbone = mechanics::find_backbone(engine.size(), engine.contacts(), options.min_contacts);
+  report.backbone = static_cast<long>(backbone.n_discs);
+  if (backbone.n_discs == 0) {
     report.message = "no backbone";
     return report;
   }
   const Engine saved = engine;
   CholmodSession session;
-  const LinearCoulombLaw& law = engine.settings.law;
+  const LinearCoulombLaw law = engine.settings().law;
   double limit = 0;
   // Rounds: a pinned rattler that the polished backbone comes to touch joins
   // the backbone with the force it was pinned under (at N = 50,000, five
@@ -437,16 +425,12 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
       break;
     }
     problem.write_back(engine, q);
-    std::fill(engine.vx.begin(), engine.vx.end(), 0.0);
-    std::fill(engine.vy.begin(), engine.vy.end(), 0.0);
-    std::fill(engine.omega.begin(), engine.omega.end(), 0.0);
-    engine.compute_forces(1, 1, 0);
     // The engine's own forces are the judge, on the backbone of the polished state.
-    Backbone polished = find_backbone(engine, options.min_contacts);
+    mechanics::Backbone polished = mechanics::find_backbone(engine.size(), engine.contacts(), options.min_contacts);
     report.after = residual_on(engine, polished);
     bool coulomb = true;
-    for (std::size_t p = 0; p < engine.pair_count(); ++p)
-      coulomb = coulomb && std::fabs(law.kt * engine.pxi[p]) <= law.mu * engine.pfn[p] * (1 + 1e-12);
+    for (const PairView& pair : engine.pairs())
+      coulomb = coulomb && std::fabs(law.kt * pair.spring) <= law.mu * pair.fn * (1 + 1e-12);
     report.converged = below(report.after, limit) && coulomb;
     if (report.converged || !coulomb) {
       if (!coulomb) report.message = "Coulomb violated";
@@ -457,7 +441,7 @@ PolishReport polish_equilibrium(Engine& engine, const PolishOptions& options) {
       break;
     }
     backbone = std::move(polished);
-    report.backbone = static_cast<long>(backbone.size);
+    report.backbone = static_cast<long>(backbone.n_discs);
     report.message = "the backbone kept changing";
   }
   if (report.converged) {
