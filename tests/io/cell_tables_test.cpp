@@ -67,7 +67,7 @@ TEST(CellTables, RowsReadBackBitForBit) {
   EXPECT_EQ(cells_csv_text(read), cells_csv_text(cells));
   EXPECT_EQ(read[1].order, 4);
   EXPECT_FALSE(read[1].contractible);
-  EXPECT_EQ(read[0].discs, (std::vector<std::int64_t>{12, 40, 7}));
+  EXPECT_EQ(std::vector<std::int64_t>(read[0].discs.begin(), read[0].discs.end()), (std::vector<std::int64_t>{12, 40, 7}));
   EXPECT_EQ(read[0].*theta_c_field("contacts"), 0.15);
   EXPECT_EQ(read[0].*theta_s_field("boundary"), 0.3);
   EXPECT_TRUE(std::isnan(read[0].tau_over_p));
