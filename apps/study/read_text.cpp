@@ -13,4 +13,14 @@ std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
 }  // namespace cellstress::study

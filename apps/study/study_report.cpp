@@ -26,16 +26,6 @@ namespace {
 constexpr double area_tolerance = 1e-9;    // |sum A^g - LxLy| / LxLy
 constexpr double stress_tolerance = 1e-9;  // |sum A^g sigma^g - LxLy Sigma| / |LxLy Sigma|
 
-json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return json();
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return json();
-  }
-}
-
 // "key value" metadata lines of a native packing file ("meta KEY VALUE").
 std::vector<std::pair<std::string, std::string>> packing_metadata(const fs::path& path) {
   std::vector<std::pair<std::string, std::string>> meta;

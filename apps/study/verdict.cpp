@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cellstress/io/csv.hpp"
+#include "read_text.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -53,16 +54,6 @@ struct SystemNumbers {
   json fits;
   std::optional<double> z_mean_error, stress_ratio_error, backbone_discs, slope_error;
 };
-
-json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return json();
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return json();
-  }
-}
 
 std::optional<double> number_at(const json& object, const char* key) {
   if (!object.is_object() || !object.contains(key) || !object[key].is_number()) return std::nullopt;
