@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cellstress/cli/cli.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
 #include "cellstress/io/progress.hpp"
@@ -51,7 +52,7 @@ CheckpointInterval parse_interval(const std::string& text) {
     }
   } catch (const std::exception&) {
   }
-  throw std::invalid_argument("--checkpoint-interval '" + text + "': give seconds as '120s' or steps as '50000'");
+  throw cli::UsageError("--checkpoint-interval '" + text + "': give seconds as '120s' or steps as '50000'");
 }
 
 std::string fmt(const char* format, double v) {
@@ -105,7 +106,7 @@ std::string polish_status(const solver::CompressionState& state) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   Params p;
   std::string protocol = "iso", output, params_file, from, checkpoint_path, interval_text = "300s", trace_path;
   long trace_interval = 10000;
@@ -175,9 +176,13 @@ int main(int argc, char** argv) {
                               "compress --protocol iso|aniso --mu MU -N N --seed S -o PACKING [options]");
   all.add(run).add(physics);
 
-  try {
+  {
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, all), vm);
+    try {
+      po::store(po::parse_command_line(argc, argv, all), vm);
+    } catch (const po::error& error) {
+      throw cli::UsageError(error.what());
+    }
     if (vm.count("params")) {
       const std::string path = vm["params"].as<std::string>();
       std::ifstream in(path);
@@ -190,22 +195,31 @@ int main(int argc, char** argv) {
     }
     if (vm.count("help")) {
       std::cout << all << "\n";
-      return 0;
+      return cli::exit_success;
     }
-    po::notify(vm);
-    if (output.empty()) throw std::invalid_argument("no output file: give -o PACKING");
-    if (threads < 1) throw std::invalid_argument("--threads must be >= 1");
-    if (trace_interval < 1) throw std::invalid_argument("--trace-interval must be >= 1");
-    p.protocol = solver::protocol_from_string(protocol);
+    try {
+      po::notify(vm);
+    } catch (const po::error& error) {
+      throw cli::UsageError(error.what());
+    }
+    if (output.empty()) throw cli::UsageError("no output file: give -o PACKING");
+    if (threads < 1) throw cli::UsageError("--threads must be >= 1");
+    if (trace_interval < 1) throw cli::UsageError("--trace-interval must be >= 1");
+    try {
+      p.protocol = solver::protocol_from_string(protocol);
+      solver::validate(p);
+    } catch (const std::invalid_argument& error) {
+      throw cli::UsageError(error.what());
+    }
     auto on_off = [](const std::string& name, const std::string& value) {
-      if (value != "on" && value != "off") throw std::invalid_argument("--" + name + " must be on or off, got '" + value + "'");
+      if (value != "on" && value != "off") throw cli::UsageError("--" + name + " must be on or off, got '" + value + "'");
       return value == "on";
     };
     p.polish = on_off("polish", polish);
     const bool analyse_rigidity = on_off("rigidity", rigidity);
     const CheckpointInterval interval = parse_interval(interval_text);
     const bool resume = vm.count("resume") > 0;
-    if (resume && checkpoint_path.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
+    if (resume && checkpoint_path.empty()) throw cli::UsageError("--resume needs --checkpoint FILE");
     omp_set_num_threads(threads);
 
     std::optional<solver::Compression> run;
@@ -322,9 +336,8 @@ int main(int argc, char** argv) {
                 << r.floppy_modes << " (2 global translations excluded), self-stress states " << r.self_stress
                 << ", isostatic " << (r.isostatic ? "yes" : "no") << "\n";
     }
-    return 0;
-  } catch (const std::exception& error) {
-    std::cerr << "compress: " << error.what() << "\n";
-    return 1;
+    return cli::exit_success;
   }
 }
+
+int main(int argc, char** argv) { return cli::run_program("compress", [&] { return run(argc, argv); }); }

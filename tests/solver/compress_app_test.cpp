@@ -2,6 +2,7 @@
 // written packing, and resume through the command line.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,9 +21,11 @@ std::string log_path() {
   return dir + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
 }
 
+// The exit code of compress with these arguments (-1 if it did not exit).
 int compress(const std::string& args) {
   const std::string command = std::string(COMPRESS_EXE) + " " + args + " >" + log_path() + " 2>&1";
-  return std::system(command.c_str());
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::string slurp(const std::string& path) {
@@ -54,7 +57,7 @@ TEST(CompressApp, ImpossibleParametersFailWithoutTouchingTheOutput) {
                                 "--polish-tolerance 0", "--confirm-crossings -1", "--polish-at-ek-over-kn 1e-20",
                                 "--checkpoint-interval 5x", "--polish-max-iterations 0", "--trace-interval 0"}) {
     put(out, "previous content\n");
-    EXPECT_NE(compress(bad + " -o " + out), 0) << bad;
+    EXPECT_EQ(compress(bad + " -o " + out), 2) << bad;  // bad usage
     EXPECT_EQ(slurp(out), "previous content\n") << bad;
   }
   EXPECT_NE(slurp(log_path()).find("trace-interval"), std::string::npos);
