@@ -556,7 +556,8 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
   Json json;
   try {
     json = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double's range.
     throw InputError(source, std::string("not valid JSON: ") + e.what());
   }
   if (!json.is_object() || !json.contains("format") || json["format"] != "cellstress-cells")

@@ -136,6 +136,9 @@ TEST(CellTables, BadSummariesNameTheKey) {
   const std::string head = "{\"format\": \"cellstress-cells\", \"format_version\": 1";
   const std::string stress = ", \"system_stress\": {\"xx\": 1, \"xy\": 0, \"yy\": 1}";
   expect_input_error([&] { parse_cell_summary("{", "s.json"); }, "s.json", 0, "not valid JSON");
+  // A number beyond double's range is nlohmann's out_of_range, not a parse error (found by fuzz_cell_tables).
+  expect_input_error([&] { parse_cell_summary("{\"format\": 5555555E5555555555554}", "s.json"); }, "s.json", 0,
+                     "not valid JSON");
   expect_input_error([&] { parse_cell_summary("{\"format\": 1}", "s.json"); }, "s.json", 0, "not a cellify summary");
   expect_input_error([&] { parse_cell_summary("{\"format\": \"cellstress-cells\", \"format_version\": 2}", "s.json"); },
                      "s.json", 0, "unsupported format_version");
