@@ -110,7 +110,7 @@ void Engine::init(const EngineSettings& s, double box_x, double box_y, std::vect
   r_max_ = n ? *std::max_element(r_.begin(), r_.end()) : 0;
   row_.assign(n + 1, 0);
   rebuild();
-  compute_forces(1, 1, 0);
+  compute_forces();
 }
 
 void Engine::derive_constants() {
@@ -234,7 +234,7 @@ void Engine::set_positions(std::vector<double> x, std::vector<double> y) {
   if (x.size() != size() || y.size() != size()) throw std::invalid_argument("Engine::set_positions: sizes differ");
   x_ = std::move(x);
   y_ = std::move(y);
-  compute_forces(1, 1, 0);
+  compute_forces();
 }
 
 void Engine::set_velocities(std::vector<double> vx, std::vector<double> vy, std::vector<double> omega) {
@@ -243,13 +243,13 @@ void Engine::set_velocities(std::vector<double> vx, std::vector<double> vy, std:
   vx_ = std::move(vx);
   vy_ = std::move(vy);
   omega_ = std::move(omega);
-  compute_forces(1, 1, 0);
+  compute_forces();
 }
 
 void Engine::set_springs(std::vector<double> springs) {
   if (springs.size() != pair_count()) throw std::invalid_argument("Engine::set_springs: size differs");
   pxi_ = std::move(springs);
-  compute_forces(1, 1, 0);
+  compute_forces();
 }
 
 void Engine::set_static_state(std::vector<double> x, std::vector<double> y, std::vector<double> springs) {
@@ -261,7 +261,7 @@ void Engine::set_static_state(std::vector<double> x, std::vector<double> y, std:
   std::fill(vx_.begin(), vx_.end(), 0.0);
   std::fill(vy_.begin(), vy_.end(), 0.0);
   std::fill(omega_.begin(), omega_.end(), 0.0);
-  compute_forces(1, 1, 0);
+  compute_forces();
 }
 
 template <class Self, class Field>
@@ -521,10 +521,10 @@ void Engine::step(double scale_x, double scale_y) {
   sum_totals();
 }
 
-void Engine::compute_forces(double scale_x, double scale_y, double kick) {
+void Engine::compute_forces() {
   const int threads = team_size(size());
   prepare_blocks(threads);
-  const ForcePass pass{(scale_x - 1) / scale_x, (scale_y - 1) / scale_y, kick, lx_, ly_};
+  const ForcePass pass{0, 0, 0, lx_, ly_};
   mirror_discs(0, size());  // positions, velocities or springs may have been set from outside
   copy_ghost_springs();
 #pragma omp parallel num_threads(threads) if (threads > 1)

@@ -179,11 +179,9 @@ class Engine {
   EngineSettings settings_;
   Totals totals_;
 
-  // Forces and totals for the current positions and velocities; the box
-  // lengths were just multiplied by (scale_x, scale_y) (1 when not). Then
-  // velocities are kicked by F kick / m (the second half of a step; 0 after
-  // a change from outside).
-  void compute_forces(double scale_x, double scale_y, double kick);
+  // Forces and totals for the current state, after it was set from outside
+  // (no box change, no kick: a step does its own in its pair loop).
+  void compute_forces();
   // Rebuilds the neighbour list now (wrap, sort, list, carry the springs over).
   void rebuild();
   // Recomputes what follows from the stored arrays (column index, largest
