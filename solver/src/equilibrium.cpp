@@ -179,9 +179,8 @@ class StaticProblem {
         const PairView& pair = pairs_[k].pair;
         const std::vector<double>& r = e_.r();
         const mechanics::Vector2 d = e_.branch(pair);
-        const double dx = d.x, dy = d.y;
-        const double dist = std::hypot(dx, dy), overlap = r[pair.i] + r[pair.j] - dist;
-        start_[k] = StartGeometry{-dy / dist, dx / dist, r[pair.i] - 0.5 * overlap, r[pair.j] - 0.5 * overlap};
+        const mechanics::PairGeometry g = mechanics::pair_geometry(d.x, d.y, r[pair.i], r[pair.j]);
+        start_[k] = StartGeometry{g.tx, g.ty, g.arm_i, g.arm_j};
       }
     }
     return start_[c];

@@ -87,10 +87,7 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
     if (!pair.contact()) continue;
     const std::size_t i = pair.i, j = pair.j;
     const mechanics::Vector2 branch = e.branch(pair);
-    const double dx = branch.x, dy = branch.y;
-    const double dist = std::hypot(dx, dy);
-    const double overlap = e.r()[i] + e.r()[j] - dist;
-    const double a = e.r()[i] - 0.5 * overlap;
+    const mechanics::PairGeometry g = mechanics::pair_geometry(branch.x, branch.y, e.r()[i], e.r()[j]);
     io::Contact c;
     c.i = out_index[i];
     c.j = out_index[j];
@@ -99,8 +96,8 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
     c.fy = pair.force.fy;
     c.has_point = true;
     const io::Disc& di = packing.discs[c.i];
-    c.px = di.x + a * dx / dist;
-    c.py = di.y + a * dy / dist;
+    c.px = di.x + g.contact_x;
+    c.py = di.y + g.contact_y;
     packing.contacts.push_back(c);
   }
 

@@ -44,12 +44,9 @@ RigidityReport analyse_rigidity(const Engine& engine, const RigidityOptions& opt
     const std::size_t i = pair.i, j = pair.j;
     if (!pair.contact() || !backbone.member[i] || !backbone.member[j]) continue;
     ++report.contacts;
-    // Its own arithmetic (hypot, d / |d|), not pair_geometry's (sqrt, d * (1 / |d|)):
-    // the columns' last bits set the rank tolerance that the packing records.
     const mechanics::Vector2 d = engine.branch(pair);
-    const double dist = std::hypot(d.x, d.y), overlap = radius[i] + radius[j] - dist;
-    const double nx = d.x / dist, ny = d.y / dist, tx = -ny, ty = nx;
-    const double ai = radius[i] - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
+    const mechanics::PairGeometry g = mechanics::pair_geometry(d.x, d.y, radius[i], radius[j]);
+    const double nx = g.nx, ny = g.ny, tx = g.tx, ty = g.ty, ai = g.arm_i, aj = g.arm_j;
     if (options.frictionless) {
       add(i, -nx, -ny, 0), add(j, nx, ny, 0);
       ++column;

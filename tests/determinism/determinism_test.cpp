@@ -66,17 +66,17 @@ std::string compress_state(const std::string& args) {
 
 // A fixed number of steps through the loading phase: the engine alone.
 TEST(Determinism, ShortCompressionLoadingIsoMu05) {
-  EXPECT_EQ(compress_state("--protocol iso --mu 0.5 -N 500 --seed 11 --max-steps 30000"), "b22dca055e1ba2ff");
+  EXPECT_EQ(compress_state("--protocol iso --mu 0.5 -N 500 --seed 11 --max-steps 30000"), "8bf5bbbfa68c685e");
 }
 
 // The same run on two threads: the same bits.
 TEST(Determinism, ShortCompressionLoadingIsoMu05TwoThreads) {
-  EXPECT_EQ(compress_state("--protocol iso --mu 0.5 -N 500 --seed 11 --max-steps 30000 --threads 2"), "b22dca055e1ba2ff");
+  EXPECT_EQ(compress_state("--protocol iso --mu 0.5 -N 500 --seed 11 --max-steps 30000 --threads 2"), "8bf5bbbfa68c685e");
 }
 
 // A whole run to the stop criteria: loading, hold, polish, rigidity.
 TEST(Determinism, WholeCompressionAnisoMu01) {
-  EXPECT_EQ(compress_state("--protocol aniso --mu 0.1 -N 200 --seed 3"), "4f6437ca21640778");
+  EXPECT_EQ(compress_state("--protocol aniso --mu 0.1 -N 200 --seed 3"), "509bc873d2601e72");
 }
 
 TEST(Determinism, CellsOfTheAnisoSample) {
