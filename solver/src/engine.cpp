@@ -316,23 +316,8 @@ void Engine::rebuild() {
   }
   for (auto& h : history) h.image = h.image + came_from[h.j] - came_from[h.i];
 
-  // Cell order: counting sort by cell (stable, so a sorted state stays as it is).
-  const double cut = 2 * r_max_ + settings_.skin;
-  const int ncx = std::max(1, static_cast<int>(lx_ / cut)), ncy = std::max(1, static_cast<int>(ly_ / cut));
-  std::vector<int> cell(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / lx_ * ncx));
-    const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / ly_ * ncy));
-    cell[i] = cy * ncx + cx;
-  }
-  std::vector<std::size_t> cell_start(static_cast<std::size_t>(ncx) * ncy + 1, 0);
-  for (int c : cell) ++cell_start[c + 1];
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  std::vector<std::size_t> order(n);
-  {
-    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[cell[i]]++] = i;
-  }
+  // Cell order (the grid's order is stable, so a sorted state stays as it is).
+  const std::vector<std::size_t> order = neighbour_grid().points_in_cell_order();
   std::vector<std::int64_t> new_index(n);
   for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::int64_t>(k);
   for (auto* a : {&x_, &y_, &vx_, &vy_, &omega_, &r_, &fx_, &fy_, &torque_, &mass_, &inertia_}) permute(*a, order);
@@ -366,26 +351,15 @@ void Engine::rebuild() {
   ++rebuilds_;
 }
 
+mechanics::PeriodicCellGrid Engine::neighbour_grid() const {
+  return mechanics::PeriodicCellGrid(box(), 2 * r_max_ + settings_.skin, size(),
+                                     [&](std::size_t i) { return mechanics::Vector2{x_[i], y_[i]}; });
+}
+
 void Engine::build_pairs() {
   const std::size_t n = size();
   const double skin = settings_.skin;
-  const double cut = 2 * r_max_ + skin;
-  const int ncx = std::max(1, static_cast<int>(lx_ / cut)), ncy = std::max(1, static_cast<int>(ly_ / cut));
-  // With three cells or more per side every pair has at most one image in
-  // range and cells give it; a smaller box is searched over all images.
-  const bool use_cells = ncx >= 3 && ncy >= 3;
-  std::vector<std::size_t> cell_start;
-  if (use_cells) {
-    cell_start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / lx_ * ncx));
-      const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / ly_ * ncy));
-      ++cell_start[cy * ncx + cx + 1];
-    }
-    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  }
-  const int kx = static_cast<int>(std::ceil(cut / lx_)) + 1, ky = static_cast<int>(std::ceil(cut / ly_)) + 1;
-
+  const mechanics::PeriodicCellGrid grid = neighbour_grid();
   const int nthreads = n >= parallel_threshold ? omp_get_max_threads() : 1;
   std::vector<std::vector<std::int32_t>> part_j(nthreads);
   std::vector<std::vector<std::int8_t>> part_sx(nthreads), part_sy(nthreads);
@@ -409,30 +383,33 @@ void Engine::build_pairs() {
       }
       return 0;
     };
+    // The neighbour cells of the current cell, walked once for all its discs
+    // (the discs are in cell order).
+    struct NeighbourCell {
+      const std::size_t *first, *last;
+      mechanics::Image image;
+    };
+    std::vector<NeighbourCell> neighbours;
+    std::size_t neighbours_of = grid.cell_count();
+    // A half list: each pair once, with j > i, and each nonzero image of a
+    // disc with itself (a small box) once, the one that points up or right.
     for (std::size_t i = begin; i < end; ++i) {
+      if (grid.cell_of(i) != neighbours_of) {
+        neighbours_of = grid.cell_of(i);
+        neighbours.clear();
+        grid.for_each_neighbour_cell(neighbours_of, [&](const std::size_t* first, const std::size_t* last,
+                                                        mechanics::Image image) {
+          if (first != last) neighbours.push_back({first, last, image});
+        });
+      }
       std::int64_t c = 0;
-      if (use_cells) {
-        const int cx = std::min(ncx - 1, static_cast<int>(x_[i] / lx_ * ncx));
-        const int cy = std::min(ncy - 1, static_cast<int>(y_[i] / ly_ * ncy));
-        for (int oy = -1; oy <= 1; ++oy) {
-          int ny = cy + oy, sy = 0;
-          if (ny < 0) ny += ncy, sy = -1;
-          if (ny >= ncy) ny -= ncy, sy = 1;
-          for (int ox = -1; ox <= 1; ++ox) {
-            int nx = cx + ox, sx = 0;
-            if (nx < 0) nx += ncx, sx = -1;
-            if (nx >= ncx) nx -= ncx, sx = 1;
-            const std::size_t cc = static_cast<std::size_t>(ny) * ncx + nx;
-            for (std::size_t j = std::max(cell_start[cc], i + 1); j < cell_start[cc + 1]; ++j) c += consider(i, j, sx, sy);
-          }
-        }
-      } else {
-        for (std::size_t j = i; j < n; ++j)
-          for (int sy = -ky; sy <= ky; ++sy)
-            for (int sx = -kx; sx <= kx; ++sx) {
-              if (j == i && (sx < 0 || (sx == 0 && sy <= 0))) continue;  // each self-image once
-              c += consider(i, j, sx, sy);
-            }
+      for (const NeighbourCell& cell : neighbours) {
+        // The first j to take: j > i, or j >= i through an image that counts i with itself.
+        const std::size_t from = cell.image.x > 0 || (cell.image.x == 0 && cell.image.y > 0) ? i : i + 1;
+        if (cell.last[-1] < from) continue;  // (in cell order, most cells lie wholly on one side of i)
+        for (const std::size_t* j = *cell.first >= from ? cell.first : std::lower_bound(cell.first, cell.last, from);
+             j != cell.last; ++j)
+          c += consider(i, *j, cell.image.x, cell.image.y);
       }
       count[i + 1] = c;
     }

@@ -12,7 +12,8 @@
 // that many cells of `cell`, with the image of the box the neighbour cell
 // was reached through: rows (y) outer, columns (x) inner, from -reach to
 // +reach, each cell's points in index order. A cell met through several
-// images (a small box) is visited once per image.
+// images (a small box) is visited once per image. for_each_neighbour_cell
+// hands over each cell's points as one sorted range.
 
 #include <algorithm>
 #include <cmath>
@@ -42,21 +43,30 @@ class PeriodicCellGrid {
 
   std::size_t cell_count() const { return start_.size() - 1; }
   std::size_t cell_of(std::size_t point) const { return cell_of_[point]; }
+  // The points sorted by cell (stable: by index within a cell).
+  const std::vector<std::size_t>& points_in_cell_order() const { return members_; }
 
   template <class Visit>
   void for_each_neighbour(std::size_t cell, Visit visit) const {
+    for_each_neighbour_cell(cell, [&](const std::size_t* first, const std::size_t* last, Image image) {
+      for (const std::size_t* m = first; m != last; ++m) visit(*m, image);
+    });
+  }
+
+  // The same walk a cell at a time: visit(first, last, image) with the
+  // cell's points [first, last), in index order.
+  template <class Visit>
+  void for_each_neighbour_cell(std::size_t cell, Visit visit) const {
     const long cx = static_cast<long>(cell) % nx_, cy = static_cast<long>(cell) / nx_;
     for (long oy = -reach_y_; oy <= reach_y_; ++oy) {
-      const long uy = cy + oy;
-      const int image_y = static_cast<int>(floor_div(uy, ny_));
-      const long wy = uy - image_y * ny_;
+      int image_y = 0;
+      const long wy = wrap_index(cy + oy, ny_, image_y);
       for (long ox = -reach_x_; ox <= reach_x_; ++ox) {
-        const long ux = cx + ox;
-        const int image_x = static_cast<int>(floor_div(ux, nx_));
-        const long wx = ux - image_x * nx_;
+        int image_x = 0;
+        const long wx = wrap_index(cx + ox, nx_, image_x);
         const auto neighbour = static_cast<std::size_t>(wy * nx_ + wx);
-        const Image image{image_x, image_y};
-        for (std::size_t m = start_[neighbour]; m < start_[neighbour + 1]; ++m) visit(members_[m], image);
+        const std::size_t* members = members_.data();
+        visit(members + start_[neighbour], members + start_[neighbour + 1], Image{image_x, image_y});
       }
     }
   }
@@ -68,7 +78,13 @@ class PeriodicCellGrid {
   static long index_along(double x, double length, long count) {
     return std::clamp(static_cast<long>(x / length * static_cast<double>(count)), 0L, count - 1);
   }
-  static long floor_div(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+  // u moved into [0, count) by whole periods, counted in image. (The
+  // neighbour walk's offsets are a few cells at most: no division.)
+  static long wrap_index(long u, long count, int& image) {
+    for (; u < 0; u += count) --image;
+    for (; u >= count; u -= count) ++image;
+    return u;
+  }
   void sort_into_cells();  // start_ and members_ from cell_of_ (counting sort, stable)
 
   long nx_, ny_;

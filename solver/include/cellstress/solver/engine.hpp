@@ -42,6 +42,7 @@
 
 #include "cellstress/mechanics/backbone.hpp"
 #include "cellstress/mechanics/box.hpp"
+#include "cellstress/mechanics/cell_grid.hpp"
 #include "cellstress/mechanics/contact_law.hpp"
 #include "cellstress/mechanics/lanes.hpp"
 #include "cellstress/mechanics/pair_geometry.hpp"
@@ -246,6 +247,7 @@ class Engine {
     double box_x, box_y;  // box lengths of this evaluation
   };
 
+  mechanics::PeriodicCellGrid neighbour_grid() const;  // cells at least 2 r_max + skin wide
   void build_pairs();
   void rebuild_columns();
   void derive_constants();  // disc masses, pair keys, disc views; blocks invalid
