@@ -35,7 +35,10 @@ CellFolder read_cell_folder(const std::string& dir) {
   for (const auto& shape : shape_definitions) columns.cells.push_back(io::theta_c_column(shape));
   for (const auto& stress : stress_definitions) columns.cells.push_back(io::theta_s_column(stress));
   columns.discs = {"z", "rattler"};
-  const io::CellTables tables = io::read_cell_tables(dir, columns);
+  return cell_folder_from_tables(io::read_cell_tables(dir, columns), dir);
+}
+
+CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::string& dir) {
   const io::CellSummary& summary = tables.summary;
   CellFolder folder;
   folder.dir = dir;

@@ -162,22 +162,26 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   return s;
 }
 
-void write_cell_tables(const io::Packing& packing, const CellDecomposition& d, const std::string& folder) {
+io::CellTablesSource cell_tables_source(const io::Packing& packing, const CellDecomposition& d) {
   io::CellTablesSource source;
   source.n_cells = d.measures.cells.size();
-  source.cells = [&](std::size_t first, std::size_t last, std::vector<io::CellRow>& rows) {
+  source.cells = [&packing, &d](std::size_t first, std::size_t last, std::vector<io::CellRow>& rows) {
     fill_cells(packing, d, first, last, rows);
   };
   source.n_discs = packing.discs.size();
-  source.discs = [&](std::size_t first, std::size_t last, std::vector<io::DiscRow>& rows) {
+  source.discs = [&packing, &d](std::size_t first, std::size_t last, std::vector<io::DiscRow>& rows) {
     fill_discs(packing, d, first, last, rows);
   };
   source.n_neighbours = d.embedding.edge_ids.size();
-  source.neighbours = [&](std::size_t first, std::size_t last, std::vector<io::NeighbourRow>& rows) {
+  source.neighbours = [&d](std::size_t first, std::size_t last, std::vector<io::NeighbourRow>& rows) {
     fill_neighbours(d, first, last, rows);
   };
   source.summary = cell_summary(packing, d);
-  io::write_cell_tables(folder, source);
+  return source;
+}
+
+void write_cell_tables(const io::Packing& packing, const CellDecomposition& d, const std::string& folder) {
+  io::write_cell_tables(folder, cell_tables_source(packing, d));
 }
 
 }  // namespace cellstress::geometry

@@ -48,6 +48,9 @@ struct CellFolder {
 };
 
 CellFolder read_cell_folder(const std::string& dir);
+// The same from tables already in memory; `dir` names them in the folder
+// and in messages.
+CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::string& dir);
 // Every folder, two at a time; after each, on_done(folders read so far)
 // (from either thread, one call at a time). The first bad folder, in
 // the order given, is thrown.
