@@ -15,6 +15,7 @@ option(CELLSTRESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(CELLSTRESS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(CELLSTRESS_TESTS "Build the tests" ON)
 option(CELLSTRESS_BENCH "Build the benchmarks" ON)
+option(CELLSTRESS_PYTHON "Build the Python module (when Python's headers and pybind11 are found)" ON)
 option(CELLSTRESS_PORTABLE_SIMD "The engine's hot loop without x86 builtins or run-time clones (same bits)" OFF)
 if(CELLSTRESS_PORTABLE_SIMD)
   add_compile_definitions(CELLSTRESS_PORTABLE_SIMD)
@@ -28,6 +29,12 @@ add_compile_options(-Wall -Wextra)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CellstressDependencies)
+
+# The Python module links the static libraries into a shared object, so
+# they are built position-independent when it is built (python/CMakeLists.txt).
+if(CELLSTRESS_PYTHON AND NOT CELLSTRESS_FUZZ)
+  include(CellstressPython)
+endif()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cellstress/version.hpp @ONLY)
 add_library(cellstress_version INTERFACE)
@@ -102,6 +109,14 @@ endif()
 # Determinism pinned against history (hashes of the programs' outputs).
 if(CELLSTRESS_TESTS)
   add_subdirectory(tests/determinism)
+endif()
+
+# python: the cellstress Python module on the libraries above; its tests (pytest) run under ctest.
+if(CELLSTRESS_PYTHON_FOUND)
+  add_subdirectory(python)
+  if(CELLSTRESS_TESTS)
+    add_subdirectory(tests/python)
+  endif()
 endif()
 
 # study: the end-to-end job (compress -> cellify -> stresscorr -> REPORT.md).
