@@ -80,12 +80,15 @@ void neighbour_statistics(const PooledCells& cells, const Options& options, Syst
     const double mean_excess = distribution.mean() - 2;
     result.neighbour_order.emplace(n_prime, distribution);
     if (!(mean_excess > 0)) continue;
+    st::ScaledIntegerCounts& excess = result.neighbour_excess.emplace_back();
+    excess.scale = mean_excess;
     for (auto n : orders) {
       if (n <= 2) {
         ++non_positive;
         continue;
       }
       result.scaled_neighbour_order.push_back(static_cast<double>(n - 2) / mean_excess);
+      ++excess.counts[n - 2];
     }
   }
   if (non_positive > 0) result.notes.push_back({NoteKind::kgamma_zero_neighbours_left_out, 0, non_positive});
@@ -93,13 +96,63 @@ void neighbour_statistics(const PooledCells& cells, const Options& options, Syst
     result.notes.push_back({NoteKind::self_neighbour_edges_left_out, 0, cells.self_neighbour_edges});
 }
 
-void fit_kgamma(SystemResult& result) {
+// The k of each estimator (KGammaEstimate) of `result`, with the collapse
+// points of the classes of `sources` (the result itself, or every system for
+// the pooled one); the headline k is ml_continuous.
+void fit_kgamma(SystemResult& result, const std::vector<const SystemResult*>& sources) {
+  result.kgamma_estimates.clear();
   try {
     result.kgamma = st::fit_kgamma(result.scaled_neighbour_order);
+    result.kgamma_estimates.push_back({"ml_continuous", *result.kgamma});
   } catch (const std::exception& e) {
     result.kgamma.reset();
     result.notes.push_back({NoteKind::kgamma_fit_failed, 0, 0, e.what()});
+    return;
   }
+  const auto estimate = [&](const std::string& name, const auto& fit) {
+    try {
+      result.kgamma_estimates.push_back({name, fit()});
+    } catch (const std::exception& e) {
+      result.notes.push_back({NoteKind::kgamma_estimator_failed, 0, 0, name + ": " + e.what()});
+    }
+  };
+  estimate("ml_discrete", [&] { return st::fit_discrete_kgamma(result.neighbour_excess); });
+  estimate("ml_per_class", [&] {
+    double weight_sum = 0, weighted_k = 0;
+    std::size_t n = 0;
+    for (const st::ScaledIntegerCounts& group : result.neighbour_excess) {
+      std::vector<double> x;
+      for (const auto& [e, count] : group.counts) x.insert(x.end(), count, static_cast<double>(e) / group.scale);
+      if (x.size() < st::minimum_kgamma_sample) continue;
+      const st::KGammaFit fit = st::fit_kgamma(x);
+      const double weight = 1 / (fit.k_error * fit.k_error);
+      weight_sum += weight;
+      weighted_k += weight * fit.k;
+      n += fit.n;
+    }
+    if (!(weight_sum > 0)) throw std::invalid_argument("no class with enough neighbours");
+    st::KGammaFit mean;
+    mean.k = weighted_k / weight_sum;
+    mean.k_error = 1 / std::sqrt(weight_sum);
+    mean.n = n;
+    mean.log_likelihood = NAN;
+    return mean;
+  });
+  estimate("collapse_lsq", [&] {
+    std::vector<double> x, y, error;
+    for (const SystemResult* source : sources)
+      for (const auto& [n_prime, distribution] : source->neighbour_order) {
+        const double excess = distribution.mean() - 2;
+        if (!(excess > 0)) continue;
+        for (const auto& [n, count] : distribution.counts) {
+          if (n <= 2) continue;
+          x.push_back(static_cast<double>(n - 2) / excess);
+          y.push_back(distribution.probability(n) * excess);
+          error.push_back(distribution.probability_error(n) * excess);
+        }
+      }
+    return st::fit_kgamma_to_points(x, y, error);
+  });
 }
 
 // The collapse: truncated-Weibull fits of h_hat per order and of all h_hat,
@@ -166,7 +219,7 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
   result.stress_ratio = st::mean_with_error(cells.stress_ratios);
   result.order = st::discrete_distribution(cells.order);
   neighbour_statistics(cells, options, result);
-  if (fit_distributions) fit_kgamma(result);
+  if (fit_distributions) fit_kgamma(result, {&result});
 
   std::map<std::int64_t, std::vector<std::size_t>> rows_of_order;
   for (std::size_t i = 0; i < cells.order.size(); ++i) rows_of_order[cells.order[i]].push_back(i);
@@ -301,16 +354,20 @@ void add_pooled_collapse(SystemResult& pooled, const std::vector<SystemResult>& 
   pooled.h_hat.clear();
   pooled.h_hat_order.clear();
   pooled.scaled_neighbour_order.clear();
+  pooled.neighbour_excess.clear();
   for (const auto& r : results) {
     append(pooled.h_hat, r.h_hat);
     append(pooled.h_hat_order, r.h_hat_order);
     append(pooled.scaled_neighbour_order, r.scaled_neighbour_order);
+    append(pooled.neighbour_excess, r.neighbour_excess);
   }
   // The per-system notes on x = 0 neighbours apply; the all-cells ones do not.
   pooled.notes.erase(std::remove_if(pooled.notes.begin(), pooled.notes.end(),
                                     [](const Note& note) { return note.kind == NoteKind::kgamma_zero_neighbours_left_out; }),
                      pooled.notes.end());
-  fit_kgamma(pooled);
+  std::vector<const SystemResult*> sources;
+  for (const auto& r : results) sources.push_back(&r);
+  fit_kgamma(pooled, sources);
   fit_collapse(options, pooled);
 }
 

@@ -54,6 +54,7 @@ std::string note_text(const Note& note, const Options& options) {
     case NoteKind::kgamma_zero_neighbours_left_out:
       return "k-Gamma: " + std::to_string(note.count) + " neighbours of order <= 2 (x = 0) left out";
     case NoteKind::kgamma_fit_failed: return "k-Gamma fit skipped: " + note.reason;
+    case NoteKind::kgamma_estimator_failed: return "k-Gamma estimator skipped: " + note.reason;
     case NoteKind::undefined_h_left_out: return "h undefined (p <= 0) for " + count_text(note.count) + "; left out";
     case NoteKind::order_class_skipped:
       return "order n=" + std::to_string(note.order) + ": skipped, " + count_text(note.count) +
@@ -107,6 +108,9 @@ Json system_json(const SystemResult& r, std::size_t min_cells) {
   j["z_std"] = r.z.std_dev;
   j["stress_ratio"] = r.stress_ratio.mean;
   j["kgamma"] = r.kgamma ? Json{{"k", r.kgamma->k}, {"k_err", r.kgamma->k_error}} : Json();
+  Json estimates = Json::object();
+  for (const auto& e : r.kgamma_estimates) estimates[e.estimator] = Json{{"k", e.fit.k}, {"k_err", e.fit.k_error}, {"n", e.fit.n}};
+  j["kgamma_estimates"] = estimates;
   j["hbar_slope"] = r.hbar_slope ? Json{{"value", r.hbar_slope->slope}, {"err", r.hbar_slope->slope_error}} : Json();
   if (r.weibull) {
     const auto& w = *r.weibull;
@@ -237,11 +241,11 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
               << number(d.probability(n)) << "," << number(d.probability_error(n)) << "," << number(d.mean()) << "\n";
   });
   write(outdir, "kgamma.csv", [&](std::ostream& out) {
-    out << "system,protocol,mu,k,k_err,n\n";
+    out << "system,protocol,mu,estimator,k,k_err,n\n";
     for (const auto* r : rows)
-      if (r->kgamma)
-        out << r->label << "," << r->protocol << "," << mu_text(*r) << "," << number(r->kgamma->k) << ","
-            << number(r->kgamma->k_error) << "," << r->kgamma->n << "\n";
+      for (const auto& e : r->kgamma_estimates)
+        out << r->label << "," << r->protocol << "," << mu_text(*r) << "," << e.estimator << "," << number(e.fit.k)
+            << "," << number(e.fit.k_error) << "," << e.fit.n << "\n";
   });
   md << "\n### Neighbour orders: k-Gamma fit of Q(n | n') in x = (n-2)/mean(n-2)\n\nMaximum likelihood over "
         "every (cell, neighbour) pair of the classes n' kept, collapsed over n'; k ± error from the observed "
@@ -252,6 +256,20 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
          << " |\n";
     else
       md << "| " << r->label << " | skipped (see notes) | " << r->scaled_neighbour_order.size() << " |\n";
+  }
+  md << "\nk by estimator (the study does not say which it used): ml_continuous is the k above; ml_discrete the "
+        "k-Gamma on the integers n - 2 with each class's own scale; ml_per_class the weighted mean of the classes' "
+        "own fits; collapse_lsq weighted least squares to the collapsed points of the figure below "
+        "(docs/stresscorr.md).\n\n| system | ml_continuous | ml_discrete | ml_per_class | collapse_lsq |\n"
+        "|---|---|---|---|---|\n";
+  for (const auto* r : rows) {
+    md << "| " << r->label;
+    for (const char* name : {"ml_continuous", "ml_discrete", "ml_per_class", "collapse_lsq"}) {
+      const auto e = std::find_if(r->kgamma_estimates.begin(), r->kgamma_estimates.end(),
+                                  [&](const auto& estimate) { return estimate.estimator == name; });
+      md << " | " << (e == r->kgamma_estimates.end() ? std::string("—") : format_with_error(e->fit.k, e->fit.k_error));
+    }
+    md << " |\n";
   }
 
   figure_links("neighbour_order_collapse", "Q(n | n') in the scaled order x, with the k-Gamma fit");

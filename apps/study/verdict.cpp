@@ -247,6 +247,24 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
         result.rows.push_back(compare(*p, s.label, number_at(kgamma, "k"), number_at(kgamma, "k_err"),
                                       kgamma.is_object() ? "maximum likelihood over every neighbour pair"
                                                          : "not fitted (see stresscorr's notes)"));
+        const json estimates = s.fits.value("kgamma_estimates", json());
+        if (estimates.is_object() && !estimates.empty()) {
+          KEstimatorRange range;
+          range.system = s.label;
+          range.published = p->value;
+          range.published_error = p->error;
+          bool any = false;
+          for (const auto& [name, estimate] : estimates.items()) {
+            const auto k = number_at(estimate, "k"), error = number_at(estimate, "k_err");
+            if (!k || !error) continue;
+            range.low = any ? std::min(range.low, *k) : *k;
+            range.high = any ? std::max(range.high, *k) : *k;
+            any = true;
+            if (std::abs(*k - p->value) <= agreement_sigmas * std::hypot(*error, p->error))
+              range.reaching.push_back(name);
+          }
+          if (any) result.k_ranges.push_back(range);
+        }
       }
       if (p->quantity == "hbar_slope") {
         const json fit = s.fits.value("hbar_slope", json());
@@ -411,8 +429,20 @@ std::string comparison_markdown(const PublishedComparison& c) {
     }
     md << "\n";
   }
-  md << "k is measured by one estimator (maximum likelihood of the continuous k-Gamma over every neighbour pair of "
-        "the kept classes); the study does not say which it used, and other estimators move k by about 0.2.\n\n";
+  if (!c.k_ranges.empty()) {
+    md << "k depends on an estimator the study does not name. The rows above use maximum likelihood of the "
+          "continuous k-Gamma over every neighbour pair (ml_continuous); over every estimator stresscorr fits "
+          "(its tables.md defines them)\n\n"
+       << "| system | k over the estimators | published | estimators within " << agreement_sigmas
+       << " errors of it |\n|---|---|---|---|\n";
+    for (const KEstimatorRange& r : c.k_ranges) {
+      std::string reaching;
+      for (const auto& name : r.reaching) reaching += (reaching.empty() ? "" : ", ") + name;
+      md << "| " << r.system << " | " << fixed(r.low, 2) << " to " << fixed(r.high, 2) << " | "
+         << with_error(r.published, r.published_error) << " | " << (reaching.empty() ? "none" : reaching) << " |\n";
+    }
+    md << "\n";
+  }
   return md.str();
 }
 

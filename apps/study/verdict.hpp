@@ -63,8 +63,16 @@ struct PhiDefinitionRange {  // Phi over every cell-shape x cell-stress definiti
   std::vector<std::string> reaching;  // definitions within 2 combined errors of the published value
 };
 
+struct KEstimatorRange {  // k over the estimators stresscorr fits (fits.json kgamma_estimates)
+  std::string system;
+  double low = 0, high = 0;
+  double published = 0, published_error = 0;
+  std::vector<std::string> reaching;  // estimators within 2 combined errors of the published value
+};
+
 struct PublishedComparison {
   std::vector<Comparison> rows;
+  std::vector<KEstimatorRange> k_ranges;
   std::vector<TrendCheck> trends;
   std::optional<SlopeConsistency> slopes;
   std::vector<PhiDefinitionRange> phi_ranges;

@@ -5,6 +5,7 @@
 #include <boost/math/distributions/weibull.hpp>
 #include <boost/math/special_functions/digamma.hpp>
 #include <boost/math/special_functions/trigamma.hpp>
+#include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/roots.hpp>
 #include <algorithm>
 #include <cmath>
@@ -280,6 +281,100 @@ KGammaFit fit_kgamma(const std::vector<double>& sample) {
   const double information = n * (boost::math::trigamma(fit.k) - 1 / fit.k);
   fit.k_error = 1 / std::sqrt(information);
   fit.log_likelihood = n * (fit.k * std::log(fit.k) - std::lgamma(fit.k)) + (fit.k - 1) * sum_log_x - fit.k * sum_x;
+  return fit;
+}
+
+namespace {
+
+// The k of the largest objective on [0.05, 200] (Brent on ln k, to about
+// eight digits) and the objective's second derivative in k there.
+struct OneParameterMaximum {
+  double k = 0, value = 0, curvature = 0;
+};
+template <class Objective>
+OneParameterMaximum maximise_over_k(const Objective& objective) {
+  std::uintmax_t max_iterations = 200;
+  const auto [log_k, minus_value] = boost::math::tools::brent_find_minima(
+      [&](double u) { return -objective(std::exp(u)); }, std::log(0.05), std::log(200.0), 30, max_iterations);
+  OneParameterMaximum m;
+  m.k = std::exp(log_k);
+  m.value = -minus_value;
+  const double step = 1e-3 * m.k;
+  m.curvature = (objective(m.k + step) - 2 * m.value + objective(m.k - step)) / (step * step);
+  return m;
+}
+
+double log_kgamma_pdf(double x, double k) { return k * std::log(k) + (k - 1) * std::log(x) - k * x - std::lgamma(k); }
+
+}  // namespace
+
+KGammaFit fit_discrete_kgamma(const std::vector<ScaledIntegerCounts>& groups) {
+  std::size_t n = 0;
+  for (const ScaledIntegerCounts& g : groups) {
+    if (!(g.scale > 0) || !std::isfinite(g.scale))
+      throw std::invalid_argument("fit_discrete_kgamma: a group's scale must be finite and > 0");
+    for (const auto& [e, count] : g.counts) {
+      if (e < 1) throw std::invalid_argument("fit_discrete_kgamma: values must be integers >= 1");
+      n += count;
+    }
+  }
+  if (n < minimum_kgamma_sample)
+    throw std::invalid_argument("fit_discrete_kgamma: need at least " + std::to_string(minimum_kgamma_sample) +
+                                " values, got " + std::to_string(n));
+  // The normalisation runs to e/s = 60: beyond it f_k is below e^-50 of its
+  // peak for any k >= 0.05 that the data allow.
+  const auto log_likelihood = [&](double k) {
+    double sum = 0;
+    for (const ScaledIntegerCounts& g : groups) {
+      if (g.counts.empty()) continue;
+      const auto last = std::max(g.counts.rbegin()->first, static_cast<std::int64_t>(std::ceil(60 * g.scale)));
+      double norm = 0;
+      for (std::int64_t e = 1; e <= last; ++e) norm += std::exp(log_kgamma_pdf(e / g.scale, k));
+      const double log_norm = std::log(norm);
+      for (const auto& [e, count] : g.counts)
+        sum += static_cast<double>(count) * (log_kgamma_pdf(static_cast<double>(e) / g.scale, k) - log_norm);
+    }
+    return sum;
+  };
+  const OneParameterMaximum best = maximise_over_k(log_likelihood);
+  if (!(best.curvature < 0)) throw std::runtime_error("fit_discrete_kgamma: the likelihood has no maximum in k");
+  KGammaFit fit;
+  fit.k = best.k;
+  fit.k_error = 1 / std::sqrt(-best.curvature);
+  fit.log_likelihood = best.value;
+  fit.n = n;
+  return fit;
+}
+
+KGammaFit fit_kgamma_to_points(const std::vector<double>& x, const std::vector<double>& y,
+                               const std::vector<double>& error) {
+  if (x.size() != y.size() || x.size() != error.size())
+    throw std::invalid_argument("fit_kgamma_to_points: x, y and error differ in length");
+  std::vector<std::size_t> used;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(error[i] > 0)) continue;
+    if (!(x[i] > 0) || !std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(error[i]))
+      throw std::invalid_argument("fit_kgamma_to_points: x must be finite and > 0, y and error finite");
+    used.push_back(i);
+  }
+  if (used.size() < 3) throw std::invalid_argument("fit_kgamma_to_points: fewer than three points with an error");
+  const auto chi2 = [&](double k) {
+    double sum = 0;
+    for (std::size_t i : used) {
+      const double residual = (y[i] - kgamma_pdf(x[i], k)) / error[i];
+      sum += residual * residual;
+    }
+    return sum;
+  };
+  const OneParameterMaximum best = maximise_over_k([&](double k) { return -chi2(k); });
+  if (!(best.curvature < 0)) throw std::runtime_error("fit_kgamma_to_points: chi^2 has no minimum in k");
+  KGammaFit fit;
+  fit.k = best.k;
+  const double chi2_min = -best.value, dof = static_cast<double>(used.size() - 1);
+  // delta chi^2 = 1: chi^2 ~ chi2_min + (k - k0)^2 / sigma^2, its curvature 2 / sigma^2.
+  fit.k_error = std::sqrt(2 / -best.curvature) * std::max(1.0, std::sqrt(chi2_min / dof));
+  fit.log_likelihood = -0.5 * chi2_min;
+  fit.n = used.size();
   return fit;
 }
 

@@ -5,6 +5,7 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "fixtures.hpp"
@@ -215,4 +216,102 @@ TEST(EmpiricalHazard, HandMadeCounts) {
   EXPECT_DOUBLE_EQ(points[1].rate, 2 / (3 - 1.0));
   EXPECT_DOUBLE_EQ(points[2].rate, 1 / (1 - 0.5));
   EXPECT_EQ(points[1].at_risk, 3u);
+}
+
+namespace {
+
+// Integers e >= 1 drawn from the discrete k-Gamma of scale s (inverse cdf).
+ScaledIntegerCounts discrete_kgamma_sample(double k, double scale, std::size_t n, std::uint64_t seed) {
+  std::vector<double> weights;
+  for (int e = 1; e <= static_cast<int>(60 * scale); ++e) weights.push_back(kgamma_pdf(e / scale, k));
+  std::mt19937_64 rng(seed);
+  std::discrete_distribution<int> draw(weights.begin(), weights.end());
+  ScaledIntegerCounts group;
+  group.scale = scale;
+  for (std::size_t i = 0; i < n; ++i) ++group.counts[draw(rng) + 1];
+  return group;
+}
+
+}  // namespace
+
+TEST(DiscreteKGammaFit, RecoversKWithCorrectCoverageOver100Seeds) {
+  // Two groups of different scales, as two classes n' of Q(n | n') are.
+  int in1 = 0, in2 = 0;
+  const int seeds = 100;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const auto fit = fit_discrete_kgamma(
+        {discrete_kgamma_sample(3.0, 2.5, 300, 2 * seed), discrete_kgamma_sample(3.0, 3.4, 300, 2 * seed + 1)});
+    const double z = std::abs(fit.k - 3.0) / fit.k_error;
+    in1 += z < 1, in2 += z < 2;
+    EXPECT_EQ(fit.n, 600u);
+  }
+  EXPECT_NEAR(in1 / double(seeds), 0.683, 0.12);
+  EXPECT_NEAR(in2 / double(seeds), 0.954, 0.06);
+}
+
+TEST(DiscreteKGammaFit, ApproachesTheContinuousFitWhenTheScaleIsLarge) {
+  // At scale 400 the integers e/s sample the density finely: the two fits agree.
+  const ScaledIntegerCounts group = discrete_kgamma_sample(2.0, 400, 2000, 7);
+  std::vector<double> x;
+  for (const auto& [e, count] : group.counts) x.insert(x.end(), count, e / group.scale);
+  EXPECT_REL_NEAR(fit_discrete_kgamma({group}).k, fit_kgamma(x).k, 2e-3);
+}
+
+TEST(DiscreteKGammaFit, RefusesEmptyAndImpossibleInput) {
+  EXPECT_THROW(fit_discrete_kgamma({}), std::invalid_argument);
+  EXPECT_THROW(fit_discrete_kgamma({ScaledIntegerCounts{1.0, {{0, 50}}}}), std::invalid_argument);
+  EXPECT_THROW(fit_discrete_kgamma({ScaledIntegerCounts{0.0, {{1, 50}}}}), std::invalid_argument);
+}
+
+namespace {
+
+// A histogram of a k-Gamma sample as points (bin centre, density +- sqrt(count)/(n w)).
+struct Points {
+  std::vector<double> x, y, error;
+};
+Points histogram_points(const std::vector<double>& sample, double width) {
+  std::map<std::size_t, std::size_t> counts;
+  for (double v : sample) ++counts[static_cast<std::size_t>(v / width)];
+  Points p;
+  const double n = static_cast<double>(sample.size());
+  for (const auto& [bin, count] : counts) {
+    p.x.push_back((static_cast<double>(bin) + 0.5) * width);
+    p.y.push_back(static_cast<double>(count) / (n * width));
+    p.error.push_back(std::sqrt(static_cast<double>(count)) / (n * width));
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(KGammaPointsFit, GivesKExactlyOnPointsOfTheDensity) {
+  Points p;
+  for (double x = 0.1; x < 4; x += 0.1) {
+    p.x.push_back(x);
+    p.y.push_back(kgamma_pdf(x, 3.7));
+    p.error.push_back(0.01);
+  }
+  const auto fit = fit_kgamma_to_points(p.x, p.y, p.error);
+  EXPECT_NEAR(fit.k, 3.7, 1e-6);
+  EXPECT_NEAR(fit.log_likelihood, 0, 1e-8);
+  EXPECT_EQ(fit.n, p.x.size());
+}
+
+TEST(KGammaPointsFit, RecoversKFromHistogramsWithinItsErrorsOver100Seeds) {
+  // Errors from the counts (Neyman's chi^2) bias k where bins hold a few
+  // counts; bins of hundreds, as here, cover the true k as they should.
+  int in2 = 0;
+  const int seeds = 100;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const Points p = histogram_points(kgamma_sample(4.0, 20000, 1000 + seed), 0.1);
+    const auto fit = fit_kgamma_to_points(p.x, p.y, p.error);
+    in2 += std::abs(fit.k - 4.0) < 2 * fit.k_error;
+  }
+  EXPECT_GE(in2 / double(seeds), 0.9);
+}
+
+TEST(KGammaPointsFit, RefusesMismatchedOrTooFewPoints) {
+  EXPECT_THROW(fit_kgamma_to_points({1, 2, 3}, {0.1, 0.2}, {0.1, 0.1, 0.1}), std::invalid_argument);
+  EXPECT_THROW(fit_kgamma_to_points({1, 2, 3}, {0.1, 0.2, 0.3}, {0.1, 0, 0.1}), std::invalid_argument);
+  EXPECT_THROW(fit_kgamma_to_points({-1, 2, 3}, {0.1, 0.2, 0.3}, {0.1, 0.1, 0.1}), std::invalid_argument);
 }

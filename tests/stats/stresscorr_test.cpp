@@ -65,10 +65,20 @@ std::set<std::string> keys(const nlohmann::json& object) {
 
 // The schema of issue 4, exactly: every system and the pooled entry.
 void expect_fits_schema(const nlohmann::json& system) {
-  EXPECT_EQ(keys(system), (std::set<std::string>{"protocol", "mu", "n_cells", "z_mean", "z_std", "stress_ratio", "kgamma",
-                                                 "hbar_slope", "weibull", "rayleigh", "phi", "phi_axial", "alignment"}));
+  EXPECT_EQ(keys(system), (std::set<std::string>{"protocol", "mu", "n_cells", "z_mean", "z_std", "stress_ratio",
+                                                 "kgamma", "kgamma_estimates", "hbar_slope", "weibull", "rayleigh",
+                                                 "phi", "phi_axial", "alignment"}));
   if (!system["kgamma"].is_null()) {
     EXPECT_EQ(keys(system["kgamma"]), (std::set<std::string>{"k", "k_err"}));
+    // The estimators that could be fitted (a class too small for its own fit
+    // leaves ml_per_class out); ml_continuous is the headline k.
+    const std::set<std::string> estimators{"ml_continuous", "ml_discrete", "ml_per_class", "collapse_lsq"};
+    for (const auto& name : keys(system["kgamma_estimates"])) EXPECT_TRUE(estimators.count(name)) << name;
+    EXPECT_EQ(system["kgamma_estimates"]["ml_continuous"]["k"], system["kgamma"]["k"]);
+    for (const auto& [name, estimate] : system["kgamma_estimates"].items()) {
+      EXPECT_EQ(keys(estimate), (std::set<std::string>{"k", "k_err", "n"})) << name;
+      EXPECT_GT(estimate["k_err"].get<double>(), 0) << name;
+    }
   }
   if (!system["hbar_slope"].is_null()) {
     EXPECT_EQ(keys(system["hbar_slope"]), (std::set<std::string>{"value", "err"}));

@@ -32,7 +32,10 @@ fs::path write_stats_folder() {
     "aniso mu=0.01": {"protocol": "aniso", "mu": 0.01, "z_mean": 3.99, "z_std": 0.85, "stress_ratio": 0.950,
                       "kgamma": {"k": 4.0, "k_err": 0.3}, "hbar_slope": {"value": -0.016, "err": 0.0005}},
     "aniso mu=10": {"protocol": "aniso", "mu": 10, "z_mean": 3.20, "z_std": 0.82, "stress_ratio": 0.90,
-                    "kgamma": {"k": 3.5, "k_err": 0.1}, "hbar_slope": {"value": -0.010, "err": 0.0005}}
+                    "kgamma": {"k": 3.5, "k_err": 0.1}, "hbar_slope": {"value": -0.010, "err": 0.0005},
+                    "kgamma_estimates": {"ml_continuous": {"k": 3.5, "k_err": 0.1, "n": 500},
+                                         "ml_discrete": {"k": 4.0, "k_err": 0.1, "n": 500},
+                                         "collapse_lsq": {"k": 3.0, "k_err": 0.2, "n": 40}}}
   },
   "pooled": {"weibull": {"lambda": 1.130, "lambda_err": 0.002, "m": 2.20, "m_err": 0.01},
              "phi": {"3": {"value": 0.56, "err": 0.01, "n": 900}, "4": {"value": 0.70, "err": 0.02, "n": 800}}}
@@ -106,6 +109,21 @@ TEST(Verdict, TrendsSlopeConsistencyAndDefinitionRanges) {
   const std::string text = comparison_markdown(c);
   EXPECT_NE(text.find("## This run against the published study"), std::string::npos);
   EXPECT_NE(text.find("**differs**"), std::string::npos);
+}
+
+TEST(Verdict, KOverTheEstimatorsSaysWhichReachThePublishedValue) {
+  const PublishedComparison c = compare_with_published(write_stats_folder());
+  // Only aniso mu=10 has estimates. Published 2.9 +- 0.3: 3.5 +- 0.1 is 0.6 off within 2 x 0.316, 3.0 +- 0.2 is
+  // 0.1 off, 4.0 +- 0.1 is 1.1 off (beyond).
+  ASSERT_EQ(c.k_ranges.size(), 1u);
+  const KEstimatorRange& r = c.k_ranges[0];
+  EXPECT_EQ(r.system, "aniso mu=10");
+  EXPECT_DOUBLE_EQ(r.low, 3.0);
+  EXPECT_DOUBLE_EQ(r.high, 4.0);
+  EXPECT_EQ(r.reaching, (std::vector<std::string>{"collapse_lsq", "ml_continuous"}));
+  const std::string text = comparison_markdown(c);
+  EXPECT_NE(text.find("| aniso mu=10 | 3.00 to 4.00 | 2.90 ± 0.30 | collapse_lsq, ml_continuous |"), std::string::npos)
+      << text;
 }
 
 TEST(Verdict, AMissingStatisticsFolderIsSaidNotHidden) {

@@ -47,6 +47,22 @@ struct OrderClass {
   std::optional<st::JointDensity> joint;          // for n = 3..6
 };
 
+// k of Q(n | n') by one estimator. The study does not say which it used;
+// each is defined in docs/stresscorr.md:
+//   ml_continuous: maximum likelihood of the continuous k-Gamma over every
+//     neighbour pair of the kept classes (the headline k, SystemResult::kgamma);
+//   ml_discrete: the k-Gamma on the integers n - 2, each class n' with its
+//     own scale, maximum likelihood;
+//   ml_per_class: ml_continuous in each class n' alone, the inverse-variance
+//     weighted mean of the classes;
+//   collapse_lsq: weighted least squares to the collapse of the figure, the
+//     points (x, mean(n-2 | n') Q(n | n')) of every kept class, with the
+//     binomial errors of Q.
+struct KGammaEstimate {
+  std::string estimator;
+  st::KGammaFit fit;
+};
+
 // Something left out of a result, and why.
 enum class NoteKind {
   noncontractible_faces_left_out,  // count: faces with contractible 0
@@ -54,6 +70,7 @@ enum class NoteKind {
   self_neighbour_edges_left_out,   // count: edges with the same cell on both sides
   kgamma_zero_neighbours_left_out, // count: neighbours of order <= 2 (x = 0)
   kgamma_fit_failed,               // reason
+  kgamma_estimator_failed,         // reason (the estimator's name first)
   undefined_h_left_out,            // count: cells with p <= 0
   order_class_skipped,             // order: n; count: its cells with h, below min_cells
   hbar_slope_too_few_classes,      // fewer than 2 classes with min_cells and a spread of h
@@ -88,6 +105,8 @@ struct SystemResult {
   std::map<std::int64_t, st::DiscreteDistribution> neighbour_order;  // n' -> Q(n | n')
   std::vector<double> scaled_neighbour_order;  // x = (n-2)/mean(n-2 | n'), every neighbour pair
   std::optional<st::KGammaFit> kgamma;
+  std::vector<st::ScaledIntegerCounts> neighbour_excess;  // per kept class n': counts of n - 2 >= 1, scale mean(n-2 | n')
+  std::vector<KGammaEstimate> kgamma_estimates;            // every estimator that could be fitted, ml_continuous first
   std::vector<double> h;                       // finite h, all cells
   std::vector<OrderClass> classes;             // orders with at least min_cells cells
   std::vector<Note> notes;                     // what was left out, in the order found

@@ -12,6 +12,8 @@
 // given; std::runtime_error when the maximisation does not converge.
 
 #include <cstddef>
+#include <cstdint>
+#include <map>
 #include <vector>
 
 namespace cellstress::stats {
@@ -61,7 +63,28 @@ struct KGammaFit {
 };
 inline constexpr std::size_t minimum_kgamma_sample = 10;
 double kgamma_pdf(double x, double k);
+// Maximum likelihood of the continuous density; k_error from the Fisher
+// information n (psi'(k) - 1/k).
 KGammaFit fit_kgamma(const std::vector<double>& sample);
+
+// The k-Gamma on the integers: in a group with scale s, an integer e >= 1
+// (a cell's order less 2) has P(e) = f_k(e/s) / sum_{e' >= 1} f_k(e'/s).
+// Maximum likelihood over all groups at once (Brent's method on ln k in
+// [ln 0.05, ln 200]); k_error from the curvature of the log-likelihood at
+// its maximum. At least minimum_kgamma_sample counts in all.
+struct ScaledIntegerCounts {
+  double scale = 1;                             // > 0
+  std::map<std::int64_t, std::size_t> counts;  // e >= 1 -> how many
+};
+KGammaFit fit_discrete_kgamma(const std::vector<ScaledIntegerCounts>& groups);
+
+// Weighted least squares of the density to points (x_i, y_i +- error_i),
+// e.g. a histogram or a collapse of several; points with error <= 0 are
+// left out. k_error from chi^2's curvature (delta chi^2 = 1), times
+// sqrt(chi^2 / dof) when that exceeds 1; log_likelihood is -chi^2/2 (the
+// Gaussian one, up to a constant); n counts the points.
+KGammaFit fit_kgamma_to_points(const std::vector<double>& x, const std::vector<double>& y,
+                               const std::vector<double>& error);
 
 // Kolmogorov-Smirnov distance of `sample` from a continuous cdf.
 template <class Cdf>
