@@ -230,14 +230,17 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       data << "\n\n";
     }
     const std::string file = f.data("", data.str());
+    // The fit's k goes in the title: as a key entry its text ran over the points.
+    if (pooled.kgamma)
+      f.body << "set title " << quoted("k-Gamma fit of all systems: k = " +
+                                       format_with_error(pooled.kgamma->k, pooled.kgamma->k_error)) << "\n";
     f.body << "set xlabel 'scaled neighbour order x = (n − 2)/⟨n − 2⟩_{n′}'\nset ylabel 'P(x)'\nset key top right\n"
            << "kgamma(x, k) = exp(k*log(k) + (k-1)*log(x) - k*x - lgamma(k))\nset xrange [0:*]\nset samples 400\nplot ";
     for (std::size_t i = 0; i < systems.size(); ++i)
       f.body << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:2 with points "
              << styles.of(systems[i]).spec() << " title " << quoted(systems[i].label);
     if (pooled.kgamma)
-      f.body << ", kgamma(x, " << number(pooled.kgamma->k) << ") with lines lw 3 lc rgb 'black' title "
-             << quoted("k-Gamma fit, all systems: k = " + format_with_error(pooled.kgamma->k, pooled.kgamma->k_error));
+      f.body << ", kgamma(x, " << number(pooled.kgamma->k) << ") with lines lw 3 lc rgb 'black' title 'k-Gamma fit'";
     f.body << "\n";
   }
   if (against_mu && std::any_of(systems.begin(), systems.end(), [](const SystemResult& s) { return s.kgamma.has_value(); })) {
