@@ -2,6 +2,8 @@ add_library(cellstress_io
   src/packing.cpp
   src/input_error.cpp
   src/atomic_file.cpp
+  src/output_folder.cpp
+  src/temporary_paths.cpp
   src/progress.cpp
   src/text_input.cpp
   src/packing_checks.cpp

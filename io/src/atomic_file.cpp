@@ -8,7 +8,11 @@
 #include <cstring>
 #include <stdexcept>
 #include <streambuf>
+#include <utility>
+#include <filesystem>
 #include <vector>
+
+#include "temporary_paths.hpp"
 
 namespace cellstress::io {
 namespace {
@@ -50,9 +54,18 @@ class AtomicFileBuffer : public std::streambuf {
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  const std::filesystem::path target(path_);
+  const std::string prefix = target.filename().string() + ".tmp.";
+  // Temporaries of this path left by killed runs.
+  detail::remove_stale_temporaries(target.has_parent_path() ? target.parent_path() : ".", prefix);
   temporary_ = path_ + ".tmp." + std::to_string(::getpid());
+  cleanup_slot_ = detail::register_temporary(temporary_);
   fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot create " + temporary_ + ": " + std::strerror(errno));
+  if (fd_ < 0) {
+    const int open_errno = errno;
+    detail::unregister_temporary(cleanup_slot_);
+    throw std::runtime_error(path_ + ": cannot create " + temporary_ + ": " + std::strerror(open_errno));
+  }
 }
 
 AtomicFile::~AtomicFile() {
@@ -60,6 +73,7 @@ AtomicFile::~AtomicFile() {
     ::close(fd_);
     std::remove(temporary_.c_str());
   }
+  detail::unregister_temporary(cleanup_slot_);
 }
 
 void AtomicFile::write(std::string_view bytes) {
@@ -84,9 +98,11 @@ void AtomicFile::commit() {
   if (!closed || std::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(closed ? errno : close_errno);
     std::remove(temporary_.c_str());
+    detail::unregister_temporary(std::exchange(cleanup_slot_, -1));
     throw std::runtime_error(path_ + (closed ? ": cannot rename " + temporary_ + " into place: " : ": close failed: ") +
                              why);
   }
+  detail::unregister_temporary(std::exchange(cleanup_slot_, -1));
 }
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& fill) {

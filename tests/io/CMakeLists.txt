@@ -1,5 +1,6 @@
 add_executable(io_tests
   atomic_file_test.cpp
+  output_folder_test.cpp
   progress_test.cpp
   native_format_test.cpp
   lammps_dump_test.cpp

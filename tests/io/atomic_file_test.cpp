@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -100,4 +101,20 @@ TEST(AtomicFile, LargeContentThroughTheStreamArrivesWhole) {
     out.write(expected.data() + 1000, static_cast<std::streamsize>(expected.size() - 1000));
   });
   EXPECT_EQ(slurp(path), expected);
+}
+
+TEST(AtomicFile, TemporariesOfEndedProcessesForThePathAreRemoved) {
+  auto dir = fresh_dir("stale");
+  const pid_t ended = ::fork();
+  if (ended == 0) ::_exit(0);
+  ::waitpid(ended, nullptr, 0);
+  const std::string stale = "e.txt.tmp." + std::to_string(ended);
+  const std::string live = "e.txt.tmp." + std::to_string(::getppid());
+  const std::string other_path = "f.txt.tmp." + std::to_string(ended);
+  for (const auto& name : {stale, live, other_path}) std::ofstream(dir / name) << "torn";
+  write_file_atomically((dir / "e.txt").string(), [](std::ostream& out) { out << "whole\n"; });
+  EXPECT_EQ(slurp(dir / "e.txt"), "whole\n");
+  EXPECT_FALSE(fs::exists(dir / stale));
+  EXPECT_TRUE(fs::exists(dir / live));
+  EXPECT_TRUE(fs::exists(dir / other_path));
 }

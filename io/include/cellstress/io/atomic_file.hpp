@@ -8,6 +8,10 @@
 // on the way) removes its temporary file and leaves path untouched. Errors
 // are std::runtime_error naming the path.
 //
+// The temporary is PATH.tmp.PID. It is removed when the program is ended by
+// SIGINT, SIGTERM or SIGHUP; after a SIGKILL, the next AtomicFile for the
+// same path removes the PATH.tmp.PID of processes that no longer exist.
+//
 // write_file_atomically(path, fill): the same for content that fill()
 // writes to a stream.
 
@@ -32,6 +36,7 @@ class AtomicFile {
  private:
   std::string path_, temporary_;
   int fd_ = -1;
+  int cleanup_slot_ = -1;  // registration for removal on a signal
 };
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& fill);
