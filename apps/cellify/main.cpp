@@ -1,8 +1,9 @@
 // cellify FILE [options] -o OUTDIR: cuts a packing into cells and writes
 // cells.csv, discs.csv, cell_neighbours.csv and summary.json
-// (docs/cell-tables.md). Exit codes: cellstress/cli/cli.hpp.
+// (docs/cell-tables.md), replacing the folder as a whole. Exit codes: cellstress/cli/cli.hpp.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "cellstress/geometry/analyse_packing.hpp"
 #include "cellstress/geometry/write_cell_tables.hpp"
 #include "cellstress/geometry/write_svg.hpp"
+#include "cellstress/io/output_folder.hpp"
 #include "cellstress/io/read_packing.hpp"
 #include "cellstress/version.hpp"
 
@@ -121,8 +123,17 @@ int run(int argc, char** argv) {
 
   const io::Packing packing = io::read_packing_file(input, read_options);
   const geometry::CellDecomposition decomposition = geometry::analyse_packing(packing, options);
-  geometry::write_cell_tables(packing, decomposition, folder);
-  if (!svg.empty()) geometry::write_svg(packing, decomposition, svg, fill);
+  // The folder is one unit (docs/cell-tables.md): the tables, and an SVG
+  // inside it, appear together or not at all. An SVG elsewhere is written
+  // before the tables move in, so that its failure leaves the earlier tables.
+  io::OutputFolder output(folder);
+  geometry::write_cell_tables(packing, decomposition, output.path());
+  if (!svg.empty()) {
+    const std::filesystem::path svg_path = output.staged_path_of(svg);
+    if (svg_path != svg) std::filesystem::create_directories(svg_path.parent_path());  // a sub-folder of OUTDIR
+    geometry::write_svg(packing, decomposition, svg_path.string(), fill);
+  }
+  output.commit();
   print_summary(packing, decomposition, folder);
   return cli::exit_success;
 }

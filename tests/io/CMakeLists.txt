@@ -12,3 +12,8 @@ add_executable(io_tests
 target_link_libraries(io_tests PRIVATE cellstress::io GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE CELLSTRESS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(io_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Preloaded into the programs by the output folder fault-injection tests
+# (tests/geometry, tests/stats): makes a chosen file's write fail.
+add_library(write_fault MODULE write_fault.cpp)
+target_link_libraries(write_fault PRIVATE ${CMAKE_DL_LIBS})
