@@ -506,8 +506,7 @@ std::string shell_quoted(const std::string& s) {
 }
 }  // namespace
 
-bool run_gnuplot(const std::string& gnuplot, const std::string& figdir, const std::vector<std::string>& scripts,
-                 std::string& problem) {
+std::string run_gnuplot(const std::string& gnuplot, const std::string& figdir, const std::vector<std::string>& scripts) {
   // Two processes, each with every other script, so that both cores work.
   const std::size_t processes = std::min<std::size_t>(2, scripts.size());
   std::vector<int> status(processes, 0);
@@ -521,11 +520,8 @@ bool run_gnuplot(const std::string& gnuplot, const std::string& figdir, const st
     });
   for (auto& t : threads) t.join();
   for (std::size_t p = 0; p < processes; ++p)
-    if (status[p] != 0) {
-      problem = "gnuplot failed; see " + (fs::path(figdir) / ("gnuplot" + std::to_string(p) + ".log")).string();
-      return false;
-    }
-  return true;
+    if (status[p] != 0) return "gnuplot" + std::to_string(p) + ".log";
+  return "";
 }
 
 }  // namespace stresscorr

@@ -20,9 +20,9 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
 // PATH; "" when none is found.
 std::string find_gnuplot(const std::string& requested);
 
-// Runs the scripts in figdir with two gnuplot processes; returns false (and
-// says why in `problem`) if any fails. gnuplot's messages go to gnuplot0.log, gnuplot1.log.
-bool run_gnuplot(const std::string& gnuplot, const std::string& figdir, const std::vector<std::string>& scripts,
-                 std::string& problem);
+// Runs the scripts in figdir with two gnuplot processes; gnuplot's messages
+// go to gnuplot0.log and gnuplot1.log there. Returns "" when both succeed,
+// else the name of the log of one that failed.
+std::string run_gnuplot(const std::string& gnuplot, const std::string& figdir, const std::vector<std::string>& scripts);
 
 }  // namespace stresscorr

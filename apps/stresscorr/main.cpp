@@ -5,11 +5,13 @@
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "cellstress/analysis/cell_folders.hpp"
 #include "cellstress/analysis/system_analysis.hpp"
 #include "cellstress/cli/cli.hpp"
+#include "cellstress/io/output_folder.hpp"
 #include "cellstress/io/progress.hpp"
 #include "cellstress/version.hpp"
 #include "figures.hpp"
@@ -21,6 +23,14 @@ namespace cli = cellstress::cli;
 using namespace stresscorr;
 
 namespace {
+
+// The first `count` lines of a text file (a gnuplot log).
+std::string first_lines(const std::string& path, int count) {
+  std::ifstream in(path);
+  std::string text, line;
+  for (int k = 0; k < count && std::getline(in, line); ++k) text += line + "\n";
+  return text;
+}
 
 std::string normalised(const std::string& dir) {
   std::string s = fs::path(dir).lexically_normal().string();
@@ -98,34 +108,44 @@ int run(int argc, char** argv) {
   const std::vector<SystemResult>& results = study.systems;
   const SystemResult& pooled = study.pooled;
 
-  fs::create_directories(outdir);
-  write_fits_json((fs::path(outdir) / "fits.json").string(), results, pooled, options);
+  // The output folder is one unit (docs/stresscorr.md): everything is
+  // written into a staged folder that replaces OUTDIR only when complete.
+  cellstress::io::OutputFolder output(outdir);
+  write_fits_json((fs::path(output.path()) / "fits.json").string(), results, pooled, options);
 
   const std::string figdir = (fs::path(outdir) / "figures").string();
-  const auto scripts = write_figure_scripts(figdir, results, pooled, options);
+  const std::string staged_figdir = (fs::path(output.path()) / "figures").string();
+  const auto scripts = write_figure_scripts(staged_figdir, results, pooled, options);
   const std::string executable = find_gnuplot(gnuplot);
   std::string problem;
   std::vector<std::string> drawn;
   if (executable.empty()) {
-    problem = "gnuplot not found (" + (gnuplot.empty() ? std::string("not in PATH") : gnuplot) +
-              "): figures skipped; their scripts and data are in " + figdir;
+    problem = "gnuplot not found (" + (gnuplot.empty() ? std::string("not in PATH") : gnuplot) + ")";
+    if (!require_figures) problem += ": figures skipped; their scripts and data are in " + figdir;
   } else {
     cellstress::io::Progress drawing("figures", static_cast<double>(scripts.size()), "figures");
-    if (run_gnuplot(executable, figdir, scripts, problem)) {
+    const std::string failed_log = run_gnuplot(executable, staged_figdir, scripts);
+    if (failed_log.empty()) {
       drawing.finish();
       for (const auto& script : scripts) drawn.push_back(script.substr(0, script.size() - 3));
+    } else if (require_figures) {
+      // The staged folder and its log go away with the failed run: show the log here.
+      problem = "gnuplot failed:\n" + first_lines((fs::path(staged_figdir) / failed_log).string(), 20);
+    } else {
+      problem = "gnuplot failed; see " + (fs::path(figdir) / failed_log).string();
     }
   }
-  write_tables(outdir, results, pooled, options, drawn);
+  // A failed run leaves OUTDIR as it was.
+  if (require_figures && !problem.empty())
+    throw std::runtime_error(problem + "\n" + outdir + " is not changed (--require-figures)");
+  write_tables(output.path(), results, pooled, options, drawn);
+  output.commit();
   std::size_t skipped = 0;
   for (const auto& folder : folders) skipped += folder.skipped_noncontractible;
   std::cout << "stresscorr: " << systems.size() << " systems, " << pooled.n_cells << " cells from " << folders.size()
             << " folders (" << skipped << " non-contractible faces skipped) -> " << outdir << "/tables.md, fits.json, "
             << scripts.size() << " figures\n";
-  if (!problem.empty()) {
-    std::cerr << "stresscorr: warning: " << problem << "\n";
-    if (require_figures) return cli::exit_run_failure;
-  }
+  if (!problem.empty()) std::cerr << "stresscorr: warning: " << problem << "\n";
   return cli::exit_success;
 }
 

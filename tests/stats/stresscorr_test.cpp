@@ -256,7 +256,8 @@ TEST(Stresscorr, WithoutGnuplotTablesAreWrittenAndFiguresSkippedWithAWarning) {
   EXPECT_FALSE(fs::exists(run.out / "figures" / "collapse.svg"));
   const Outcome required = stresscorr("nognuplot_required", args + " --require-figures");
   EXPECT_EQ(required.status, 1);
-  EXPECT_TRUE(fs::exists(required.out / "fits.json"));
+  EXPECT_NE(required.err.find("is not changed (--require-figures)"), std::string::npos) << required.err;
+  EXPECT_FALSE(fs::exists(required.out));  // a failed run writes nothing
 }
 
 class StresscorrSynthetic : public ::testing::Test {
