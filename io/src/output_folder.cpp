@@ -32,6 +32,21 @@ fs::path resolved(const std::string& target) {
 }
 
 std::string staged_prefix(const fs::path& target) { return "." + target.filename().string() + ".partial-"; }
+// Where the earlier output waits while it is replaced in two steps (a file
+// system without RENAME_EXCHANGE).
+std::string aside_prefix(const fs::path& target) { return "." + target.filename().string() + ".replaced-"; }
+
+// An earlier output set aside by a process that ended before the new one
+// moved in goes back; one set aside when the new one is in place goes.
+void settle_set_aside(const fs::path& target) {
+  const std::string prefix = aside_prefix(target);
+  std::error_code error;
+  for (fs::directory_iterator it(target.parent_path(), error), end; !error && it != end; it.increment(error)) {
+    if (!detail::is_stale_temporary(it->path().filename().native(), prefix)) continue;
+    std::error_code ignored;
+    if (fs::exists(target, ignored) || ::rename(it->path().c_str(), target.c_str()) != 0) fs::remove_all(it->path(), ignored);
+  }
+}
 
 // A name of the form X.tmp.PID (an io::AtomicFile temporary) of a process
 // that no longer exists: left by a killed run, not carried over.
@@ -60,6 +75,7 @@ OutputFolder::OutputFolder(const std::string& target) {
   const fs::path parent = real_target.parent_path();
   fs::create_directories(parent, error);
   if (error) throw std::runtime_error(target_ + ": cannot create the folder: " + error.message());
+  settle_set_aside(real_target);
   detail::remove_stale_temporaries(parent, staged_prefix(real_target));
   staged_ = (parent / (staged_prefix(real_target) + std::to_string(::getpid()))).string();
   fs::remove_all(staged_, error);  // left by an earlier process with this PID
@@ -107,13 +123,26 @@ void OutputFolder::commit() {
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(staged_))
     if (entry.is_directory() && !entry.is_symlink()) sync_folder(entry.path().string(), target_);
   sync_folder(staged_, target_);
-  const bool moved = replacing ? ::renameat2(AT_FDCWD, staged_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0
-                               : ::rename(staged_.c_str(), target_.c_str()) == 0;
+  std::string earlier = staged_;  // where the earlier output is once the new one is in place
+  bool moved = replacing ? ::renameat2(AT_FDCWD, staged_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0
+                         : ::rename(staged_.c_str(), target_.c_str()) == 0;
+  if (!moved && replacing && (errno == EINVAL || errno == ENOSYS)) {
+    // No RENAME_EXCHANGE here (NFS): the earlier output steps aside first,
+    // so for a moment there is no target; a run that ends in between leaves
+    // the earlier output aside, and the next OutputFolder puts it back.
+    earlier = (fs::path(target_).parent_path() / (aside_prefix(target_) + std::to_string(::getpid()))).string();
+    moved = ::rename(target_.c_str(), earlier.c_str()) == 0;
+    if (moved && ::rename(staged_.c_str(), target_.c_str()) != 0) {
+      const int rename_errno = errno;
+      ::rename(earlier.c_str(), target_.c_str());
+      errno = rename_errno;
+      moved = false;
+    }
+  }
   if (!moved)
     throw std::runtime_error(target_ + ": cannot move the new output into place: " + std::strerror(errno));
   committed_ = true;
-  // The staged name now holds the earlier output (or nothing).
-  fs::remove_all(staged_, error);
+  fs::remove_all(earlier, error);
   detail::unregister_temporary(std::exchange(cleanup_slot_, -1));
   sync_folder(fs::path(target_).parent_path().string(), target_);
 }

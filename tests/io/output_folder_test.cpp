@@ -130,6 +130,22 @@ TEST(OutputFolder, StagedFoldersOfEndedProcessesAreRemovedAndThoseOfLiveOnesKept
   EXPECT_EQ(names_in(parent), (std::set<std::string>{alive, other_target}));
 }
 
+TEST(OutputFolder, AnEarlierOutputSetAsideByAnEndedRunGoesBackWhenTheTargetIsMissing) {
+  // What a run on a file system without RENAME_EXCHANGE leaves when it is
+  // killed between its two renames.
+  const fs::path parent = fresh_parent("aside");
+  const std::string aside = ".out.replaced-" + std::to_string(dead_pid());
+  put(parent / aside / "a.csv", "earlier\n");
+  { OutputFolder folder((parent / "out").string()); }
+  EXPECT_EQ(names_in(parent), std::set<std::string>{"out"});
+  EXPECT_EQ(slurp(parent / "out" / "a.csv"), "earlier\n");
+  // Killed after the second rename: the new output is in place, the aside one goes.
+  put(parent / aside / "a.csv", "earlier still\n");
+  { OutputFolder folder((parent / "out").string()); }
+  EXPECT_EQ(names_in(parent), std::set<std::string>{"out"});
+  EXPECT_EQ(slurp(parent / "out" / "a.csv"), "earlier\n");
+}
+
 TEST(OutputFolder, StagedPathOfMapsFilesInsideTheTargetOnly) {
   const fs::path parent = fresh_parent("inside");
   OutputFolder folder((parent / "out").string() + "/");  // a trailing separator names the same folder

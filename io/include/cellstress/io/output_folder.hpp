@@ -21,10 +21,14 @@
 // SIGHUP (the signal then ends the program as usual). After a SIGKILL the
 // staged folder stays until the next OutputFolder on the same target.
 //
-// Errors are std::runtime_error naming target. Needs a file system with
-// RENAME_EXCHANGE (Linux ext4, xfs, btrfs, tmpfs; not NFS) once the target
-// exists. An entry another process adds to target while commit() runs may
-// be lost.
+// On a file system without RENAME_EXCHANGE (NFS) the swap takes two
+// renames: the earlier output steps aside to .NAME.replaced-PID, then the
+// new one moves in. Between the two, target is absent (never mixed); a run
+// that ends there leaves the earlier output aside, and the next
+// OutputFolder on that target puts it back.
+//
+// Errors are std::runtime_error naming target. An entry another process
+// adds to target while commit() runs may be lost.
 
 #include <string>
 
