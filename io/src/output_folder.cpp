@@ -109,8 +109,10 @@ void OutputFolder::commit() {
   std::error_code error;
   const bool replacing = fs::is_directory(target_, error);
   if (replacing) {
-    fs::permissions(staged_, fs::status(target_).permissions(), error);
-    for (const fs::directory_entry& entry : fs::directory_iterator(target_)) {
+    fs::permissions(staged_, fs::status(target_, error).permissions(), error);
+    fs::directory_iterator entries(target_, error), end;
+    for (; !error && entries != end; entries.increment(error)) {
+      const fs::directory_entry& entry = *entries;
       const std::string name = entry.path().filename().string();
       const fs::path staged_entry = fs::path(staged_) / name;
       if (fs::exists(fs::symlink_status(staged_entry)) || is_stale_file_temporary(name)) continue;
@@ -119,6 +121,7 @@ void OutputFolder::commit() {
                error);
       if (error) throw std::runtime_error(target_ + ": cannot keep " + name + " of the earlier folder: " + error.message());
     }
+    if (error) throw std::runtime_error(target_ + ": cannot read the earlier folder: " + error.message());
   }
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(staged_))
     if (entry.is_directory() && !entry.is_symlink()) sync_folder(entry.path().string(), target_);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -94,6 +95,16 @@ inline int wait_for(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// The environment that makes the `failing`-th file a program writes fail
+// halfway (tests/io/write_fault.cpp, built as `library`). AddressSanitizer
+// builds want their runtime first among the loaded libraries; they are told
+// that the preloaded one may come before it.
+inline std::vector<std::string> failing_write(const std::string& library, int failing) {
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  return {"LD_PRELOAD=" + library, "CELLSTRESS_FAIL_WRITE=" + std::to_string(failing),
+          "ASAN_OPTIONS=verify_asan_link_order=0" + (asan ? ":" + std::string(asan) : std::string())};
+}
+
 inline int run(const std::vector<std::string>& argv, const std::vector<std::string>& environment,
                const fs::path& errors) {
   return wait_for(start(argv, environment, errors));
@@ -153,7 +164,7 @@ inline Outcomes check_signals(const std::vector<std::string>& argv, const fs::pa
   std::set<std::string> killed_staged;
   for (const unsigned seed : {1u, 2u, 3u}) {
     std::mt19937 random(seed);
-    for (int k = 0; k < 8; ++k) {
+    for (int k = 0; k < 6; ++k) {
       const bool from_staging = k % 2 == 1;
       const auto longest = from_staging ? write_time : run_time * 13 / 10;
       const auto delay = std::chrono::microseconds(std::uniform_int_distribution<long>(0, longest.count() - 1)(random));

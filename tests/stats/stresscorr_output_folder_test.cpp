@@ -63,8 +63,7 @@ class StresscorrOutputFolder : public ::testing::Test {
 TEST_F(StresscorrOutputFolder, AWriteThatFailsAtEachOutputFileInTurnLeavesTheEarlierOutput) {
   int failing = 1;
   for (; failing < 100; ++failing) {
-    const int code = run(new_run_, {"LD_PRELOAD=" WRITE_FAULT_LIBRARY, "CELLSTRESS_FAIL_WRITE=" + std::to_string(failing)},
-                         errors_);
+    const int code = run(new_run_, failing_write(WRITE_FAULT_LIBRARY, failing), errors_);
     if (code == 0) break;  // fewer files than `failing`: nothing failed
     EXPECT_EQ(code, 1) << "write " << failing << ": " << read_text(errors_);
     EXPECT_NE(read_text(errors_).find("No space left on device"), std::string::npos) << read_text(errors_);
