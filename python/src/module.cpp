@@ -38,6 +38,7 @@
 #include "cellstress/io/cell_tables.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
+#include "cellstress/io/output_folder.hpp"
 #include "cellstress/io/read_packing.hpp"
 #include "cellstress/mechanics/box.hpp"
 #include "cellstress/solver/compression.hpp"
@@ -274,8 +275,19 @@ CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, s
   py::gil_scoped_release release;
   const geometry::CellDecomposition decomposition = geometry::analyse_packing(packing, options);
   const io::CellTablesSource source = geometry::cell_tables_source(packing, decomposition);
-  if (output) io::write_cell_tables(*output, source);
-  if (svg) geometry::write_svg(packing, decomposition, *svg, fill);
+  // As the program: the folder is one unit, with an SVG inside it (docs/cell-tables.md).
+  if (output) {
+    io::OutputFolder folder(*output);
+    io::write_cell_tables(folder.path(), source);
+    if (svg) {
+      const std::filesystem::path svg_path = folder.staged_path_of(*svg);
+      if (svg_path != *svg) std::filesystem::create_directories(svg_path.parent_path());
+      geometry::write_svg(packing, decomposition, svg_path.string(), fill);
+    }
+    folder.commit();
+  } else if (svg) {
+    geometry::write_svg(packing, decomposition, *svg, fill);
+  }
   CellTablesHolder out;
   out.tables.cells = fill_rows(source.n_cells, source.cells);
   out.tables.discs = fill_rows(source.n_discs, source.discs);
