@@ -54,7 +54,7 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
 
 int run(int argc, char** argv) {
   std::string input, folder, contacts, contact_columns = io::default_contact_columns, force_on = "i";
-  std::string cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
+  std::string contact_law = "linear", cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
   double kn = 0, gap_tolerance = 0;
   int rattler_threshold = 2;
   po::options_description visible(
@@ -68,7 +68,11 @@ int run(int argc, char** argv) {
       ("contact-columns", po::value(&contact_columns),
        "i=COL,j=COL,fx=COL,fy=COL[,dx=COL,dy=COL]; a value may be a signed sum of columns")
       ("force-on", po::value(&force_on), "i|j: the atom the listed force acts on (default i)")
-      ("kn", po::value(&kn), "contacts from overlaps, normal force KN * overlap (positions only)")
+      ("kn", po::value(&kn),
+       "contacts from overlaps with normal stiffness KN (required for a packing of positions only)")
+      ("contact-law", po::value(&contact_law),
+       "linear|hertz: the force of an overlap delta, KN delta or KN delta sqrt(delta R), R = ri rj/(ri + rj) "
+       "(LAMMPS's gran/hertz/history at rest; default linear)")
       ("rattler-threshold", po::value(&rattler_threshold), "discs with fewer contacts are rattlers (default 2)")
       ("cell-stress", po::value(&cell_stress), "discs|boundary (default discs)")
       ("disc-weighting", po::value(&disc_weighting),
@@ -99,6 +103,9 @@ int run(int argc, char** argv) {
     options.contacts_from_overlaps = true;
     options.kn = kn;
   }
+  options.contact_law = pick<mechanics::OverlapLaw>(
+      "contact-law", contact_law, {{"linear", mechanics::OverlapLaw::linear}, {"hertz", mechanics::OverlapLaw::hertz}});
+  if (vm.count("contact-law") && !vm.count("kn")) throw UsageError("--contact-law needs --kn, its stiffness");
   if (vm.count("gap-tolerance")) {
     if (!(gap_tolerance >= 0)) throw UsageError("--gap-tolerance must be >= 0");
     options.gap_tolerance = gap_tolerance;

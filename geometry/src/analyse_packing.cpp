@@ -43,7 +43,10 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   out.network = build_contact_network(packing, options);
   const ContactNetwork& net = out.network;
   if (net.from_overlaps)
-    out.notes.push_back("contacts from overlaps, normal force kn * overlap with kn = " + format_number(options.kn) +
+    out.notes.push_back(std::string("contacts from overlaps, normal force ") +
+                        (options.contact_law == mechanics::OverlapLaw::hertz ? "kn delta sqrt(delta R) (Hertz)"
+                                                                             : "kn delta (linear)") +
+                        " with kn = " + format_number(net.kn) +
                         (packing.has_forces ? " (listed contacts ignored)" : " (the packing carries no forces)"));
   if (net.n_small_gaps > 0)
     out.notes.push_back(std::to_string(net.n_small_gaps) + " listed contacts accepted with a gap below the tolerance " +

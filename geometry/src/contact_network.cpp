@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <tuple>
 
@@ -100,7 +101,7 @@ ContactNetwork listed_contacts(const io::Packing& p, double gap_tolerance) {
 
 // Every overlapping pair at every image, by a periodic cell grid whose cells
 // are at least one maximal contact distance wide.
-ContactNetwork overlap_contacts(const io::Packing& p, double kn) {
+ContactNetwork overlap_contacts(const io::Packing& p, mechanics::OverlapLaw law, double kn) {
   ContactNetwork net;
   net.from_overlaps = true;
   const std::size_t n = p.discs.size();
@@ -128,11 +129,25 @@ ContactNetwork overlap_contacts(const io::Packing& p, double kn) {
       e.image = image;
       e.branch = d;
       e.overlap = g.overlap;
-      e.force = -kn * e.overlap / g.distance * d;
+      e.force = -mechanics::overlap_normal_force(law, kn, e.overlap, ri, rj) / g.distance * d;
       net.edges.push_back(e);
     });
   }
   return net;
+}
+
+// The stiffness of the overlaps: the option, else the packing's own.
+double overlap_stiffness(const io::Packing& packing, const Options& options) {
+  if (options.kn) return *options.kn;
+  if (const std::string* text = io::find_metadata(packing, "kn")) {
+    char* end = nullptr;
+    const double kn = std::strtod(text->c_str(), &end);
+    if (end == text->c_str() + text->size() && kn > 0 && std::isfinite(kn)) return kn;
+    throw io::InputError(packing.source, "meta kn '" + *text + "' is not a positive number");
+  }
+  throw io::InputError(packing.source,
+                       "the packing has positions only (no contact forces) and states no stiffness (meta kn): give "
+                       "it (cellify --kn K, with --contact-law linear|hertz) to take the forces from the overlaps");
 }
 
 }  // namespace
@@ -149,9 +164,11 @@ std::vector<mechanics::DiscPair> disc_pairs(const std::vector<ContactEdge>& edge
 
 ContactNetwork build_contact_network(const io::Packing& packing, const Options& options) {
   if (options.contacts_from_overlaps || !packing.has_forces) {
-    if (!(options.kn > 0) || !std::isfinite(options.kn))
-      throw std::invalid_argument("kn must be a positive finite number");
-    return overlap_contacts(packing, options.kn);
+    const double kn = overlap_stiffness(packing, options);
+    if (!(kn > 0) || !std::isfinite(kn)) throw std::invalid_argument("kn must be a positive finite number");
+    ContactNetwork net = overlap_contacts(packing, options.contact_law, kn);
+    net.kn = kn;
+    return net;
   }
   double mean_radius = 0;
   for (const io::Disc& d : packing.discs) mean_radius += d.r;

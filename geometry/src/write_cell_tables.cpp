@@ -148,7 +148,10 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   s.cell_stress = d.options.cell_stress == CellStress::discs ? "discs" : "boundary";
   s.disc_weighting = d.options.disc_weighting == DiscWeighting::distinct ? "distinct" : "per_occurrence";
   s.contacts_from = d.network.from_overlaps ? "overlaps" : "listed";
-  if (d.network.from_overlaps) s.kn = d.options.kn;
+  if (d.network.from_overlaps) {
+    s.kn = d.network.kn;
+    s.contact_law = d.options.contact_law == mechanics::OverlapLaw::hertz ? "hertz" : "linear";
+  }
   else s.gap_tolerance = d.network.gap_tolerance;
   s.n_small_gaps = d.network.n_small_gaps;
   s.n_nonrepulsive_dropped = d.network.n_nonrepulsive_dropped;

@@ -302,6 +302,7 @@ Json summary_json(const CellSummary& s) {
   j["disc_weighting"] = s.disc_weighting;
   j["contacts_from"] = s.contacts_from;
   if (s.kn) j["kn"] = *s.kn;
+  if (s.contact_law) j["contact_law"] = *s.contact_law;
   if (s.gap_tolerance) j["gap_tolerance"] = *s.gap_tolerance;
   j["n_small_gaps"] = s.n_small_gaps;
   j["n_nonrepulsive_dropped"] = s.n_nonrepulsive_dropped;
@@ -602,6 +603,7 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
   keys.text("disc_weighting", s.disc_weighting);
   keys.text("contacts_from", s.contacts_from);
   keys.number("kn", s.kn);
+  if (const Json* v = keys.find("contact_law")) s.contact_law = keys.as_text(*v, "contact_law");
   keys.number("gap_tolerance", s.gap_tolerance);
   keys.integer("n_small_gaps", s.n_small_gaps);
   keys.integer("n_nonrepulsive_dropped", s.n_nonrepulsive_dropped);

@@ -139,6 +139,30 @@ TEST(CellifyApp, BadInputExitsTwoAndWritesNoTable) {
   EXPECT_EQ(run_cellify(handmade + "/no_such_file.packing -o " + fresh_folder("missing").string()), 2);
 }
 
+TEST(CellifyApp, PositionsOnlyWithoutKnExitsTwoNamingTheFileAndTheOption) {
+  const fs::path out = fresh_folder("positions_only");
+  const std::string atoms = std::string(CELLSTRESS_HANDMADE_DIR) + "/../lammps/discs.atoms";
+  const fs::path log = out.string() + ".log";
+  const std::string command = std::string(CELLIFY_PROGRAM) + " " + atoms + " -o " + out.string() + " >" +
+                              log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  std::ifstream in(log);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message.find("discs.atoms"), std::string::npos) << message;
+  EXPECT_NE(message.find("--kn"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(out / "cells.csv"));
+  // With a stiffness and either law it runs; the summary records the law.
+  for (const char* law : {"linear", "hertz"}) {
+    const fs::path folder = fresh_folder(std::string("positions_") + law);
+    ASSERT_EQ(run_cellify(atoms + " --kn 1e7 --contact-law " + law + " -o " + folder.string()), 0) << law;
+    std::ifstream summary(folder / "summary.json");
+    const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(std::string("\"contact_law\": \"") + law + "\""), std::string::npos) << text;
+  }
+  EXPECT_EQ(run_cellify(atoms + " --contact-law hertz -o " + out.string()), 2);  // a law needs its stiffness
+}
+
 TEST(CellifyApp, BadUsageExitsTwo) {
   const std::string out = " -o " + fresh_folder("usage").string();
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing"), 2);  // no -o

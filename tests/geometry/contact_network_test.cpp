@@ -118,6 +118,46 @@ TEST(ListedContacts, OverlapsOptionIgnoresTheListedContacts) {
   EXPECT_NEAR(net.edges[0].force.x(), -1.0, 1e-12);  // kn * overlap = 100 * 0.01, pushing disc 1 left
 }
 
+TEST(OverlapContacts, HertzGivesKnDeltaSqrtDeltaRAlongTheLineOfCentres) {
+  // Three discs in a row across a box 5.97 wide: r = 1, 1, 0.5 at x = 0, 1.99, 3.48. Overlaps: 0.01 (1-2),
+  // 0.01 (2-3), and 3-1 through the box edge: 5.97 - 3.48 = 2.49 apart, overlap 1.5 - 2.49 < 0: none.
+  io::Packing p;
+  p.source = "ring.packing";
+  p.lx = 5.97;
+  p.ly = 10;
+  for (const auto& [x, r] : std::vector<std::pair<double, double>>{{0, 1}, {1.99, 1}, {3.48, 0.5}}) {
+    io::Disc d;
+    d.id = static_cast<std::int64_t>(p.discs.size()) + 1;
+    d.x = x;
+    d.y = 5;
+    d.r = r;
+    p.discs.push_back(d);
+  }
+  Options options;
+  options.kn = 1e4;
+  options.contact_law = mechanics::OverlapLaw::hertz;
+  const ContactNetwork net = build_contact_network(p, options);
+  ASSERT_EQ(net.edges.size(), 2u);
+  for (const ContactEdge& e : net.edges) {
+    const double ri = p.discs[e.i].r, rj = p.discs[e.j].r, delta = 0.01;
+    EXPECT_NEAR(e.overlap, delta, 1e-12);
+    // The force on i points from j to i (repulsion), |f| = kn delta sqrt(delta ri rj / (ri + rj)).
+    EXPECT_NEAR(-e.force.x(), 1e4 * delta * std::sqrt(delta * ri * rj / (ri + rj)), 1e-9);
+    EXPECT_EQ(e.force.y(), 0.0);
+  }
+}
+
+TEST(OverlapContacts, PositionsOnlyWithoutAStiffnessAreRefusedNamingTheFile) {
+  io::Packing p = testing::hexagonal_lattice(6, 4, 0.99, 0.5);
+  p.source = "positions.packing";
+  p.metadata.clear();  // no meta kn
+  EXPECT_NE(error_of(p).find("positions.packing: the packing has positions only"), std::string::npos) << error_of(p);
+  EXPECT_NE(error_of(p).find("--kn"), std::string::npos);
+  p.metadata.emplace_back("kn", "stiff");
+  EXPECT_NE(error_of(p).find("positions.packing: meta kn 'stiff' is not a positive number"), std::string::npos)
+      << error_of(p);
+}
+
 TEST(ListedContacts, ForcesOnTheWrongDiscLeaveNoBackboneAndSaySo) {
   // The hexagonal lattice with its overlap forces listed, reversed: as if
   // the force acted on j, not i.
@@ -148,6 +188,7 @@ TEST(Planarity, CrossingOverlapsNameTheDiscs) {
   // Square of side 1 with radius 0.75: the diagonals overlap too and cross.
   io::Packing p;
   p.source = "square4.packing";
+  p.metadata.emplace_back("kn", "1");
   p.lx = p.ly = 10;
   p.discs = {io::Disc{10, 4, 4, 0.75}, io::Disc{11, 5, 4, 0.75}, io::Disc{12, 5, 5, 0.75}, io::Disc{13, 4, 5, 0.75}};
   try {
@@ -165,6 +206,7 @@ TEST(Planarity, CollinearContactsAreAnError) {
   // Three discs on a line, the outer pair overlapping through the middle one.
   io::Packing p;
   p.source = "line.packing";
+  p.metadata.emplace_back("kn", "1");
   p.lx = p.ly = 20;
   p.discs = {io::Disc{1, 5, 5, 1.6}, io::Disc{2, 6.5, 5, 1.6}, io::Disc{3, 8, 5, 1.6}, io::Disc{4, 6.5, 6.5, 1.6}};
   try {

@@ -281,6 +281,7 @@ TEST(ShiftedLattice, DiscsStraddlingTheBoundaryChangeNothing) {
 
 io::Packing single_disc(double lx, double ly) {
   io::Packing p;
+  p.metadata.emplace_back("kn", "1");
   p.lx = lx;
   p.ly = ly;
   p.discs.push_back(io::Disc{7, lx / 3, ly / 4, 0.5});
@@ -326,6 +327,7 @@ TEST(SelfContact, TouchingOnlyAlongXLeavesTwoNonContractibleFaces) {
 TEST(Cluster, ABackboneThatDoesNotWrapTheBoxHasAnOuterFace) {
   // A disc and its six neighbours, alone in a large box.
   io::Packing p;
+  p.metadata.emplace_back("kn", "1");
   p.lx = p.ly = 20;
   p.discs.push_back(io::Disc{0, 10, 10, 0.5});
   for (int k = 0; k < 6; ++k)
@@ -397,6 +399,7 @@ TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
 
 TEST(TwoImages, TwoDiscsTouchingThroughTwoImagesHaveTwoEdges) {
   io::Packing p;
+  p.metadata.emplace_back("kn", "1");
   p.lx = 2 * 0.99;
   p.ly = 3;
   p.discs.push_back(io::Disc{0, 0.2, 1.0, 0.5});

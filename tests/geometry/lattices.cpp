@@ -7,6 +7,14 @@
 namespace cellstress::testing {
 namespace {
 
+// A packing of positions only whose overlaps carry the force kn * delta with
+// kn = 1, as the hand-made files of data/handmade state it.
+io::Packing unit_stiffness_packing() {
+  io::Packing p;
+  p.metadata.emplace_back("kn", "1");
+  return p;
+}
+
 void add_disc(io::Packing& p, double x, double y, double r) {
   io::Disc d;
   d.id = static_cast<std::int64_t>(p.discs.size());
@@ -21,7 +29,7 @@ void add_disc(io::Packing& p, double x, double y, double r) {
 }  // namespace
 
 io::Packing hexagonal_lattice(int nx, int ny, double a, double r, double shift_x, double shift_y) {
-  io::Packing p;
+  io::Packing p = unit_stiffness_packing();
   const double row = a * std::sqrt(3.0) / 2;
   p.lx = nx * a;
   p.ly = ny * row;
@@ -31,7 +39,7 @@ io::Packing hexagonal_lattice(int nx, int ny, double a, double r, double shift_x
 }
 
 io::Packing square_lattice(int nx, int ny, double a, double r) {
-  io::Packing p;
+  io::Packing p = unit_stiffness_packing();
   p.lx = nx * a;
   p.ly = ny * a;
   for (int j = 0; j < ny; ++j)
@@ -40,7 +48,7 @@ io::Packing square_lattice(int nx, int ny, double a, double r) {
 }
 
 io::Packing centred_rectangular_lattice(int nx, int ny, double b, double c, double r) {
-  io::Packing p;
+  io::Packing p = unit_stiffness_packing();
   p.lx = nx * b;
   p.ly = ny * c;
   for (int j = 0; j < ny; ++j)
@@ -49,7 +57,7 @@ io::Packing centred_rectangular_lattice(int nx, int ny, double b, double c, doub
 }
 
 io::Packing square_triangle_tiling(int nx, int periods, double a, double r) {
-  io::Packing p;
+  io::Packing p = unit_stiffness_packing();
   const double h = a * std::sqrt(3.0) / 2;
   p.lx = nx * a;
   p.ly = periods * (2 * a + 2 * h);
@@ -66,7 +74,7 @@ io::Packing square_triangle_tiling(int nx, int periods, double a, double r) {
 io::Packing jittered_packing(int nx, int ny, double jitter, double r_min, double r_max, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> offset(-jitter, jitter), radius(r_min, r_max);
-  io::Packing p;
+  io::Packing p = unit_stiffness_packing();
   const double row = std::sqrt(3.0) / 2;
   p.lx = nx;
   p.ly = ny * row;

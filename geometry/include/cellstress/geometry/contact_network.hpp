@@ -8,8 +8,10 @@
 // forces and options.contacts_from_overlaps is false) each listed contact is
 // validated and kept when its normal force is repulsive; otherwise every
 // overlapping pair, at every periodic image, is found with a cell grid in
-// O(N) (mechanics::PeriodicCellGrid) and gets the force kn * overlap along
-// the line of centres.
+// O(N) (mechanics::PeriodicCellGrid) and gets the force of options.contact_law
+// along the line of centres (mechanics/overlap_force.hpp), with the stiffness
+// options.kn or else the packing's `meta kn`; a packing with neither is an
+// io::InputError.
 // Throws io::InputError (file and line of the contact) for a contact naming
 // a missing disc, a disc in contact with itself at the same image, coincident
 // centres, a contact listed twice, or a gap beyond the tolerance.
@@ -38,6 +40,7 @@ struct ContactEdge {
 struct ContactNetwork {
   std::vector<ContactEdge> edges;
   bool from_overlaps = false;
+  double kn = 0;                         // with from_overlaps: the stiffness used
   std::size_t n_small_gaps = 0;          // listed contacts accepted with a gap > 0
   std::size_t n_nonrepulsive_dropped = 0;  // listed contacts with fn <= 0, left out
   double gap_tolerance = 0;              // the tolerance applied

@@ -3,6 +3,8 @@
 
 #include <optional>
 
+#include "cellstress/mechanics/overlap_force.hpp"
+
 namespace cellstress::geometry {
 
 // Which tensor is a cell's stress (METHOD.md section 4).
@@ -26,11 +28,13 @@ enum class CellShape {
 };
 
 struct Options {
-  // Contacts from overlaps (fn = kn * overlap along the line of centres)
-  // instead of the listed contacts. Used as well whenever the packing
-  // carries no forces.
+  // Contacts from overlaps (the force of contact_law with stiffness kn along
+  // the line of centres, mechanics/overlap_force.hpp) instead of the listed
+  // contacts. Used as well whenever the packing carries no forces; kn is
+  // then required (there is no stiffness to assume: the stresses scale with it).
   bool contacts_from_overlaps = false;
-  double kn = 1.0;  // normal stiffness for contacts from overlaps; only ratios matter
+  std::optional<double> kn;
+  mechanics::OverlapLaw contact_law = mechanics::OverlapLaw::linear;
   // A listed contact whose gap |d| - (ri + rj) exceeds this is an error;
   // smaller gaps are accepted and counted. Unset: 1e-3 * mean radius.
   std::optional<double> gap_tolerance;

@@ -106,6 +106,7 @@ struct CellSummary {
   std::string cell_shape = "centres", cell_stress = "discs";
   std::string disc_weighting, contacts_from;
   std::optional<double> kn, gap_tolerance;  // kn with contacts from overlaps, gap_tolerance otherwise
+  std::optional<std::string> contact_law;   // with contacts from overlaps: linear or hertz
   std::size_t n_small_gaps = 0, n_nonrepulsive_dropped = 0;
   std::int64_t rattler_threshold = 0;
   std::map<std::int64_t, std::size_t> order_histogram;
