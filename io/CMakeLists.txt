@@ -11,8 +11,9 @@ add_library(cellstress_io
   src/csv.cpp
   src/number_text.cpp
   src/cell_tables.cpp
+  src/content_hash.cpp
 )
 target_include_directories(cellstress_io PUBLIC include)
 target_link_libraries(cellstress_io PUBLIC cellstress::mechanics cellstress_version Boost::headers
-  PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  PRIVATE cellstress_xxhash fmt::fmt-header-only nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 add_library(cellstress::io ALIAS cellstress_io)

@@ -7,6 +7,7 @@ add_executable(io_tests
   csv_test.cpp
   number_text_test.cpp
   cell_tables_test.cpp
+  content_hash_test.cpp
 )
 target_link_libraries(io_tests PRIVATE cellstress::io GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE CELLSTRESS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

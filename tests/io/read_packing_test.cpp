@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <tuple>
 
+#include "cellstress/io/content_hash.hpp"
 #include "input_error_matchers.hpp"
 
 #include <unistd.h>
@@ -35,6 +37,26 @@ TEST(ReadPackingFile, RecognisesALammpsAtomDumpAndReadsPositionsOnly) {
   EXPECT_EQ(p.discs.size(), 40u);
   EXPECT_FALSE(p.has_forces);
   EXPECT_TRUE(p.contacts.empty());
+}
+
+TEST(ReadPackingFile, RecordsTheContentHashOfEachFileRead) {
+  const auto hash_of_file = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return content_hash(in, path);
+  };
+  const std::string native = data_dir + "/samples/three_discs.packing";
+  const Packing p = read_packing_file(native, {});
+  EXPECT_EQ(p.source_hash, hash_of_file(native));
+  EXPECT_FALSE(p.contacts_source_hash);
+  ReadOptions options;
+  options.contacts_path = data_dir + "/lammps/discs.contacts";
+  const Packing lammps = read_packing_file(data_dir + "/lammps/discs.atoms", options);
+  EXPECT_EQ(lammps.source_hash, hash_of_file(data_dir + "/lammps/discs.atoms"));
+  EXPECT_EQ(lammps.contacts_source_hash, hash_of_file(options.contacts_path));
+  // One byte more (a trailing comment line) is another input.
+  std::ifstream in(native, std::ios::binary);
+  const std::string copy = write_temp("copy", std::string(std::istreambuf_iterator<char>(in), {}) + "# copy\n");
+  EXPECT_NE(read_packing_file(copy, {}).source_hash, p.source_hash);
 }
 
 TEST(ReadPackingFile, UnknownFormatEmptyAndMissingFiles) {

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,6 +43,9 @@ struct Contact {
 struct Packing {
   std::string source;  // file the packing was read from (for messages), "" if made in memory
   std::string contacts_source;  // file the contacts came from, when not `source`
+  // XXH3-64 of the bytes of `source` and of `contacts_source` (io::content_hash),
+  // set by read_packing_file: what tells one input from another.
+  std::optional<std::uint64_t> source_hash, contacts_source_hash;
   double lx = 0, ly = 0;
   std::vector<Disc> discs;
   std::vector<Contact> contacts;

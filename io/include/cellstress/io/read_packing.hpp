@@ -17,7 +17,8 @@ struct ReadOptions {
 
 // Opens `path` and recognises its format by the first line: native
 // ("cellstress-packing VERSION") or a LAMMPS dump ("ITEM: ..."). Reads it,
-// then the contacts file if options.contacts_path is set. Throws
+// then the contacts file if options.contacts_path is set, and records each
+// file's content hash (Packing::source_hash, contacts_source_hash). Throws
 // InputError for unreadable files, unknown formats, bad contact columns
 // (naming the contacts file) and every problem the readers find.
 Packing read_packing_file(const std::string& path, const ReadOptions& options);
