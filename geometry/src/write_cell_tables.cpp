@@ -122,6 +122,11 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   io::CellSummary s;
   s.program_version = cellstress::version;
   s.input = p.source;
+  s.input_hash = p.source_hash;
+  if (!p.contacts_source.empty()) {
+    s.contacts_input = p.contacts_source;
+    s.contacts_input_hash = p.contacts_source_hash;
+  }
   if (const std::string* v = io::find_metadata(p, "protocol")) s.protocol = *v;
   if (const std::string* v = io::find_metadata(p, "mu")) s.mu = metadata_value<double>(*v);
   if (const std::string* v = io::find_metadata(p, "seed")) s.seed = metadata_value<std::int64_t>(*v);

@@ -1,6 +1,7 @@
 #include "cellstress/io/cell_tables.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -8,11 +9,11 @@
 #include <future>
 #include <iterator>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "cellstress/io/atomic_file.hpp"
+#include "cellstress/io/content_hash.hpp"
 #include "cellstress/io/csv.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/number_text.hpp"
@@ -26,6 +27,9 @@ namespace fs = std::filesystem;
 
 enum class Type { integer, number, flag, list };
 
+// The values a number column may hold besides nan (cell_tables.hpp).
+enum class Domain { any, stress_ratio, axial_angle, angle_difference };
+
 template <class Row>
 struct Column {
   std::string_view name;
@@ -33,6 +37,7 @@ struct Column {
   std::int64_t Row::*integer = nullptr;
   double Row::*number = nullptr;
   bool Row::*flag = nullptr;
+  Domain domain = Domain::any;
   // A variant column usually repeats the chosen one (same double): the
   // writer copies that column's text instead of formatting it again.
   double Row::*same_as = nullptr;
@@ -40,15 +45,16 @@ struct Column {
 
 template <class Row>
 constexpr Column<Row> integer_column(std::string_view name, std::int64_t Row::*field) {
-  return {name, Type::integer, field, nullptr, nullptr, nullptr};
+  return {name, Type::integer, field, nullptr, nullptr, Domain::any, nullptr};
 }
 template <class Row>
-constexpr Column<Row> number_column(std::string_view name, double Row::*field, double Row::*same_as = nullptr) {
-  return {name, Type::number, nullptr, field, nullptr, same_as};
+constexpr Column<Row> number_column(std::string_view name, double Row::*field, Domain domain = Domain::any,
+                                    double Row::*same_as = nullptr) {
+  return {name, Type::number, nullptr, field, nullptr, domain, same_as};
 }
 template <class Row>
 constexpr Column<Row> flag_column(std::string_view name, bool Row::*field) {
-  return {name, Type::flag, nullptr, nullptr, field, nullptr};
+  return {name, Type::flag, nullptr, nullptr, field, Domain::any, nullptr};
 }
 
 using C = CellRow;
@@ -59,7 +65,7 @@ constexpr Column<CellRow> cell_columns[] = {
     number_column("cy", &C::cy),
     number_column("area", &C::area),
     number_column("aspect", &C::aspect),
-    number_column("theta_c", &C::theta_c),
+    number_column("theta_c", &C::theta_c, Domain::axial_angle),
     number_column("sxx", &C::sxx),
     number_column("sxy", &C::sxy),
     number_column("syy", &C::syy),
@@ -67,20 +73,20 @@ constexpr Column<CellRow> cell_columns[] = {
     number_column("s2", &C::s2),
     number_column("p", &C::p),
     number_column("q", &C::q),
-    number_column("h", &C::h),
-    number_column("theta_s", &C::theta_s),
-    number_column("dtheta", &C::dtheta),
+    number_column("h", &C::h, Domain::stress_ratio),
+    number_column("theta_s", &C::theta_s, Domain::axial_angle),
+    number_column("dtheta", &C::dtheta, Domain::angle_difference),
     number_column("tau_over_p", &C::tau_over_p),
     flag_column("simple", &C::simple),
     flag_column("contractible", &C::contractible),
-    number_column("theta_c_centres", &C::theta_c_centres, &C::theta_c),
-    number_column("aspect_centres", &C::aspect_centres, &C::aspect),
-    number_column("theta_c_contacts", &C::theta_c_contacts, &C::theta_c),
-    number_column("aspect_contacts", &C::aspect_contacts, &C::aspect),
-    number_column("theta_s_discs", &C::theta_s_discs, &C::theta_s),
-    number_column("h_discs", &C::h_discs, &C::h),
-    number_column("theta_s_boundary", &C::theta_s_boundary, &C::theta_s),
-    number_column("h_boundary", &C::h_boundary, &C::h),
+    number_column("theta_c_centres", &C::theta_c_centres, Domain::axial_angle, &C::theta_c),
+    number_column("aspect_centres", &C::aspect_centres, Domain::any, &C::aspect),
+    number_column("theta_c_contacts", &C::theta_c_contacts, Domain::axial_angle, &C::theta_c),
+    number_column("aspect_contacts", &C::aspect_contacts, Domain::any, &C::aspect),
+    number_column("theta_s_discs", &C::theta_s_discs, Domain::axial_angle, &C::theta_s),
+    number_column("h_discs", &C::h_discs, Domain::stress_ratio, &C::h),
+    number_column("theta_s_boundary", &C::theta_s_boundary, Domain::axial_angle, &C::theta_s),
+    number_column("h_boundary", &C::h_boundary, Domain::stress_ratio, &C::h),
     {"discs", Type::list},
 };
 
@@ -233,11 +239,17 @@ void format(RowText& text, const Row& row) {
 // Rounds of a few blocks of rows are filled and formatted in parallel, then
 // written in order, so the file is the same for any number of threads. (A
 // round per few blocks rather than a hand over per block: threads that
-// wait for a busy core cost less.)
+// wait for a busy core cost less.) Returns the table's record: the bytes
+// are hashed as they go to the file.
 template <class Row>
-void write_table(AtomicFile& file, std::string_view header, std::size_t n_rows, const RowSource<Row>& source) {
+TableRecord write_table(AtomicFile& file, std::string_view header, std::size_t n_rows, const RowSource<Row>& source) {
   constexpr std::size_t rows_per_block = 1024, blocks_per_round = 8;
-  file.write(header);
+  ContentHash hash;
+  const auto write = [&](std::string_view bytes) {
+    file.write(bytes);
+    hash.add(bytes);
+  };
+  write(header);
   std::vector<RowText> texts(blocks_per_round);
   std::vector<std::vector<Row>> rows(blocks_per_round);
   for (std::size_t round = 0; round < n_rows; round += rows_per_block * blocks_per_round) {
@@ -254,8 +266,9 @@ void write_table(AtomicFile& file, std::string_view header, std::size_t n_rows, 
       text.clear();
       for (const Row& row : block) format(text, row);
     }
-    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) file.write(texts[static_cast<std::size_t>(b)].text());
+    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) write(texts[static_cast<std::size_t>(b)].text());
   }
+  return {n_rows, hash.value()};
 }
 
 template <class Row, std::size_t N>
@@ -269,12 +282,36 @@ using Json = nlohmann::ordered_json;
 
 Json stress_json(const StressComponents& s) { return {{"xx", s.xx}, {"xy", s.xy}, {"yy", s.yy}}; }
 
+// The summary's keys of the hashes, and of a table's record.
+constexpr const char* input_hash_key = "input_xxh3_64";
+constexpr const char* contacts_input_hash_key = "contacts_input_xxh3_64";
+constexpr const char* tables_key = "tables";
+constexpr const char* rows_key = "rows";
+constexpr const char* hash_key = "xxh3_64";
+
+// The tables in the order the summary lists them.
+constexpr std::array<std::pair<std::string_view, TableRecord TableRecords::*>, 3> table_records{{
+    {cells_file, &TableRecords::cells},
+    {discs_file, &TableRecords::discs},
+    {cell_neighbours_file, &TableRecords::cell_neighbours},
+}};
+
 Json summary_json(const CellSummary& s) {
   Json j;
   j["format"] = "cellstress-cells";
   j["format_version"] = cell_tables_format_version;
   j["program_version"] = s.program_version;
   j["input"] = s.input;
+  if (s.input_hash) j[input_hash_key] = hash_text(*s.input_hash);
+  if (s.contacts_input) j["contacts_input"] = *s.contacts_input;
+  if (s.contacts_input_hash) j[contacts_input_hash_key] = hash_text(*s.contacts_input_hash);
+  if (s.tables) {
+    Json& tables = j[tables_key];
+    for (const auto& [file, member] : table_records) {
+      const TableRecord& record = (*s.tables).*member;
+      tables[std::string(file)] = {{rows_key, record.rows}, {hash_key, hash_text(record.hash)}};
+    }
+  }
   if (s.protocol) j["protocol"] = *s.protocol;
   if (s.mu) std::visit([&](const auto& v) { j["mu"] = v; }, *s.mu);
   if (s.seed) std::visit([&](const auto& v) { j["seed"] = v; }, *s.seed);
@@ -319,6 +356,32 @@ Json summary_json(const CellSummary& s) {
 
 // ---- Reading --------------------------------------------------------------
 
+bool in_domain(double x, Domain domain) {
+  if (std::isnan(x)) return true;  // undefined, as the writer spells it
+  switch (domain) {
+    case Domain::any: return true;
+    case Domain::stress_ratio: return x >= 0 && x <= 1 + cell_h_round_off;
+    case Domain::axial_angle: return x >= 0 && x < M_PI;
+    case Domain::angle_difference: return x >= -M_PI / 2 && x < M_PI / 2;
+  }
+  return true;
+}
+
+const char* domain_text(Domain domain) {
+  switch (domain) {
+    case Domain::any: return "any number";
+    case Domain::stress_ratio: return "[0, 1] (h = q/p, nan where p <= 0)";
+    case Domain::axial_angle: return "[0, pi) (nan where isotropic)";
+    case Domain::angle_difference: return "[-pi/2, pi/2) (nan where an angle is)";
+  }
+  return "";
+}
+
+std::string number_text(double x) {
+  char text[number_text_room];
+  return {text, write_shortest(text, x)};
+}
+
 // The columns named in `wanted` (all when it is empty, and always those in `always`).
 template <class Row, std::size_t N>
 std::vector<const Column<Row>*> selected(const Column<Row> (&columns)[N], const std::vector<std::string_view>& wanted,
@@ -346,7 +409,13 @@ std::vector<Row> rows_of(const CsvTable& table, const std::vector<const Column<R
     switch (column.type) {
       case Type::number: {
         const auto values = table.numbers(name);
-        for (std::size_t r = 0; r < rows.size(); ++r) rows[r].*column.number = values[r];
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+          if (!in_domain(values[r], column.domain))
+            throw InputError(table.source(), table.line_of_row(r),
+                             "column '" + name + "': " + number_text(values[r]) + " is outside " +
+                                 domain_text(column.domain));
+          rows[r].*column.number = values[r];
+        }
         break;
       }
       case Type::integer: {
@@ -390,22 +459,57 @@ std::vector<Row> rows_of(const CsvTable& table, const std::vector<const Column<R
 
 std::string read_file(const std::string& path) {
   if (!fs::exists(path)) throw InputError(path, "missing file (is this a cellify output folder?)");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(path, "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  const std::streamoff size = in.tellg();
+  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
+  in.seekg(0);
+  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) throw InputError(path, "cannot read file");
+  return text;
 }
 
-CsvTable read_table(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path, "missing file (is this a cellify output folder?)");
-  return CsvTable::read(path);
+// A table and the content hash of its bytes.
+struct HashedTable {
+  CsvTable table;
+  std::uint64_t hash = 0;
+};
+
+HashedTable read_table(const std::string& path) {
+  std::string text = read_file(path);
+  const std::uint64_t hash = content_hash(text);
+  return {CsvTable::parse(std::move(text), path), hash};
+}
+
+// A table of a folder whose summary records the tables must be the one it
+// records: a table cut at a row boundary has other rows, one edited or
+// copied from another run another hash.
+void check_record(const HashedTable& read, const TableRecord& record, const std::string& summary_path) {
+  const std::string& path = read.table.source();
+  if (read.table.rows() != record.rows)
+    throw InputError(path, std::to_string(read.table.rows()) + " rows, but " + summary_path + " records " +
+                               std::to_string(record.rows) +
+                               ": the table was cut short or changed, or is not from the cellify run of that summary");
+  if (read.hash != record.hash)
+    throw InputError(path, "content hash (XXH3-64) " + hash_text(read.hash) + ", but " + summary_path + " records " +
+                               hash_text(record.hash) +
+                               ": the table was changed, or is not from the cellify run of that summary");
 }
 
 // cellify writes a folder only for a non-empty backbone: there is a cell.
 std::vector<CellRow> cells_of(const CsvTable& table, const std::vector<std::string_view>& wanted) {
   if (table.rows() == 0) throw InputError(table.source(), "no cells");
-  std::vector<CellRow> rows = rows_of(table, selected(cell_columns, wanted, {"cell", "order"}));
+  const auto columns = selected(cell_columns, wanted, {"cell", "order"});
+  std::vector<CellRow> rows = rows_of(table, columns);
+  const auto has = [&](std::string_view name) {
+    return std::any_of(columns.begin(), columns.end(), [&](const Column<CellRow>* c) { return c->name == name; });
+  };
+  // cellify marks a face contractible only when its area is > 0.
+  if (has("area") && has("contractible"))
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      if (rows[r].contractible && !(rows[r].area > 0))
+        throw InputError(table.source(), table.line_of_row(r),
+                         "column 'area': " + number_text(rows[r].area) +
+                             " for a contractible cell (contractible 1 needs area > 0)");
   std::vector<char> seen(rows.size(), 0);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::int64_t id = rows[r].cell;
@@ -467,6 +571,14 @@ class SummaryKeys {
     if (!v.is_string()) throw InputError(source_, "key '" + key + "': not a string");
     return v.get<std::string>();
   }
+  std::uint64_t as_hash(const Json& v, const std::string& key) const {
+    const std::optional<std::uint64_t> hash = v.is_string() ? parse_hash_text(v.get<std::string>()) : std::nullopt;
+    if (!hash) throw InputError(source_, "key '" + key + "': not a hash (16 lowercase hex digits)");
+    return *hash;
+  }
+  void hash(const std::string& key, std::optional<std::uint64_t>& to) const {
+    if (const Json* v = find(key)) to = as_hash(*v, key);
+  }
   StressComponents as_stress(const Json& v, const std::string& key) const {
     if (!v.is_object()) throw InputError(source_, "key '" + key + "': not an object {xx, xy, yy}");
     const SummaryKeys components(v, source_);
@@ -517,19 +629,22 @@ void write_cell_tables(const std::string& folder, const CellTablesSource& source
   const fs::path dir(folder);
   // Each table is committed (fsync, rename) in the background while the
   // next one is formatted; summary.json comes after all of them.
+  TableRecords records;
   AtomicFile cells((dir / cells_file).string());
-  write_table(cells, header_of(cell_columns), source.n_cells, source.cells);
+  records.cells = write_table(cells, header_of(cell_columns), source.n_cells, source.cells);
   std::future<void> cells_committed = std::async(std::launch::async, [&] { cells.commit(); });
   AtomicFile discs((dir / discs_file).string());
-  write_table(discs, header_of(disc_columns), source.n_discs, source.discs);
+  records.discs = write_table(discs, header_of(disc_columns), source.n_discs, source.discs);
   std::future<void> discs_committed = std::async(std::launch::async, [&] { discs.commit(); });
   AtomicFile neighbours((dir / cell_neighbours_file).string());
-  write_table(neighbours, header_of(neighbour_columns), source.n_neighbours, source.neighbours);
+  records.cell_neighbours = write_table(neighbours, header_of(neighbour_columns), source.n_neighbours, source.neighbours);
   neighbours.commit();
   cells_committed.get();
   discs_committed.get();
+  CellSummary summary_with_records = source.summary;
+  summary_with_records.tables = records;
   AtomicFile summary((dir / cell_summary_file).string());
-  summary.write(cell_summary_text(source.summary));
+  summary.write(cell_summary_text(summary_with_records));
   summary.commit();
 }
 
@@ -562,14 +677,35 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
   }
   if (!json.is_object() || !json.contains("format") || json["format"] != "cellstress-cells")
     throw InputError(source, "not a cellify summary (\"format\" is not \"cellstress-cells\")");
-  if (!json.contains("format_version") || json["format_version"] != cell_tables_format_version)
-    throw InputError(source, "unsupported format_version (this reader reads version " +
+  const auto version = json.find("format_version");
+  if (version == json.end() || !version->is_number_integer() || version->get<std::int64_t>() < 1 ||
+      version->get<std::int64_t>() > cell_tables_format_version)
+    throw InputError(source, "unsupported format_version (this reader reads versions 1 to " +
                                  std::to_string(cell_tables_format_version) + ")");
   const SummaryKeys keys(json, source);
   CellSummary s;
+  s.format_version = version->get<int>();
   s.system_stress = keys.as_stress(keys.require("system_stress"), "system_stress");
   keys.text("program_version", s.program_version);
   keys.text("input", s.input);
+  keys.hash(input_hash_key, s.input_hash);
+  if (const Json* v = keys.find("contacts_input")) s.contacts_input = keys.as_text(*v, "contacts_input");
+  keys.hash(contacts_input_hash_key, s.contacts_input_hash);
+  if (const Json* tables = keys.find(tables_key)) {
+    if (!tables->is_object()) throw InputError(source, std::string("key '") + tables_key + "': not an object");
+    const SummaryKeys table_keys(*tables, source);
+    TableRecords records;
+    for (const auto& [file, member] : table_records) {
+      const std::string key = std::string(tables_key) + "." + std::string(file);
+      const Json& entry = table_keys.require(std::string(file));
+      if (!entry.is_object()) throw InputError(source, "key '" + key + "': not an object {rows, xxh3_64}");
+      const SummaryKeys record_keys(entry, source);
+      TableRecord& record = records.*member;
+      record.rows = keys.as_integer<std::size_t>(record_keys.require(rows_key), key + "." + rows_key);
+      record.hash = keys.as_hash(record_keys.require(hash_key), key + "." + hash_key);
+    }
+    s.tables = records;
+  }
   if (const Json* v = keys.find("protocol")) s.protocol = keys.as_text(*v, "protocol");
   if (const Json* v = keys.find("mu")) {
     if (v->is_string()) s.mu = v->get<std::string>();
@@ -634,15 +770,32 @@ CellTables read_cell_tables(const std::string& folder, const CellTableColumns& c
   CellTables tables;
   const std::string summary_path = (dir / cell_summary_file).string();
   tables.summary = parse_cell_summary(read_file(summary_path), summary_path);
-  tables.cells = cells_of(read_table((dir / cells_file).string()), columns.cells);
-  const CsvTable neighbours = read_table((dir / cell_neighbours_file).string());
-  tables.neighbours = rows_of(neighbours, selected(neighbour_columns, {}));
+  const std::optional<TableRecords>& records = tables.summary.tables;
+  if (!records && tables.summary.format_version >= 2)
+    throw InputError(summary_path, std::string("missing key '") + tables_key + "' (format_version " +
+                                       std::to_string(tables.summary.format_version) +
+                                       " records each table's rows and content hash)");
+  if (!records)
+    tables.notes.push_back(summary_path + ": format_version " + std::to_string(tables.summary.format_version) +
+                           " records no row counts or content hashes: the tables were not checked against it");
+  const auto check = [&](const HashedTable& table, TableRecord TableRecords::*member) {
+    if (records) check_record(table, (*records).*member, summary_path);
+  };
+
+  const HashedTable cells = read_table((dir / cells_file).string());
+  tables.cells = cells_of(cells.table, columns.cells);
+  check(cells, &TableRecords::cells);
+  const HashedTable neighbours = read_table((dir / cell_neighbours_file).string());
+  tables.neighbours = rows_of(neighbours.table, selected(neighbour_columns, {}));
+  check(neighbours, &TableRecords::cell_neighbours);
   for (std::size_t r = 0; r < tables.neighbours.size(); ++r)
     for (const std::int64_t id : {tables.neighbours[r].cell_a, tables.neighbours[r].cell_b})
       if (id < 0 || id >= static_cast<std::int64_t>(tables.cells.size()))
-        throw InputError(neighbours.source(), neighbours.line_of_row(r),
+        throw InputError(neighbours.table.source(), neighbours.table.line_of_row(r),
                          "cell " + std::to_string(id) + " is not in cells.csv");
-  tables.discs = rows_of(read_table((dir / discs_file).string()), selected(disc_columns, columns.discs));
+  const HashedTable discs = read_table((dir / discs_file).string());
+  tables.discs = rows_of(discs.table, selected(disc_columns, columns.discs));
+  check(discs, &TableRecords::discs);
   return tables;
 }
 

@@ -1,26 +1,32 @@
 #pragma once
-// cell_tables: the cellify output folder, format version 1
+// cell_tables: the cellify output folder, format version 2
 // (docs/cell-tables.md): cells.csv, discs.csv, cell_neighbours.csv and
-// summary.json. The format's one owner: file names, column names and keys
-// are defined here (and in cell_tables.cpp's column tables) and nowhere else.
+// summary.json. The format's one owner: file names, column names, their
+// domains and summary keys are defined here (and in cell_tables.cpp's
+// column tables) and nowhere else.
 //
 // Writing: write_cell_tables(folder, source) takes the rows from the
 // caller block by block (formatted on the OpenMP threads, written in order:
-// the same bytes for any thread count) and the summary. Each file is
-// written atomically; summary.json comes last, so a folder with a
-// summary.json is complete. Reals take the shortest form that reads back
-// to the same double (io::write_shortest), NaN is `nan`, booleans 0/1.
-// Throws std::runtime_error naming the path when a file cannot be written.
+// the same bytes for any thread count) and the summary, to which it adds
+// each table's row count and content hash (XXH3-64 of its bytes, taken as
+// they are written). Each file is written atomically; summary.json comes
+// last, so a folder with a summary.json is complete. Reals take the
+// shortest form that reads back to the same double (io::write_shortest),
+// NaN is `nan`, booleans 0/1. Throws std::runtime_error naming the path
+// when a file cannot be written.
 //
 // Reading: read_cell_tables(folder), or parse_*(text, source) for one
 // file's text. Every problem is an io::InputError naming the file, the line
 // when one applies, and what is wrong (missing file or column, a field
-// that is not a number, a flag that is not 0/1, a cell id repeated or out
-// of range, a neighbour that is not a cell, a summary key of the wrong
-// type). Columns are looked up by name, so columns added later are
-// ignored. summary.json needs `format`, `format_version` and
-// `system_stress`; every other key is read when present (and checked),
-// left at its default otherwise.
+// that is not a number, a flag that is not 0/1, a value outside its
+// domain, a cell id repeated or out of range, a neighbour that is not a
+// cell, a summary key of the wrong type, a table whose row count or
+// content hash is not the one summary.json records). Columns are looked up
+// by name, so columns added later are ignored. summary.json needs
+// `format`, `format_version` (1 or 2) and `system_stress`; every other key
+// is read when present (and checked), left at its default otherwise.
+// A version 1 folder records no row counts or hashes: it is read without
+// those checks, and CellTables::notes says so.
 
 #include <array>
 #include <cmath>
@@ -42,7 +48,7 @@ inline constexpr std::string_view cells_file = "cells.csv";
 inline constexpr std::string_view discs_file = "discs.csv";
 inline constexpr std::string_view cell_neighbours_file = "cell_neighbours.csv";
 inline constexpr std::string_view cell_summary_file = "summary.json";
-inline constexpr int cell_tables_format_version = 1;
+inline constexpr int cell_tables_format_version = 2;  // what the writer writes; 1 still reads
 
 // The variants written side by side in cells.csv: theta_c_<shape> and
 // aspect_<shape>; theta_s_<stress> and h_<stress>.
@@ -85,6 +91,18 @@ struct NeighbourRow {
   std::int64_t cell_a = 0, cell_b = 0;
 };
 
+// A table's row count (the header not counted) and content hash, as
+// summary.json records them for a folder of version 2.
+struct TableRecord {
+  std::size_t rows = 0;
+  std::uint64_t hash = 0;  // io::content_hash of the file's bytes
+  bool operator==(const TableRecord& other) const { return rows == other.rows && hash == other.hash; }
+};
+
+struct TableRecords {
+  TableRecord cells, discs, cell_neighbours;
+};
+
 struct StressComponents {
   double xx = NAN, xy = NAN, yy = NAN;
 };
@@ -92,7 +110,16 @@ struct StressComponents {
 // summary.json, in the order its keys are written. Packing metadata that
 // does not read as a number stays text.
 struct CellSummary {
+  int format_version = cell_tables_format_version;  // as read; the writer writes cell_tables_format_version
   std::string program_version, input;
+  // Content hashes of the packing file `input` and of the contacts dump it
+  // was read with (LAMMPS input only): what tells one input from another.
+  std::optional<std::uint64_t> input_hash;
+  std::optional<std::string> contacts_input;
+  std::optional<std::uint64_t> contacts_input_hash;
+  // The tables' records: set by write_cell_tables (whatever the caller
+  // put here is replaced); absent in a version 1 summary.
+  std::optional<TableRecords> tables;
   std::optional<std::string> protocol;
   std::optional<std::variant<double, std::string>> mu;
   std::optional<std::variant<std::int64_t, std::string>> seed;
@@ -144,6 +171,7 @@ struct CellTables {
   std::vector<CellRow> cells;
   std::vector<DiscRow> discs;
   std::vector<NeighbourRow> neighbours;
+  std::vector<std::string> notes;  // what the reader could not check (a version 1 folder)
 };
 
 // Which columns of cells.csv and discs.csv to read: all (an empty list, the
@@ -156,12 +184,27 @@ struct CellTableColumns {
 };
 
 // Reads summary.json, cells.csv, cell_neighbours.csv and discs.csv (in that
-// order) and checks that every neighbour is a cell of cells.csv.
+// order), checks that every neighbour is a cell of cells.csv and, for a
+// version 2 folder, that each table has the row count and content hash
+// summary.json records (a table cut short, edited, or taken from another
+// run is refused, naming it).
 CellTables read_cell_tables(const std::string& folder, const CellTableColumns& columns = {});
 
 // One file's text, as if read from `source` (for messages). parse_cells_csv
 // checks that there is a cell, and that cell ids are distinct, in
-// 0..rows-1, of order >= 1.
+// 0..rows-1, of order >= 1. Every reader of cells.csv checks the domains
+// of the columns it reads (each value may also be nan, "undefined"):
+//   h, h_<stress>                  in [0, 1 + cell_h_round_off]
+//   theta_c*, theta_s*             in [0, pi)
+//   dtheta                         in [-pi/2, pi/2)
+//   area                           > 0 where contractible is 1 (with both read)
+// A value outside is an InputError naming the file, the line and the column.
+// h = q/p is at most 1 (sigma_2 >= 0) for a cell whose stress has no
+// tensile principal part; where sigma_2 is 0 in exact arithmetic the
+// eigenvalues' rounding can leave h a few ulps above 1. A larger h means a
+// tensile principal stress: not a cell of a repulsive packing.
+inline constexpr double cell_h_round_off = 1e-12;
+
 std::vector<CellRow> parse_cells_csv(std::string text, const std::string& source);
 std::vector<DiscRow> parse_discs_csv(std::string text, const std::string& source);
 std::vector<NeighbourRow> parse_cell_neighbours_csv(std::string text, const std::string& source);
