@@ -31,7 +31,8 @@ std::string format_mu(double mu) {
 CellFolder read_cell_folder(const std::string& dir) {
   // Only the columns used below: the others are not parsed.
   io::CellTableColumns columns;
-  columns.cells = {"contractible", "h", "theta_c", "theta_s", "dtheta", "tau_over_p"};
+  // area: checked (> 0) for contractible cells.
+  columns.cells = {"contractible", "area", "h", "theta_c", "theta_s", "dtheta", "tau_over_p"};
   for (const auto& shape : shape_definitions) columns.cells.push_back(io::theta_c_column(shape));
   for (const auto& stress : stress_definitions) columns.cells.push_back(io::theta_s_column(stress));
   columns.discs = {"z", "rattler"};
@@ -39,6 +40,9 @@ CellFolder read_cell_folder(const std::string& dir) {
   const io::CellSummary& summary = tables.summary;
   CellFolder folder;
   folder.dir = dir;
+  folder.input_hash = summary.input_hash;
+  folder.contacts_input_hash = summary.contacts_input_hash;
+  folder.notes = tables.notes;
   folder.protocol = summary.protocol;
   if (summary.mu && std::holds_alternative<double>(*summary.mu)) folder.mu = std::get<double>(*summary.mu);
   if (summary.seed && std::holds_alternative<std::int64_t>(*summary.seed))
@@ -79,6 +83,9 @@ CellFolder read_cell_folder(const std::string& dir) {
   }
   if (folder.order.empty())
     throw InputError(in_dir(dir, io::cells_file), "no contractible cells (every face has contractible 0)");
+  if (std::none_of(folder.h.begin(), folder.h.end(), [](double h) { return std::isfinite(h); }))
+    throw InputError(in_dir(dir, io::cells_file),
+                     "h is nan (undefined: p <= 0) for every contractible cell: no stress ratio to analyse");
 
   for (const io::NeighbourRow& edge : tables.neighbours) {
     const auto a = static_cast<std::size_t>(edge.cell_a), b = static_cast<std::size_t>(edge.cell_b);
@@ -109,6 +116,28 @@ std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
     if (on_done) on_done(done);
   });
   return folders;
+}
+
+void check_distinct_inputs(const std::vector<CellFolder>& folders) {
+  std::map<fs::path, const CellFolder*> by_path;
+  std::map<std::pair<std::uint64_t, std::optional<std::uint64_t>>, const CellFolder*> by_input;
+  for (const CellFolder& folder : folders) {
+    std::error_code error;
+    fs::path path = fs::weakly_canonical(folder.dir, error);
+    if (error) path = fs::path(folder.dir).lexically_normal();
+    const auto [same_path, new_path] = by_path.try_emplace(path, &folder);
+    if (!new_path)
+      throw InputError(folder.dir, "given twice (as " + same_path->second->dir + " and " + folder.dir +
+                                       "): its cells would be pooled twice; give --allow-same-input if that is intended");
+    if (!folder.input_hash) continue;
+    const auto [same_input, new_input] =
+        by_input.try_emplace({*folder.input_hash, folder.contacts_input_hash}, &folder);
+    if (!new_input)
+      throw InputError(in_dir(folder.dir, io::cell_summary_file),
+                       "the same input packing as " + in_dir(same_input->second->dir, io::cell_summary_file) +
+                           " (equal input content hashes): pooled as two seeds it would count twice; give "
+                           "--allow-same-input if that is intended");
+  }
 }
 
 std::vector<System> group_systems(const std::vector<CellFolder>& folders, const Grouping& grouping) {

@@ -33,7 +33,7 @@ int run(int argc, char** argv) {
   std::string outdir, protocol, gnuplot;
   double mu = NAN;
   Options options;
-  bool require_figures = false;
+  bool require_figures = false, allow_same_input = false;
   po::options_description visible("stresscorr DIR... -o OUTDIR [options]\n\n"
                                   "Tables (Markdown, CSV), fits.json and figures (SVG, PNG) of the cell-shape / "
                                   "cell-stress study from cellify output folders. Folders with the same protocol and "
@@ -51,7 +51,8 @@ int run(int argc, char** argv) {
       ("bootstrap", po::value(&options.bootstrap_resamples)->default_value(options.bootstrap_resamples), "bootstrap resamples for the slope error")
       ("seed", po::value(&options.seed)->default_value(options.seed), "seed of the bootstrap and of the scatter subsample")
       ("gnuplot", po::value(&gnuplot), "gnuplot executable (default: gnuplot from PATH)")
-      ("require-figures", po::bool_switch(&require_figures), "fail when the figures cannot be made");
+      ("require-figures", po::bool_switch(&require_figures), "fail when the figures cannot be made")
+      ("allow-same-input", po::bool_switch(&allow_same_input), "accept one folder, or folders of one input packing, given more than once (pooled as if distinct seeds)");
   po::options_description hidden;
   hidden.add_options()("dir", po::value(&dirs)->composing());
   po::options_description all;
@@ -89,6 +90,9 @@ int run(int argc, char** argv) {
   const std::vector<CellFolder> folders =
       read_cell_folders(dirs, [&](std::size_t done) { reading.update(static_cast<double>(done)); });
   reading.finish();
+  for (const auto& folder : folders)
+    for (const auto& note : folder.notes) std::cerr << "stresscorr: note: " << note << "\n";
+  if (!allow_same_input) check_distinct_inputs(folders);
   const std::vector<System> systems = group_systems(folders, grouping);
 
   cellstress::io::Progress analysing("analyse", static_cast<double>(systems.size() + 1), "systems");

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cellstress/io/content_hash.hpp"
 #include "cellstress/io/csv.hpp"
 #include "cellstress/stats/fits.hpp"
 
@@ -243,6 +244,195 @@ TEST(Stresscorr, BadInputNamesFileLineAndProblem) {
   }
   const Outcome no_output = stresscorr("no_dirs", "");
   EXPECT_EQ(no_output.status, 2);
+}
+
+// Sets `column` of data rows `rows` (0 = the first after the header; all
+// when empty) of the CSV file at `path` to `value`.
+void set_field(const fs::path& path, const std::string& column, const std::string& value, std::set<std::size_t> rows = {}) {
+  std::stringstream in(slurp(path));
+  std::string header, line, out;
+  std::getline(in, header);
+  out = header + "\n";
+  std::size_t index = 0;
+  for (std::stringstream names(header); std::getline(names, line, ',') && line != column;) ++index;
+  for (std::size_t row = 0; std::getline(in, line); ++row) {
+    if (rows.empty() || rows.count(row)) {
+      std::size_t at = 0;
+      for (std::size_t k = 0; k < index; ++k) at = line.find(',', at) + 1;
+      line.replace(at, line.find(',', at) - at, value);
+    }
+    out += line + "\n";
+  }
+  std::ofstream(path, std::ios::binary) << out;
+}
+
+// A copy of a folder of data/, to spoil.
+fs::path copy_of(const std::string& folder, const std::string& name) {
+  const fs::path copy = fs::temp_directory_path() / ("cellstress_spoilt_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(copy);
+  fs::create_directories(copy);
+  fs::copy(in_data(folder), copy / folder);
+  return copy / folder;
+}
+
+TEST(Stresscorr, ValuesOutsideTheirDomainNameFileAndLine) {
+  const fs::path folder = copy_of("tiny_iso", "h_negative");
+  set_field(folder / "cells.csv", "h", "-0.1", {2});
+  const Outcome negative = stresscorr("h_negative", folder.string());
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_NE(negative.err.find((folder / "cells.csv").string() + ":4: column 'h': -0.1 is outside [0, 1]"),
+            std::string::npos)
+      << negative.err;
+  EXPECT_FALSE(fs::exists(negative.out / "fits.json"));
+  set_field(folder / "cells.csv", "h", "0.1");
+  set_field(folder / "cells.csv", "theta_s_boundary", "3.5", {11});
+  const Outcome angle = stresscorr("angle", folder.string());
+  EXPECT_EQ(angle.status, 2);
+  EXPECT_NE(angle.err.find((folder / "cells.csv").string() + ":13: column 'theta_s_boundary': 3.5 is outside [0, pi)"),
+            std::string::npos)
+      << angle.err;
+  set_field(folder / "cells.csv", "theta_s_boundary", "1");
+  set_field(folder / "cells.csv", "area", "-1", {0});
+  const Outcome area = stresscorr("area", folder.string());
+  EXPECT_EQ(area.status, 2);
+  EXPECT_NE(area.err.find((folder / "cells.csv").string() + ":2: column 'area': -1 for a contractible cell"),
+            std::string::npos)
+      << area.err;
+  fs::remove_all(folder.parent_path());
+}
+
+TEST(Stresscorr, EveryHUndefinedNamesTheFile) {
+  const fs::path folder = copy_of("tiny_iso", "h_undefined");
+  set_field(folder / "cells.csv", "h", "nan");
+  const Outcome run = stresscorr("h_undefined", folder.string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find((folder / "cells.csv").string() + ": h is nan (undefined: p <= 0) for every contractible cell"),
+            std::string::npos)
+      << run.err;
+  fs::remove_all(folder.parent_path());
+}
+
+TEST(Stresscorr, SameFolderTwiceIsRefusedNamingBothUnlessAllowed) {
+  // Spelt the same, or reached through a symbolic link.
+  const fs::path link = fs::temp_directory_path() / ("cellstress_link_" + std::to_string(::getpid()));
+  fs::remove(link);
+  fs::create_directory_symlink(in_data("tiny_iso"), link);
+  for (const std::string& second : {in_data("tiny_iso"), link.string()}) {
+    const std::string twice = in_data("tiny_iso") + " " + second;
+    const Outcome refused = stresscorr("twice", twice + " --min-cells 5");
+    EXPECT_EQ(refused.status, 2);
+    EXPECT_NE(refused.err.find(second + ": given twice (as " + in_data("tiny_iso") + " and " + second + ")"),
+              std::string::npos)
+        << refused.err;
+    EXPECT_NE(refused.err.find("--allow-same-input"), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(refused.out / "fits.json"));
+    const Outcome allowed = stresscorr("twice_allowed", twice + " --min-cells 5 --allow-same-input");
+    ASSERT_EQ(allowed.status, 0) << allowed.err;
+    EXPECT_EQ(fits(allowed)["pooled"]["n_cells"], 24);
+  }
+  fs::remove(link);
+}
+
+TEST(Stresscorr, VersionOneFolderIsReadWithANote) {
+  const Outcome run = stresscorr("version_1", in_data("tiny_iso") + " --min-cells 5");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("stresscorr: note: " + in_data("tiny_iso") +
+                         "/summary.json: format_version 1 records no row counts or content hashes"),
+            std::string::npos)
+      << run.err;
+}
+
+// Real cellify folders (format version 2) of the hand-made packings: the
+// checks that bind a folder's tables to its summary and to its input.
+class StresscorrOnCellifyFolders : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("cellstress_bound_folders_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    for (const auto& [folder, args] : std::vector<std::pair<std::string, std::string>>{
+             {"vacancy", "hexagonal_vacancy.packing"},
+             {"loaded", "hexagonal_loaded.packing"},
+             {"loaded_contacts", "hexagonal_loaded.packing --cell-shape contacts"},
+             {"shifted", "hexagonal_shifted.packing"}}) {
+      const std::string command = std::string(CELLIFY_EXE) + " " + HANDMADE_DIR + "/" + args + " -o " +
+                                  (root_ / "made" / folder).string() + " > /dev/null 2>&1";
+      ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    }
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  // A fresh copy of a folder made above, to spoil.
+  static fs::path copy(const std::string& folder) {
+    const fs::path to = root_ / "copies" / folder;
+    fs::remove_all(to);
+    fs::create_directories(to.parent_path());
+    fs::copy(root_ / "made" / folder, to);
+    return to;
+  }
+  static std::string made(const std::string& folder) { return (root_ / "made" / folder).string(); }
+  static Outcome run(const std::string& name, const std::string& folders) {
+    return stresscorr(name, folders + " --protocol iso --mu 0.5 --min-cells 3 --gnuplot /nonexistent");
+  }
+  static fs::path root_;
+};
+fs::path StresscorrOnCellifyFolders::root_;
+
+TEST_F(StresscorrOnCellifyFolders, RecordTheirInputAndTablesAndPassTheChecks) {
+  const auto summary = nlohmann::json::parse(slurp(fs::path(made("vacancy")) / "summary.json"));
+  EXPECT_EQ(summary["format_version"], 2);
+  std::ifstream packing(std::string(HANDMADE_DIR) + "/hexagonal_vacancy.packing", std::ios::binary);
+  EXPECT_EQ(summary["input_xxh3_64"],
+            cellstress::io::hash_text(cellstress::io::content_hash(packing, "hexagonal_vacancy.packing")));
+  EXPECT_EQ(summary["tables"]["cells.csv"]["rows"], 67);
+  EXPECT_EQ(summary["tables"]["cells.csv"]["xxh3_64"],
+            cellstress::io::hash_text(cellstress::io::content_hash(slurp(fs::path(made("vacancy")) / "cells.csv"))));
+  const Outcome both = run("bound_ok", made("vacancy") + " " + made("loaded"));
+  ASSERT_EQ(both.status, 0) << both.err;
+  EXPECT_EQ(both.err.find("note:"), std::string::npos) << both.err;
+}
+
+TEST_F(StresscorrOnCellifyFolders, TableCutAtARowBoundaryIsRefusedNamingIt) {
+  for (const char* table : {"discs.csv", "cell_neighbours.csv"}) {
+    const fs::path folder = copy("vacancy");
+    const std::string text = slurp(folder / table);
+    std::ofstream(folder / table, std::ios::binary) << text.substr(0, text.rfind('\n', text.size() - 2) + 1);
+    const Outcome cut = run("cut", folder.string());
+    EXPECT_EQ(cut.status, 2) << table;
+    const std::string rows = std::string(table) == "discs.csv" ? "34 rows, but " : "101 rows, but ";
+    EXPECT_NE(cut.err.find((folder / table).string() + ": " + rows + (folder / "summary.json").string() + " records"),
+              std::string::npos)
+        << cut.err;
+    EXPECT_FALSE(fs::exists(cut.out / "fits.json"));
+  }
+}
+
+TEST_F(StresscorrOnCellifyFolders, CellsFromAnotherPackingAreRefusedNamingTheFile) {
+  // hexagonal_shifted has the cells of hexagonal_loaded (48), at other places.
+  const fs::path folder = copy("loaded");
+  fs::copy_file(fs::path(made("shifted")) / "cells.csv", folder / "cells.csv", fs::copy_options::overwrite_existing);
+  const Outcome run_same_rows = run("foreign_cells", folder.string());
+  EXPECT_EQ(run_same_rows.status, 2);
+  EXPECT_NE(run_same_rows.err.find((folder / "cells.csv").string() + ": content hash (XXH3-64) "), std::string::npos)
+      << run_same_rows.err;
+  fs::copy_file(fs::path(made("vacancy")) / "cells.csv", folder / "cells.csv", fs::copy_options::overwrite_existing);
+  const Outcome run_other_rows = run("foreign_cells_rows", folder.string());
+  EXPECT_EQ(run_other_rows.status, 2);
+  EXPECT_NE(run_other_rows.err.find((folder / "cells.csv").string() + ": 67 rows, but "), std::string::npos)
+      << run_other_rows.err;
+}
+
+TEST_F(StresscorrOnCellifyFolders, SameInputPackingTwiceIsRefusedNamingBothUnlessAllowed) {
+  // One packing, cellified with two cell-shape definitions: not two seeds.
+  const Outcome refused = run("same_input", made("loaded") + " " + made("loaded_contacts") + " " + made("vacancy"));
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find(made("loaded_contacts") + "/summary.json: the same input packing as " + made("loaded") +
+                             "/summary.json"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(refused.out / "fits.json"));
+  const Outcome allowed =
+      run("same_input_allowed", made("loaded") + " " + made("loaded_contacts") + " --allow-same-input");
+  ASSERT_EQ(allowed.status, 0) << allowed.err;
+  EXPECT_EQ(fits(allowed)["pooled"]["n_cells"], 96);
 }
 
 TEST(Stresscorr, WithoutGnuplotTablesAreWrittenAndFiguresSkippedWithAWarning) {

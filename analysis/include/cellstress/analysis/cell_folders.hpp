@@ -4,7 +4,12 @@
 //
 // Input: a folder holding cells.csv, discs.csv, cell_neighbours.csv,
 // summary.json. Output: a CellFolder (contractible cells only). Every
-// problem is an io::InputError naming the file (and line).
+// problem is an io::InputError naming the file (and line): those of
+// io::read_cell_tables (tables that do not match their summary, values
+// outside their domain), and a folder with nothing to analyse (no
+// contractible cell, no backbone disc, no cell with a defined h).
+// check_distinct_inputs refuses a list of folders that holds one folder,
+// or one input packing, twice.
 
 #include <cstdint>
 #include <functional>
@@ -24,6 +29,9 @@ inline const std::vector<std::string> stress_definitions(io::cell_stress_variant
 
 struct CellFolder {
   std::string dir;
+  // The input packing's content hashes (summary.json, format version 2).
+  std::optional<std::uint64_t> input_hash, contacts_input_hash;
+  std::vector<std::string> notes;  // the reader's (io::CellTables::notes)
   std::optional<std::string> protocol;
   std::optional<double> mu;
   std::optional<std::int64_t> seed;
@@ -53,6 +61,13 @@ CellFolder read_cell_folder(const std::string& dir);
 // the order given, is thrown.
 std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
                                           const std::function<void(std::size_t)>& on_done = {});
+
+// Pooled as seeds, one packing given twice would count twice and shrink
+// the errors by sqrt 2. Throws io::InputError naming both folders when
+// two are the same folder (by path, after symbolic links), or record the
+// same input (input_hash and contacts_input_hash equal; folders of format
+// version 1 record none and are compared by path only).
+void check_distinct_inputs(const std::vector<CellFolder>& folders);
 
 // Folders of one system (same protocol and mu, or the same label): seeds pooled.
 struct System {
