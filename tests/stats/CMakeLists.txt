@@ -11,6 +11,7 @@ gtest_discover_tests(stats_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # Synthetic cellify folders with known statistics, for the end-to-end tests
 # and the benchmark.
 add_executable(synthetic_cell_folders synthetic_cell_folders.cpp)
+target_link_libraries(synthetic_cell_folders PRIVATE cellstress::io)
 
 add_executable(stresscorr_tests stresscorr_test.cpp)
 target_link_libraries(stresscorr_tests PRIVATE cellstress::stats cellstress::io nlohmann_json::nlohmann_json GTest::gtest_main)

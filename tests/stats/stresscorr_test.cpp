@@ -473,6 +473,7 @@ TEST_F(StresscorrSynthetic, RecoversTheParametersTheFoldersWereMadeWith) {
   const Outcome run = stresscorr("synthetic", (root_ / "iso_1").string() + " " + (root_ / "iso_2").string() + " " +
                                               (root_ / "aniso_1").string() + " --seed 3");
   ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.err.find("note:"), std::string::npos) << run.err;  // version 2 folders, checked
   const auto j = fits(run);
   ASSERT_EQ(j["systems"].size(), 2u);
   const double noise = 0.3;

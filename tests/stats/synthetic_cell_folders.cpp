@@ -1,4 +1,4 @@
-// synthetic_cell_folders: writes a cellify output folder (format version 1)
+// synthetic_cell_folders: writes a cellify output folder (format version 2)
 // of synthetic cells whose statistics are known by construction, for the
 // end-to-end tests and the benchmark of stresscorr.
 //
@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "cellstress/io/content_hash.hpp"
+
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
@@ -38,6 +40,13 @@ std::string g17(double x) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", x);
   return buffer;
+}
+
+// The summary's record of a table written in `path` with `rows` rows.
+std::string table_record(const std::string& path, std::size_t rows) {
+  std::ifstream in(path, std::ios::binary);
+  return "{\"rows\": " + std::to_string(rows) + ", \"xxh3_64\": \"" +
+         cellstress::io::hash_text(cellstress::io::content_hash(in, path)) + "\"}";
 }
 
 }  // namespace
@@ -130,10 +139,17 @@ int main(int argc, char** argv) {
               << (rattler ? "nan,nan,nan,nan" : "1,0,0,1") << "\n";
   }
 
+  cell_file.close();
+  neighbour_file.close();
+  disc_file.close();
   const double stress_xx = protocol == "aniso" ? 0.7 : 1.0;
   std::ofstream summary(out + "/summary.json");
-  summary << "{\"format\": \"cellstress-cells\", \"format_version\": 1, \"program_version\": \"synthetic\",\n"
-          << " \"input\": \"synthetic\", \"protocol\": \"" << protocol << "\", \"mu\": " << g17(mu) << ", \"seed\": " << seed << ",\n"
+  summary << "{\"format\": \"cellstress-cells\", \"format_version\": 2, \"program_version\": \"synthetic\",\n"
+          << " \"input\": \"synthetic\",\n"
+          << " \"tables\": {\"cells.csv\": " << table_record(out + "/cells.csv", static_cast<std::size_t>(cells))
+          << ", \"discs.csv\": " << table_record(out + "/discs.csv", static_cast<std::size_t>(2 * cells))
+          << ", \"cell_neighbours.csv\": " << table_record(out + "/cell_neighbours.csv", slots.size() / 2) << "},\n"
+          << " \"protocol\": \"" << protocol << "\", \"mu\": " << g17(mu) << ", \"seed\": " << seed << ",\n"
           << " \"n_discs\": " << 2 * cells << ", \"n_backbone\": " << backbone << ", \"n_rattlers\": " << rattlers
           << ", \"n_cells\": " << cells << ",\n"
           << " \"system_stress\": {\"xx\": " << g17(stress_xx) << ", \"xy\": 0, \"yy\": 1},\n"
