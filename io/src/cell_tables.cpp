@@ -409,13 +409,13 @@ std::vector<Row> rows_of(const CsvTable& table, const std::vector<const Column<R
     switch (column.type) {
       case Type::number: {
         const auto values = table.numbers(name);
-        for (std::size_t r = 0; r < rows.size(); ++r) {
-          if (!in_domain(values[r], column.domain))
-            throw InputError(table.source(), table.line_of_row(r),
-                             "column '" + name + "': " + number_text(values[r]) + " is outside " +
-                                 domain_text(column.domain));
-          rows[r].*column.number = values[r];
-        }
+        if (column.domain != Domain::any)
+          for (std::size_t r = 0; r < rows.size(); ++r)
+            if (!in_domain(values[r], column.domain))
+              throw InputError(table.source(), table.line_of_row(r),
+                               "column '" + name + "': " + number_text(values[r]) + " is outside " +
+                                   domain_text(column.domain));
+        for (std::size_t r = 0; r < rows.size(); ++r) rows[r].*column.number = values[r];
         break;
       }
       case Type::integer: {
