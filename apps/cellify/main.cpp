@@ -76,6 +76,9 @@ int run(int argc, char** argv) {
        "through the contact points (default centres)")
       ("gap-tolerance", po::value(&gap_tolerance),
        "largest gap accepted in a listed contact (default 1e-3 * mean radius)")
+      ("accept-unbalanced",
+       "accept listed forces that leave discs unbalanced (a packing out of equilibrium on purpose, e.g. a flowing "
+       "snapshot); recorded in summary.json")
       ("svg", po::value(&svg), "also draw the packing and its cells into this SVG file")
       ("svg-fill", po::value(&svg_fill), "order|h: what the cell colours show (default order)");
   po::options_description all;
@@ -103,6 +106,7 @@ int run(int argc, char** argv) {
   }
   if (rattler_threshold < 0) throw UsageError("--rattler-threshold must be >= 0");
   options.rattler_threshold = rattler_threshold;
+  options.accept_unbalanced = vm.count("accept-unbalanced") > 0;
   options.cell_stress = pick<geometry::CellStress>(
       "cell-stress", cell_stress, {{"discs", geometry::CellStress::discs}, {"boundary", geometry::CellStress::boundary}});
   options.cell_shape = pick<geometry::CellShape>(

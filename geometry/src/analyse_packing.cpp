@@ -30,6 +30,67 @@ std::string format_number(double x) {
   return s.str();
 }
 
+// Whether every backbone contact's force lies along its line of centres (to
+// round-off): a frictional packing written with the normal part only.
+bool all_forces_normal(const ContactNetwork& net, const mechanics::Backbone& backbone) {
+  for (std::size_t k : backbone.edges) {
+    const ContactEdge& e = net.edges[k];
+    const double cross = e.branch.x() * e.force.y() - e.branch.y() * e.force.x();
+    if (std::abs(cross) > 1e-9 * e.branch.norm() * e.force.norm()) return false;
+  }
+  return true;
+}
+
+// Listed forces must leave every backbone disc in equilibrium (see the
+// header): an error naming the worst disc and the likely cause, or with
+// options.accept_unbalanced a note.
+void check_force_balance(const io::Packing& p, CellDecomposition& out) {
+  if (out.network.from_overlaps) {
+    out.force_balance = ForceBalance::not_checked;
+    return;
+  }
+  const double ratio = out.measures.invariants.max_net_force_ratio;
+  if (!(ratio > max_net_force_ratio_limit)) {
+    out.force_balance = ForceBalance::balanced;
+    return;
+  }
+  std::size_t worst = 0;
+  for (std::size_t g = 0; g < p.discs.size(); ++g)
+    if (out.backbone.member[g] &&
+        (!out.backbone.member[worst] || out.measures.discs[g].net_force > out.measures.discs[worst].net_force))
+      worst = g;
+  std::ostringstream what;
+  what.precision(3);
+  what << "the listed contact forces do not balance: disc " << p.discs[worst].id;
+  if (p.discs[worst].line > 0) what << " (" << p.source << ":" << p.discs[worst].line << ")";
+  what << " has a net force of " << ratio << " times the mean contact force, beyond the limit "
+       << max_net_force_ratio_limit << " of a packing in equilibrium";
+  if (out.options.accept_unbalanced) {
+    out.force_balance = ForceBalance::accepted_unbalanced;
+    out.notes.push_back(what.str() + " (accepted as unbalanced)");
+    return;
+  }
+  const bool lammps = !p.contacts_source.empty();
+  const std::size_t n_listed = out.network.edges.size() + out.network.n_nonrepulsive_dropped;
+  if (out.network.n_nonrepulsive_dropped > 0)
+    what << "; " << out.network.n_nonrepulsive_dropped << " of " << n_listed
+         << " listed contacts were left out because their force is not repulsive: the force components are likely "
+            "mapped to the wrong columns (fx and fy swapped, a sign) or given on the other disc"
+         << (lammps ? " (--contact-columns, --force-on i|j)" : "");
+  else if (all_forces_normal(out.network, out.backbone))
+    what << "; every listed force lies along its line of centres: likely only the normal part of the force is "
+            "given, without the tangential (friction) part"
+         << (lammps ? " (--contact-columns: fx and fy must each be the normal plus the tangential column, as in "
+                      "fx=c_pl[1]+c_pl[3])"
+                    : "");
+  else
+    what << "; likely causes: a wrong force mapping (fx and fy swapped, a sign, a missing tangential part) or the "
+            "force given on the other disc"
+         << (lammps ? " (--contact-columns, --force-on i|j)" : "");
+  what << ". For a packing out of equilibrium on purpose (a snapshot of a flowing system) give --accept-unbalanced";
+  throw io::InputError(contacts_file(p), what.str());
+}
+
 }  // namespace
 
 CellDecomposition analyse_packing(const io::Packing& packing, const Options& options) {
@@ -74,6 +135,7 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   progress.update(4, "faces");
 
   out.measures = measure_cells(packing, net, out.backbone, out.embedding, out.faces, options);
+  check_force_balance(packing, out);
   const Invariants& inv = out.measures.invariants;
   if (inv.n_noncontractible_faces > 0)
     out.notes.push_back(std::to_string(inv.n_noncontractible_faces) +

@@ -140,6 +140,9 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   s.stress_sum_residual = inv.stress_sum_residual;
   s.max_torque_residual = inv.max_torque_residual;
   s.max_net_force_ratio = inv.max_net_force_ratio;
+  s.force_balance = d.force_balance == ForceBalance::balanced              ? "balanced"
+                    : d.force_balance == ForceBalance::accepted_unbalanced ? "accepted_unbalanced"
+                                                                           : "not_checked";
   s.system_stress = stress_components(m.system_stress);
   s.system_stress_backbone = stress_components(m.system_stress_backbone);
   s.lx = p.lx;

@@ -293,6 +293,7 @@ Json summary_json(const CellSummary& s) {
   j["stress_sum_residual"] = s.stress_sum_residual;
   j["max_torque_residual"] = s.max_torque_residual;
   j["max_net_force_ratio"] = s.max_net_force_ratio;
+  j["force_balance"] = s.force_balance;
   j["system_stress"] = stress_json(s.system_stress);
   j["system_stress_backbone"] = stress_json(s.system_stress_backbone);
   j["lx"] = s.lx;
@@ -594,6 +595,7 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
   keys.number("stress_sum_residual", s.stress_sum_residual);
   keys.number("max_torque_residual", s.max_torque_residual);
   keys.number("max_net_force_ratio", s.max_net_force_ratio);
+  keys.text("force_balance", s.force_balance);
   keys.stress("system_stress_backbone", s.system_stress_backbone);
   keys.number("lx", s.lx);
   keys.number("ly", s.ly);

@@ -14,6 +14,7 @@ target_link_libraries(geometry_tests PRIVATE cellstress::geometry nlohmann_json:
 target_compile_definitions(geometry_tests PRIVATE
   CELLSTRESS_HANDMADE_DIR="${PROJECT_SOURCE_DIR}/data/handmade"
   CELLSTRESS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/samples"
+  CELLSTRESS_LAMMPS_DIR="${PROJECT_SOURCE_DIR}/data/lammps"
   CELLIFY_PROGRAM="$<TARGET_FILE:cellify>")
 add_dependencies(geometry_tests cellify)
 gtest_discover_tests(geometry_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -16,9 +16,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int run_cellify(const std::string& arguments) {
-  const std::string command = std::string(CELLIFY_PROGRAM) + " " + arguments + " >/dev/null 2>&1";
+// The exit code of cellify with these arguments; its stderr into *errors when given.
+int run_cellify(const std::string& arguments, std::string* errors = nullptr) {
+  const std::string log =
+      (fs::temp_directory_path() / ("cellify_test_" + std::to_string(::getpid()) + ".stderr")).string();
+  const std::string command = std::string(CELLIFY_PROGRAM) + " " + arguments + " >/dev/null 2>" + log;
   const int status = std::system(command.c_str());
+  if (errors) {
+    std::ifstream in(log);
+    errors->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  fs::remove(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -43,6 +51,31 @@ fs::path fresh_folder(const std::string& name) {
 }
 
 const std::string handmade = CELLSTRESS_HANDMADE_DIR;
+const std::string lammps = CELLSTRESS_LAMMPS_DIR;
+
+nlohmann::json read_summary(const fs::path& folder) {
+  std::ifstream in(folder / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+// hexagonal_loaded.packing with the force of its contact 0-1 (line 33,
+// "0 1 0 0 -2 -0") replaced, written to a file of the test's own.
+std::string loaded_lattice_with_force(const std::string& fx, const std::string& name) {
+  std::ifstream in(handmade + "/hexagonal_loaded.packing");
+  std::string text, line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (number == 33) {
+      EXPECT_EQ(line, "0 1 0 0 -2 -0");
+      line = "0 1 0 0 " + fx + " -0";
+    }
+    text += line + "\n";
+  }
+  const fs::path file = fs::temp_directory_path() / ("cellify_test_" + name + std::to_string(::getpid()) + ".packing");
+  std::ofstream(file) << text;
+  return file.string();
+}
+
+const std::string lammps_atoms = lammps + "/discs.atoms --contacts " + lammps + "/discs.contacts";
 
 TEST(CellifyApp, WritesTheTablesOfTheContract) {
   const fs::path out = fresh_folder("ok");
@@ -155,6 +188,110 @@ TEST(CellifyApp, AnUnwritableOutputFolderExitsOne) {
   const fs::path file = folder / "a_file";
   std::ofstream(file) << "not a folder\n";
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing -o " + (file / "cells").string()), 1);
+}
+
+// The LAMMPS recipe's dump balances to the relaxation LAMMPS reached
+// (1.3e-6 of the mean contact force): within the limit.
+TEST(CellifyForceBalance, TheLammpsRecipeBalances) {
+  const fs::path out = fresh_folder("lammps_ok");
+  ASSERT_EQ(run_cellify(lammps_atoms + " -o " + out.string()), 0);
+  const nlohmann::json summary = read_summary(out);
+  EXPECT_EQ(summary["force_balance"], "balanced");
+  EXPECT_LT(summary["max_net_force_ratio"].get<double>(), 1e-5);
+  fs::remove_all(out);
+}
+
+// fx and fy mapped to each other's columns: about half the contacts point
+// the wrong way and are dropped as not repulsive; the rest do not balance.
+TEST(CellifyForceBalance, SwappedForceColumnsFailNamingTheMapping) {
+  const fs::path out = fresh_folder("swapped");
+  std::string errors;
+  EXPECT_EQ(run_cellify(lammps_atoms + " --contact-columns 'i=c_pa[1],j=c_pa[2],fx=c_pl[2]+c_pl[4],fy=c_pl[1]+c_pl[3]'" +
+                            " -o " + out.string(),
+                        &errors),
+            2);
+  EXPECT_NE(errors.find(lammps + "/discs.contacts: the listed contact forces do not balance: disc "), std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("(" + lammps + "/discs.atoms:"), std::string::npos) << errors;  // the worst disc's line
+  EXPECT_NE(errors.find("listed contacts were left out because their force is not repulsive"), std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("fx and fy swapped"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("--contact-columns, --force-on i|j"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("--accept-unbalanced"), std::string::npos) << errors;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+// Only pair/local's fx fy (the normal part) mapped, without p1 p2 (the
+// tangential part): every contact is repulsive, but friction is missing.
+TEST(CellifyForceBalance, OnlyTheNormalPartFailsNamingIt) {
+  const fs::path out = fresh_folder("normal_only");
+  std::string errors;
+  EXPECT_EQ(run_cellify(lammps_atoms + " --contact-columns 'i=c_pa[1],j=c_pa[2],fx=c_pl[1],fy=c_pl[2]' -o " +
+                            out.string(),
+                        &errors),
+            2);
+  EXPECT_NE(errors.find(lammps + "/discs.contacts: the listed contact forces do not balance"), std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("every listed force lies along its line of centres"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("only the normal part"), std::string::npos) << errors;
+  EXPECT_EQ(errors.find("not repulsive"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("--accept-unbalanced"), std::string::npos) << errors;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+// A flowing snapshot on purpose: the same mapping with --accept-unbalanced
+// is analysed, and the summary says so.
+TEST(CellifyForceBalance, AcceptUnbalancedIsRecorded) {
+  const fs::path out = fresh_folder("accepted");
+  ASSERT_EQ(run_cellify(lammps_atoms + " --contact-columns 'i=c_pa[1],j=c_pa[2],fx=c_pl[1],fy=c_pl[2]'" +
+                        " --accept-unbalanced -o " + out.string()),
+            0);
+  const nlohmann::json summary = read_summary(out);
+  EXPECT_EQ(summary["force_balance"], "accepted_unbalanced");
+  EXPECT_NEAR(summary["max_net_force_ratio"].get<double>(), 0.954, 0.001);
+  bool noted = false;
+  for (const auto& note : summary["notes"])
+    noted = noted || note.get<std::string>().find("do not balance") != std::string::npos;
+  EXPECT_TRUE(noted);
+  fs::remove_all(out);
+}
+
+// The limit on a native file: the loaded lattice (exactly balanced, mean
+// force 4/3) with one force changed by 0.01 of 2 leaves discs 0 and 1 with
+// a net force 0.0075 times the mean force (refused); by 0.0001, 7.5e-5
+// times (accepted).
+TEST(CellifyForceBalance, TheLimitSitsBetweenRoundOffAndAWrongForce) {
+  const fs::path out = fresh_folder("native_unbalanced");
+  std::string errors;
+  const std::string unbalanced = loaded_lattice_with_force("-2.01", "unbalanced");
+  EXPECT_EQ(run_cellify(unbalanced + " -o " + out.string(), &errors), 2);
+  EXPECT_NE(errors.find(unbalanced + ": the listed contact forces do not balance: disc 0 (" + unbalanced + ":4)"),
+            std::string::npos)
+      << errors;
+  EXPECT_NE(errors.find("0.0075 times the mean contact force, beyond the limit 0.001"), std::string::npos) << errors;
+  EXPECT_EQ(errors.find("--contact-columns"), std::string::npos) << errors;  // not a LAMMPS dump
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+
+  const std::string nearly = loaded_lattice_with_force("-2.0001", "nearly_balanced");
+  ASSERT_EQ(run_cellify(nearly + " -o " + out.string()), 0);
+  const nlohmann::json summary = read_summary(out);
+  EXPECT_EQ(summary["force_balance"], "balanced");
+  EXPECT_NEAR(summary["max_net_force_ratio"].get<double>(), 0.0001 / (96.0001 / 72), 1e-12);  // 72 contacts, forces 2 + 1 + 1 per disc
+  fs::remove_all(out);
+  fs::remove(unbalanced);
+  fs::remove(nearly);
+}
+
+// Forces from overlaps are a model of the positions, not a measured
+// equilibrium: a vacancy leaves its neighbours with a net force of one
+// contact force, and the check does not apply.
+TEST(CellifyForceBalance, ForcesFromOverlapsAreNotChecked) {
+  const fs::path out = fresh_folder("overlaps");
+  ASSERT_EQ(run_cellify(handmade + "/hexagonal_vacancy.packing -o " + out.string()), 0);
+  const nlohmann::json summary = read_summary(out);
+  EXPECT_EQ(summary["force_balance"], "not_checked");
+  EXPECT_NEAR(summary["max_net_force_ratio"].get<double>(), 1, 1e-9);
+  fs::remove_all(out);
 }
 
 }  // namespace

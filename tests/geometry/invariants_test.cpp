@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/io/input_error.hpp"
 #include "lattices.hpp"
 
 namespace cellstress::geometry {
@@ -118,7 +119,12 @@ TEST(ListedForces, IdentitiesHoldAndTheImbalanceShows) {
     p.contacts.push_back(c);
   }
   p.has_forces = true;
-  const CellDecomposition d = analyse_packing(p, Options{});
+  // Random tangential parts do not balance: refused, unless accepted.
+  EXPECT_THROW(analyse_packing(p, Options{}), io::InputError);
+  Options accepting;
+  accepting.accept_unbalanced = true;
+  const CellDecomposition d = analyse_packing(p, accepting);
+  EXPECT_EQ(d.force_balance, ForceBalance::accepted_unbalanced);
   EXPECT_FALSE(d.network.from_overlaps);
   EXPECT_EQ(d.network.edges.size(), p.contacts.size());
   const Invariants& inv = d.measures.invariants;

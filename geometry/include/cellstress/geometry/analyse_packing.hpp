@@ -6,8 +6,17 @@
 // Stages: build_contact_network, mechanics::find_backbone, check_planarity,
 // build_embedding + trace_faces, measure_cells.
 // Throws io::InputError for bad input (a bad listed contact, crossing
-// contacts, an empty backbone), naming the file and, where one applies, the
-// line.
+// contacts, an empty backbone, listed forces that do not balance), naming
+// the file and, where one applies, the line.
+//
+// Force balance: with listed contacts, a backbone disc whose net contact
+// force exceeds max_net_force_ratio_limit times the mean backbone contact
+// force is an error naming the worst disc and the likely causes, unless
+// options.accept_unbalanced (then a note). The limit is far above the
+// round-off of forces written with 6 significant digits (about 1e-5) and
+// far below what a wrong force mapping gives (of order 1). Forces from
+// overlaps are not checked: one kn on the overlaps of given positions is a
+// model, not a measured equilibrium.
 
 #include <string>
 #include <vector>
@@ -21,6 +30,15 @@
 
 namespace cellstress::geometry {
 
+inline constexpr double max_net_force_ratio_limit = 1e-3;
+
+// What the force-balance check found (summary.json "force_balance").
+enum class ForceBalance {
+  balanced,             // listed forces, within the limit
+  accepted_unbalanced,  // listed forces beyond the limit, accepted by options.accept_unbalanced
+  not_checked,          // contacts from overlaps
+};
+
 struct CellDecomposition {
   Options options;
   ContactNetwork network;
@@ -28,6 +46,7 @@ struct CellDecomposition {
   Embedding embedding;
   Faces faces;
   Measures measures;
+  ForceBalance force_balance = ForceBalance::not_checked;
   std::vector<std::string> notes;  // the packing's notes and what this analysis adds
 };
 

@@ -39,6 +39,10 @@ struct Options {
   CellStress cell_stress = CellStress::discs;
   DiscWeighting disc_weighting = DiscWeighting::distinct;
   CellShape cell_shape = CellShape::centres;
+  // Listed forces that leave a backbone disc unbalanced (max_net_force_ratio_limit,
+  // analyse_packing.hpp) are an error unless this is set: a packing not in
+  // static equilibrium on purpose, such as a snapshot of a flowing system.
+  bool accept_unbalanced = false;
   // Print one progress line per stage to stderr.
   bool show_progress = false;
 };

@@ -101,6 +101,7 @@ struct CellSummary {
   std::int64_t euler = 0;
   std::size_t sum_order = 0, twice_edges = 0;
   double area_sum_residual = NAN, stress_sum_residual = NAN, max_torque_residual = NAN, max_net_force_ratio = NAN;
+  std::string force_balance;  // "balanced", "accepted_unbalanced" (listed forces), "not_checked" (overlaps)
   StressComponents system_stress, system_stress_backbone;
   double lx = NAN, ly = NAN;
   std::string cell_shape = "centres", cell_stress = "discs";
