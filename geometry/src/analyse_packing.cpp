@@ -1,5 +1,6 @@
 #include "cellstress/geometry/analyse_packing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -21,6 +22,11 @@ void check_packing(const io::Packing& p) {
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " has a radius that is not positive");
     if (!(d.x >= 0 && d.x < p.lx && d.y >= 0 && d.y < p.ly))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " lies outside the box");
+    if (!(d.r < std::min(p.lx, p.ly)))
+      throw io::InputError(p.source, d.line,
+                           "disc " + std::to_string(d.id) +
+                               " has a radius not smaller than the box: a disc may overlap its first periodic images, "
+                               "not the next ones");
   }
 }
 

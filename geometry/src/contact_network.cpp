@@ -110,6 +110,17 @@ ContactNetwork overlap_contacts(const io::Packing& p, double kn) {
   const mechanics::PeriodicCellGrid grid(box, 2 * r_max, n, [&](std::size_t d) {
     return mechanics::Vector2{p.discs[d].x, p.discs[d].y};
   });
+  if (grid.expected_visits() > max_overlap_search_visits) {
+    const auto largest = std::max_element(p.discs.begin(), p.discs.end(),
+                                          [](const io::Disc& a, const io::Disc& b) { return a.r < b.r; });
+    std::ostringstream what;
+    what.precision(3);
+    what << "finding the overlaps of " << n << " discs would test about " << grid.expected_visits()
+         << " pairs, beyond the limit " << max_overlap_search_visits << ": the largest disc (" << largest->id
+         << ", radius " << largest->r << ") makes the search cells " << 2 * r_max << " wide in a box of " << p.lx
+         << " x " << p.ly;
+    throw io::InputError(p.source, largest->line, what.str());
+  }
   net.edges.reserve(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
     grid.for_each_neighbour(grid.cell_of(i), [&](std::size_t j, mechanics::Image image) {

@@ -264,6 +264,7 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
     packing.discs.push_back(disc);
   }
   detail::wrap_discs_into_box(packing, file);
+  detail::check_disc_sizes(packing, file);
   // Default dump formats print 6 digits: overlaps of ~1e-5 radii are lost.
   if (!packing.discs.empty() && position_digits < 10)
     packing.notes.push_back("positions in " + file + " have at most " + std::to_string(position_digits) +

@@ -255,6 +255,7 @@ Packing read_native_packing(std::istream& in, const std::string& name) {
   if (reader.next_content(line)) reader.fail("content after the 'end' line");
 
   detail::wrap_discs_into_box(packing, name);
+  detail::check_disc_sizes(packing, name);
   return packing;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <tuple>
 #include <vector>
 
@@ -43,6 +44,18 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
   }
   packing.notes.push_back(moved == 1 ? "1 disc lay outside the box and was wrapped into it"
                                      : std::to_string(moved) + " discs lay outside the box and were wrapped into it");
+}
+
+void check_disc_sizes(const Packing& packing, const std::string& file) {
+  const double side = std::min(packing.lx, packing.ly);
+  for (const Disc& disc : packing.discs)
+    if (!(disc.r < side)) {
+      std::ostringstream what;
+      what.precision(6);
+      what << "disc " << disc.id << " has radius " << disc.r << ", not smaller than the box (" << packing.lx << " x "
+           << packing.ly << "): a disc may overlap its first periodic images, not the next ones";
+      throw InputError(file, disc.line, what.str());
+    }
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts) {

@@ -23,6 +23,13 @@ constexpr double max_wrap_box_lengths = 1e6;
 // farther than max_wrap_box_lengths from the box.
 void wrap_discs_into_box(Packing& packing, const std::string& file);
 
+// Refuses a disc whose radius is not below both box lengths (InputError
+// naming the file, the disc's line and id): it would overlap its own image
+// twice along a side, two contacts on one line (no planar network), and the
+// search for its overlaps would cover a number of box images that grows
+// with its size. A disc may overlap its first images (self-contacts).
+void check_disc_sizes(const Packing& packing, const std::string& file);
+
 // The first contact of `contacts` (in list order) that repeats an earlier
 // one, as (earlier index, later index); a contact and its mirror
 // (j, i, -s) are the same contact. Buckets the contacts by disc: linear

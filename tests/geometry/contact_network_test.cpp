@@ -1,6 +1,7 @@
 // Contact network (listed and from overlaps) and rattler removal.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <tuple>
 
@@ -173,6 +174,56 @@ TEST(Planarity, CollinearContactsAreAnError) {
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
   }
+}
+
+// A packing made in memory is held to the readers' rule: a radius below
+// both box lengths.
+TEST(DiscSizes, ADiscAsLargeAsTheBoxIsRefused) {
+  io::Packing p;
+  p.source = "huge.packing";
+  p.lx = 4;
+  p.ly = 2;
+  p.discs = {io::Disc{1, 1, 1, 0.5}, io::Disc{2, 3, 1, 2}};
+  p.discs[1].line = 5;
+  try {
+    analyse_packing(p, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), "huge.packing");
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(e.message().find("disc 2 has a radius not smaller than the box"), std::string::npos) << e.what();
+  }
+}
+
+// One disc 0.6 box lengths in radius among 70,000 small ones makes the search
+// cells as wide as the box: 70,001^2 * 25 = 1.2e11 pair tests, refused
+// before any is made; 2,000 small ones (1e8 tests) are searched.
+TEST(DiscSizes, AnOverlapSearchBeyondTheLimitIsRefusedNamingTheLargestDisc) {
+  const auto packing_with_one_large_disc = [](std::size_t n_small) {
+    io::Packing p;
+    p.source = "one_large.packing";
+    p.lx = p.ly = 1000;
+    const std::size_t side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n_small))));
+    for (std::size_t k = 0; k < n_small; ++k)
+      p.discs.push_back(io::Disc{static_cast<std::int64_t>(k), (static_cast<double>(k % side) + 0.5) * p.lx / side,
+                                 (static_cast<double>(k / side) + 0.5) * p.ly / side, 0.01});
+    p.discs.push_back(io::Disc{77, 500.3, 500.7, 600});
+    p.discs.back().line = 70004;
+    return p;
+  };
+  const io::Packing large = packing_with_one_large_disc(70000);
+  try {
+    build_contact_network(large, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), "one_large.packing");
+    EXPECT_EQ(e.line(), 70004);
+    EXPECT_NE(e.message().find("finding the overlaps of 70001 discs would test about 1.23e+11 pairs, beyond the limit "
+                               "1e+11: the largest disc (77, radius 600)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(build_contact_network(packing_with_one_large_disc(2000), Options{}));
 }
 
 }  // namespace

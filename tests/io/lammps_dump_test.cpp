@@ -161,10 +161,11 @@ TEST(LammpsDump, SelfContactWithoutBranchColumnsTakesTheRepulsiveImage) {
 }
 
 TEST(LammpsDump, WithoutBranchColumnsSeveralOverlappingImagesAreAnError) {
-  // r = 5.2 in a 10 x 5 box: the disc overlaps its images (1,0), (0,1), (0,2).
-  Packing packing = read_atoms(atom_snapshot("5 1 1 1 0 5.2\n"));
-  expect_input_error([&] { read_contacts(contact_snapshot("5 5 0 -3\n"), packing); }, "c.dump", 10,
-                     "atom 5 overlaps 3 of its own periodic images: map dx,dy");
+  // r = 4.9 in a 5 x 5 box: the disc overlaps its images (1,0), (0,1), (1,1), (1,-1).
+  const auto in_square_box = [](std::string snapshot) { return snapshot.replace(snapshot.find("0 10\n"), 5, "0 5\n"); };
+  Packing packing = read_atoms(in_square_box(atom_snapshot("5 1 1 1 0 4.9\n")));
+  expect_input_error([&] { read_contacts(in_square_box(contact_snapshot("5 5 0 -3\n")), packing); }, "c.dump", 10,
+                     "atom 5 overlaps 4 of its own periodic images: map dx,dy");
   Packing pair = read_atoms(atom_snapshot("1 1 1 1 0 2.6\n2 1 2 1 0 2.6\n"));
   expect_input_error([&] { read_contacts(contact_snapshot("1 2 -1 0\n"), pair); }, "c.dump", 10,
                      "atoms 1 and 2 overlap through 3 periodic images: map dx,dy");
@@ -309,6 +310,12 @@ TEST(LammpsAtomDumpErrors, BadRows) {
   expect_atom_error(atom_snapshot("1 1 nan 1 0 0.5\n"), 10, "x: 'nan' is not finite");
   expect_atom_error(atom_snapshot("1 1 1 1 0\n"), 10, "atom row has 5 fields, ITEM: ATOMS names 6");
   expect_atom_error(atom_snapshot("1.5 1 1 1 0 0.5\n"), 10, "not an integer id");
+}
+
+TEST(LammpsAtomDumpErrors, ADiscAsLargeAsTheBoxIsRefused) {
+  // The box is 10 x 5.
+  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n2 1 2 1 0 5\n"), 11, "disc 2 has radius 5, not smaller than the box");
+  EXPECT_NO_THROW(read_atoms(atom_snapshot("1 1 1 1 0 4.9\n")));
 }
 
 TEST(LammpsAtomDumpErrors, TruncatedAndMiscounted) {

@@ -239,6 +239,16 @@ TEST(NativeFormatErrors, NonPositiveRadius) {
   expect_error("cellstress-packing 1\nbox 2 2\ndiscs 1 id x y r\n1 0 0 -1\nend\n", 4, "radius must be > 0");
 }
 
+// A disc may overlap its first images (a self-contact), not its second ones:
+// its radius must be below both box lengths.
+TEST(NativeFormatErrors, ADiscAsLargeAsTheBoxIsRefused) {
+  expect_error("cellstress-packing 1\nbox 4 2\ndiscs 2 id x y r\n1 0 0 0.5\n2 1 1 2\nend\n", 5,
+               "disc 2 has radius 2, not smaller than the box (4 x 2)");
+  expect_error("cellstress-packing 1\nbox 1 1\ndiscs 2 id x y r\n1 0.2 0.2 0.3\n9 0.7 0.7 3000\nend\n", 5,
+               "disc 9 has radius 3000, not smaller than the box (1 x 1)");
+  EXPECT_NO_THROW(read_text("cellstress-packing 1\nbox 4 2\ndiscs 1 id x y r\n1 0 0 1.999\nend\n"));
+}
+
 TEST(NativeFormatErrors, NonPositiveBox) {
   expect_error("cellstress-packing 1\nbox 2 0\n", 2, "box lengths must be > 0");
   expect_error("cellstress-packing 1\nbox -2 1\n", 2, "box lengths must be > 0");

@@ -12,7 +12,11 @@
 // the line of centres.
 // Throws io::InputError (file and line of the contact) for a contact naming
 // a missing disc, a disc in contact with itself at the same image, coincident
-// centres, a contact listed twice, or a gap beyond the tolerance.
+// centres, a contact listed twice, or a gap beyond the tolerance; and for
+// contacts from overlaps whose search would test more than
+// max_overlap_search_visits pairs (a disc far larger than the others makes
+// the grid's cells wide: naming the largest disc and its line), instead of
+// running for hours.
 
 #include <cstddef>
 #include <vector>
@@ -25,6 +29,11 @@
 #include "cellstress/mechanics/box.hpp"
 
 namespace cellstress::geometry {
+
+// About 100 s of search (1e9 visits a second). A jammed packing visits 10
+// to 30 pairs per disc: only a disc far larger than the others comes near
+// the limit (one disc 0.6 box lengths in radius among 65,000 others).
+inline constexpr double max_overlap_search_visits = 1e11;
 
 struct ContactEdge {
   std::size_t i = 0, j = 0;  // disc indices; i == j for a disc touching its own image

@@ -13,6 +13,10 @@
 // was reached through: rows (y) outer, columns (x) inner, from -reach to
 // +reach, each cell's points in index order. A cell met through several
 // images (a small box) is visited once per image.
+// expected_visits(): how many (point, neighbour) visits a for_each_neighbour
+// over every point's cell makes when the points are spread evenly, n^2 /
+// cells * (2 reach_x + 1) (2 reach_y + 1): what a caller weighs before the
+// search (one large disc makes the cells wide and the search quadratic).
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +45,11 @@ class PeriodicCellGrid {
   }
 
   std::size_t cell_count() const { return start_.size() - 1; }
+  double expected_visits() const {
+    const double n = static_cast<double>(cell_of_.size());
+    return n * n / static_cast<double>(cell_count()) * static_cast<double>(2 * reach_x_ + 1) *
+           static_cast<double>(2 * reach_y_ + 1);
+  }
   std::size_t cell_of(std::size_t point) const { return cell_of_[point]; }
 
   template <class Visit>
