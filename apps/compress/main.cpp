@@ -4,12 +4,14 @@
 // packing format. See docs/solver.md.
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "cellstress/cli/cli.hpp"
+#include "cellstress/io/atomic_file.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
 #include "cellstress/io/progress.hpp"
@@ -93,6 +96,30 @@ class EkTrend {
   };
   std::vector<Sample> samples_;
 };
+
+// Refuses now, naming the path, an output that could not be written at the
+// end: a missing or unwritable folder (the probe is the temporary file the
+// write itself uses, removed again), or a folder in the file's place.
+void check_writable(const std::string& option, const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(path + ": " + option + " names a folder, not a file");
+  try {
+    io::AtomicFile probe(path);
+  } catch (const std::runtime_error& error) {
+    throw std::runtime_error(std::string(error.what()) + " (" + option + " is checked before the run starts)");
+  }
+}
+
+// Why n discs cannot run here, or "" when they can: the engine's least
+// memory per disc against the machine's physical memory.
+std::string memory_shortfall(long n) {
+  const double needed = static_cast<double>(n) * solver::min_bytes_per_disc;
+  const double physical = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (physical <= 0 || needed <= physical) return "";
+  return std::to_string(n) + " discs need at least " + fmt("%.3g", needed / 1e9) + " GB of memory (" +
+         fmt("%.0f", solver::min_bytes_per_disc) + " bytes a disc), more than this machine's " +
+         fmt("%.3g", physical / 1e9) + " GB";
+}
 
 // The polish's part of the progress line: confirmation under way, last residual.
 std::string polish_status(const solver::CompressionState& state) {
@@ -215,11 +242,15 @@ int run(int argc, char** argv) {
       if (value != "on" && value != "off") throw cli::UsageError("--" + name + " must be on or off, got '" + value + "'");
       return value == "on";
     };
+    if (const std::string shortfall = memory_shortfall(p.n_discs); !shortfall.empty())
+      throw cli::UsageError("-N: " + shortfall);
     p.polish = on_off("polish", polish);
     const bool analyse_rigidity = on_off("rigidity", rigidity);
     const CheckpointInterval interval = parse_interval(interval_text);
     const bool resume = vm.count("resume") > 0;
     if (resume && checkpoint_path.empty()) throw cli::UsageError("--resume needs --checkpoint FILE");
+    check_writable("-o", output);
+    if (!checkpoint_path.empty()) check_writable("--checkpoint", checkpoint_path);
     omp_set_num_threads(threads);
 
     std::optional<solver::Compression> run;
@@ -240,7 +271,13 @@ int run(int argc, char** argv) {
       std::cerr << "resuming " << checkpoint_path << " at step " << run->state().step << "\n";
     } else if (!from.empty()) {
       const io::Packing packing = io::read_packing_file(from, io::ReadOptions{});
-      run.emplace(p, solver::start_from_packing(packing));
+      if (const std::string shortfall = memory_shortfall(static_cast<long>(packing.discs.size())); !shortfall.empty())
+        throw io::InputError(from, shortfall);
+      try {
+        run.emplace(p, solver::start_from_packing(packing));
+      } catch (const std::invalid_argument& error) {
+        throw io::InputError(from, error.what());
+      }
       start = from;
     } else {
       run.emplace(p);
@@ -267,7 +304,24 @@ int run(int argc, char** argv) {
       trace.emplace(trace_path, trace_interval, first_step);
       trace->record(*run);
     }
-    while (run->advance()) {
+    // A state that is no longer finite ends the run: the step, the cause,
+    // and which checkpoint is left (none is written from such a state).
+    const auto advance = [&] {
+      try {
+        return run->advance();
+      } catch (const solver::NonFiniteState& error) {
+        throw std::runtime_error(
+            std::string(error.what()) + "; " +
+            (checkpoint_path.empty()
+                 ? std::string("no checkpoint (--checkpoint) was asked for")
+                 : last_checkpoint_step > first_step || resume
+                       ? "the last checkpoint, " + checkpoint_path + " at step " + std::to_string(last_checkpoint_step) +
+                             ", is kept"
+                       : "no checkpoint was written (" + checkpoint_path + " is untouched)") +
+            "; " + output + " was not written");
+      }
+    };
+    while (advance()) {
       const long step = run->state().step;
       // The trace first: a checkpoint never gets ahead of the trace's rows.
       if (trace) trace->record(*run);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 namespace cellstress::solver {
@@ -83,6 +84,10 @@ Compression::Compression(const Params& params, const StartDiscs& start) : params
   const std::size_t n = start.x.size();
   if (n == 0) throw std::invalid_argument("the start packing has no discs");
   if (!(start.lx > 0 && start.ly > 0)) throw std::invalid_argument("the start packing has no box");
+  const double r_largest = *std::max_element(start.r.begin(), start.r.end());
+  if (!(r_largest < std::min(start.lx, start.ly)))
+    throw std::invalid_argument("the start packing has a disc of radius " + std::to_string(r_largest) +
+                                ", not smaller than the box");
   params_.n_discs = static_cast<long>(n);
   const double r_min = *std::min_element(start.r.begin(), start.r.end());
   if (r_min < params_.r_min) params_.r_min = r_min;  // the timestep follows the smallest disc
@@ -271,12 +276,47 @@ void Compression::set_max_steps(long max_steps) {
     state_.stop_reason = StopReason::running;
 }
 
+NonFiniteState::NonFiniteState(long at_step, const std::string& cause)
+    : std::runtime_error("step " + std::to_string(at_step) + ": the state is not finite: " + cause), step(at_step) {}
+
+void Compression::check_finite() const {
+  const Totals& t = engine_.totals();
+  const auto text = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  std::string cause;
+  if (!std::isfinite(engine_.lx()) || !std::isfinite(engine_.ly()))
+    cause = "the box is " + text(engine_.lx()) + " x " + text(engine_.ly());
+  else if (!std::isfinite(t.kinetic))
+    cause = "the kinetic energy is " + text(t.kinetic);
+  else if (!std::isfinite(t.elastic))
+    cause = "the elastic energy is " + text(t.elastic);
+  else if (!std::isfinite(t.sxx) || !std::isfinite(t.syy) || !std::isfinite(t.sxy) || !std::isfinite(t.syx))
+    cause = "the stress is (" + text(t.sxx) + ", " + text(t.sxy) + ", " + text(t.syy) + ")";
+  else
+    return;
+  const auto& x = engine_.x();
+  const auto& y = engine_.y();
+  const auto& vx = engine_.vx();
+  const auto& vy = engine_.vy();
+  for (std::size_t k = 0; k < engine_.size(); ++k)
+    if (!std::isfinite(x[k]) || !std::isfinite(y[k]) || !std::isfinite(vx[k]) || !std::isfinite(vy[k])) {
+      cause += "; disc " + std::to_string(engine_.id()[k]) + " is at (" + text(x[k]) + ", " + text(y[k]) +
+               ") with velocity (" + text(vx[k]) + ", " + text(vy[k]) + ")";
+      break;
+    }
+  throw NonFiniteState(state_.step, cause);
+}
+
 bool Compression::advance() {
   if (state_.step == 0 && state_.phase == Phase::disperse && state_.rate_level == 0) control();
   if (done()) return false;
   const double scale = 1 - state_.strain_rate * dt();
   engine_.step(params_.protocol == Protocol::iso ? scale : 1.0, scale);
   ++state_.step;
+  check_finite();
   control();
   return !done();
 }

@@ -28,7 +28,8 @@ void require(bool ok, const std::string& name, double value, const std::string& 
 
 void validate(const Params& p) {
   auto finite = [](double v) { return std::isfinite(v); };
-  require(p.n_discs >= 1, "N", static_cast<double>(p.n_discs), ">= 1");
+  require(p.n_discs >= 1 && p.n_discs <= max_discs, "N", static_cast<double>(p.n_discs),
+          "in [1, " + std::to_string(max_discs) + "]");
   require(finite(p.mu) && p.mu >= 0, "mu", p.mu, ">= 0");
   require(finite(p.kn) && p.kn > 0, "kn", p.kn, "> 0");
   require(finite(p.kt_over_kn) && p.kt_over_kn > 0, "kt/kn", p.kt_over_kn, "> 0");

@@ -172,3 +172,57 @@ TEST(CompressApp, ReadsParametersFromAFileAndNamesItOnError) {
   EXPECT_NE(compress("-N 30 --max-steps 10 --params " + params + " -o " + out), 0);
   EXPECT_NE(slurp(log_path()).find(params), std::string::npos) << slurp(log_path());
 }
+
+TEST(CompressApp, DiscCountsBeyondTheEngineOrTheMemoryAreRefusedBeforeTheRun) {
+  const std::string out = dir + "too_many.packing";
+  put(out, "previous content\n");
+  EXPECT_EQ(compress("-N 100000000000 -o " + out), 2);  // beyond 32-bit disc indices
+  EXPECT_NE(slurp(log_path()).find("N = 100000000000: must be in [1, 2147483647]"), std::string::npos)
+      << slurp(log_path());
+  EXPECT_EQ(compress("-N 2000000000 -o " + out), 2);  // 1.56 TB at 780 bytes a disc
+  EXPECT_NE(slurp(log_path()).find("-N: 2000000000 discs need at least 1.56e+03 GB of memory"), std::string::npos)
+      << slurp(log_path());
+  EXPECT_EQ(slurp(out), "previous content\n");
+}
+
+TEST(CompressApp, StartingFromADiscLargerThanTheBoxNamesTheFileAndLine) {
+  const std::string start = dir + "huge_disc.packing", out = dir + "huge_disc_out.packing";
+  put(start, "cellstress-packing 1\nbox 1 1\ndiscs 2 id x y r\n1 0.2 0.2 0.3\n2 0.7 0.7 3000\nend\n");
+  EXPECT_EQ(compress("--from " + start + " -o " + out), 2);
+  EXPECT_NE(slurp(log_path()).find(start + ":5: disc 2 has radius 3000, not smaller than the box (1 x 1)"),
+            std::string::npos)
+      << slurp(log_path());
+  EXPECT_FALSE(std::ifstream(out).good());
+}
+
+// -o and --checkpoint are written at the end (and at intervals): a path
+// that cannot be written is refused before the first step, naming it.
+TEST(CompressApp, OutputPathsAreCheckedBeforeTheRunStarts) {
+  const std::string missing = dir + "no_such_folder/";
+  for (const auto& [args, path] :
+       {std::pair<std::string, std::string>{"-o " + missing + "a.packing", missing + "a.packing"},
+        {"-o " + dir + "ok.packing --checkpoint " + missing + "a.ckpt", missing + "a.ckpt"},
+        {"-o " + dir, dir}}) {
+    EXPECT_EQ(compress("-N 30 --max-steps 10 " + args), 1) << args;
+    const std::string log = slurp(log_path());
+    EXPECT_NE(log.find("compress: error: " + path + ": "), std::string::npos) << log;
+    EXPECT_EQ(log.find("dt "), std::string::npos) << log;  // the run's first line: it never started
+  }
+}
+
+// Velocities of 1e200 give an infinite kinetic energy at the first step:
+// the run stops there, naming the step and the cause, and writes nothing.
+TEST(CompressApp, StopsAtTheFirstNonFiniteState) {
+  const std::string start = dir + "fast.packing", out = dir + "fast_out.packing", checkpoint = dir + "fast.ckpt";
+  put(start, "cellstress-packing 1\nbox 10 10\ndiscs 3 id x y r vx vy omega\n1 2 2 1 1e200 0 0\n2 5 5 1 0 0 0\n"
+             "3 7 2 1 0 0 0\nend\n");
+  std::remove(checkpoint.c_str());
+  EXPECT_EQ(compress("--from " + start + " --checkpoint " + checkpoint + " --checkpoint-interval 1 -o " + out), 1);
+  const std::string log = slurp(log_path());
+  EXPECT_NE(log.find("compress: error: step 1: the state is not finite: the kinetic energy is inf; no checkpoint was "
+                     "written (" + checkpoint + " is untouched); " + out + " was not written"),
+            std::string::npos)
+      << log;
+  EXPECT_FALSE(std::ifstream(out).good());
+  EXPECT_FALSE(std::ifstream(checkpoint).good());
+}

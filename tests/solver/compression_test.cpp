@@ -141,6 +141,7 @@ TEST(Params, ImpossibleValuesAreRejectedWithTheirName) {
   rejects([](Params& p) { p.mu = -0.1; }, "mu");
   rejects([](Params& p) { p.phi0 = 1.0; }, "phi0");
   rejects([](Params& p) { p.n_discs = 0; }, "N");
+  rejects([](Params& p) { p.n_discs = max_discs + 1; }, "N");
   rejects([](Params& p) { p.dt_fraction = 0.3; }, "dt fraction");
   rejects([](Params& p) { p.restitution = 0; }, "restitution");
   rejects([](Params& p) { p.r_max = 0.5; }, "r_max");
@@ -151,6 +152,41 @@ TEST(Params, ImpossibleValuesAreRejectedWithTheirName) {
   rejects([](Params& p) { p.polish_max_iterations = 0; }, "polish max iterations");
   rejects([](Params& p) { p.confirm_crossings = 0; }, "confirm crossings");
   EXPECT_NO_THROW(validate(Params{}));
+}
+
+TEST(Compression, AStartWithADiscAsLargeAsTheBoxIsRefused) {
+  StartDiscs start;
+  start.lx = 4;
+  start.ly = 2;
+  start.x = {1, 3};
+  start.y = {1, 1};
+  start.r = {0.5, 2};
+  start.id = {1, 2};
+  EXPECT_THROW(Compression(Params{}, start), std::invalid_argument);
+  start.r[1] = 1.9;
+  EXPECT_NO_THROW(Compression(Params{}, start));
+}
+
+// A disc at 1e200 per time unit: the kinetic energy is infinite after the
+// first step, and advance says so with the step and the disc.
+TEST(Compression, ANonFiniteStateStopsTheRunAtItsStep) {
+  StartDiscs start;
+  start.lx = start.ly = 10;
+  start.x = {2, 5, 7};
+  start.y = {2, 5, 2};
+  start.r = {1, 1, 1};
+  start.id = {1, 2, 3};
+  start.vx = {0, 0, 0};
+  start.vy = {0, 1e200, 0};
+  start.omega = {0, 0, 0};
+  Compression run(Params{}, start);
+  try {
+    run.advance();
+    FAIL() << "no error";
+  } catch (const NonFiniteState& error) {
+    EXPECT_EQ(error.step, 1);
+    EXPECT_EQ(std::string(error.what()), "step 1: the state is not finite: the kinetic energy is inf");
+  }
 }
 
 TEST(Compression, RandomStartHasTheBoxOfPhi0) {

@@ -44,7 +44,11 @@
 // 2 rbar sqrt(kn / m_mean)); a last polish at its end gives the packing.
 // Everything the next step depends on is in Engine and CompressionState, so
 // a run restored from a checkpoint continues bit for bit.
+// A state that is not finite (NaN or infinite box lengths, energies or
+// stresses: a NaN position or velocity reaches them within a step) ends
+// the run: advance() throws NonFiniteState after the step that made it.
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -88,11 +92,22 @@ struct StartDiscs {
   std::vector<std::int64_t> id;
 };
 
+// The step at which the state stopped being finite, and what was not
+// (the first of: box lengths, kinetic energy, elastic energy, stress; and
+// the first disc whose position or velocity is not finite, if one is).
+struct NonFiniteState : std::runtime_error {
+  NonFiniteState(long step, const std::string& cause);
+  long step;
+};
+
 class Compression {
  public:
   // Random start: radii uniform in [r_min, r_max], centres uniform, square box
   // of side sqrt(sum pi r^2 / phi0). Validates params.
   explicit Compression(const Params& params);
+  // A start from outside; throws std::invalid_argument for a disc whose
+  // radius is not below both box lengths (the engine searches images of
+  // the box up to the largest disc's reach).
   Compression(const Params& params, const StartDiscs& start);
   // Restores a saved run (checkpoint).
   Compression(const Params& params, Engine engine, CompressionState state);
@@ -121,6 +136,7 @@ class Compression {
  private:
   void control();
   void check_stop();
+  void check_finite() const;  // throws NonFiniteState
   bool in_hold_band() const;
   // Polishes the engine; true when converged with S in the band. Otherwise
   // the engine is restored and the next try waits a confirmation window.

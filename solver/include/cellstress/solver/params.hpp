@@ -71,6 +71,13 @@ inline constexpr double max_dt_fraction = 0.2;
 // below exp(-2) (critical damping).
 inline constexpr double min_restitution = 0.1353352832366127;
 
+// The engine's neighbour list holds disc indices in 32 bits.
+inline constexpr long max_discs = 2147483647;
+// Memory a run takes at least per disc: the engine's state and neighbour
+// list (resident size of compress at N = 20,000 to 80,000 during the
+// dynamics, 780 bytes a disc); the polish and the rigidity rank take more.
+inline constexpr double min_bytes_per_disc = 780;
+
 // Throws std::invalid_argument naming the parameter and the allowed range.
 void validate(const Params& params);
 
