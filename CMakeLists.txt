@@ -63,6 +63,9 @@ endif()
 
 # cli: what every program shares on its command line (exit codes, usage errors).
 add_subdirectory(apps/cli)
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/cli)
+endif()
 
 # solver: the DEM engine, the compression protocol and the compress program.
 add_subdirectory(solver)

@@ -92,6 +92,7 @@ int run(int argc, char** argv) {
   }
   if (input.empty()) throw UsageError("no packing FILE given");
   if (folder.empty()) throw UsageError("no output folder given (-o OUTDIR)");
+  cli::set_input(contacts.empty() ? input : input + " and " + contacts);
 
   geometry::Options options;
   options.show_progress = true;

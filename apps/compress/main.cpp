@@ -249,6 +249,8 @@ int run(int argc, char** argv) {
     const CheckpointInterval interval = parse_interval(interval_text);
     const bool resume = vm.count("resume") > 0;
     if (resume && checkpoint_path.empty()) throw cli::UsageError("--resume needs --checkpoint FILE");
+    if (resume) cli::set_input(checkpoint_path);
+    else if (!from.empty()) cli::set_input(from);
     check_writable("-o", output);
     if (!checkpoint_path.empty()) check_writable("--checkpoint", checkpoint_path);
     omp_set_num_threads(threads);

@@ -68,6 +68,7 @@ int run(int argc, char** argv) {
     return cli::exit_success;
   }
   if (dirs.empty() || outdir.empty()) throw cli::UsageError("give at least one cellify output folder and -o OUTDIR");
+  cli::set_input(dirs.size() == 1 ? dirs[0] : dirs[0] + " and " + std::to_string(dirs.size() - 1) + " other folders");
   if (options.min_cells < 3 || options.bootstrap_resamples < 2)
     throw cli::UsageError("--min-cells must be >= 3 and --bootstrap >= 2");
 

@@ -2,6 +2,9 @@
 
 #include <iostream>
 #include <new>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "cellstress/io/input_error.hpp"
 
@@ -21,6 +24,21 @@ po::variables_map parse_command_line(int argc, const char* const* argv, const po
   return values;
 }
 
+namespace {
+
+std::string& current_input() {
+  static std::string input;
+  return input;
+}
+
+std::string while_working_on() {
+  return current_input().empty() ? std::string() : " while working on " + current_input();
+}
+
+}  // namespace
+
+void set_input(std::string input) { current_input() = std::move(input); }
+
 int run_program(const char* program, const std::function<int()>& body) {
   try {
     return body();
@@ -31,10 +49,19 @@ int run_program(const char* program, const std::function<int()>& body) {
     std::cerr << program << ": " << e.what() << "\n";
     return exit_bad_input;
   } catch (const std::bad_alloc&) {
-    std::cerr << program << ": error: out of memory\n";
+    std::cerr << program << ": error: out of memory" << while_working_on() << "\n";
+    return exit_run_failure;
+  } catch (const std::runtime_error& e) {
+    const std::string context = while_working_on();
+    std::cerr << program << ": error: " << e.what() << (context.empty() ? "" : " (" + context.substr(1) + ")") << "\n";
     return exit_run_failure;
   } catch (const std::exception& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
+    const std::string context = while_working_on();
+    std::cerr << program << ": internal error: " << e.what() << (context.empty() ? "" : " (" + context.substr(1) + ")")
+              << "\n";
+    return exit_run_failure;
+  } catch (...) {
+    std::cerr << program << ": internal error: an unknown exception" << while_working_on() << "\n";
     return exit_run_failure;
   }
 }

@@ -49,9 +49,19 @@ boost::program_options::variables_map parse_command_line(
     const boost::program_options::positional_options_description& positional = {});
 
 // Runs body and turns what it throws into a message on stderr prefixed with
-// `program` and an exit code: UsageError and io::InputError give
-// exit_bad_input, any other exception exit_run_failure. Returns body's code
-// when it returns.
+// `program` and an exit code: UsageError and io::InputError (which name the
+// option or the file) give exit_bad_input; any other exception gives
+// exit_run_failure with the input named by set_input, if any:
+// "PROGRAM: error: out of memory while working on INPUT" for std::bad_alloc,
+// "PROGRAM: error: WHAT (while working on INPUT)" for std::runtime_error
+// (ours name their files; the system's name the path), and
+// "PROGRAM: internal error: WHAT (while working on INPUT)" for any other
+// exception (the standard library's own text, e.g. a length_error).
+// Returns body's code when it returns.
 int run_program(const char* program, const std::function<int()>& body);
+
+// The input the program works on (a file, a folder list), for the messages
+// of run_program; set once the command line is parsed.
+void set_input(std::string input);
 
 }  // namespace cellstress::cli
