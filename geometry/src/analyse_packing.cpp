@@ -77,8 +77,12 @@ void check_force_balance(const io::Packing& p, CellDecomposition& out) {
     return;
   }
   const bool lammps = !p.contacts_source.empty();
+  const std::string* stop_reason = io::find_metadata(p, "stop-reason");
   const std::size_t n_listed = out.network.edges.size() + out.network.n_nonrepulsive_dropped;
-  if (out.network.n_nonrepulsive_dropped > 0)
+  if (stop_reason && *stop_reason != "stable")
+    what << "; the packing's record says its run stopped by " << *stop_reason
+         << ", before it came to rest: a snapshot of a moving packing";
+  else if (out.network.n_nonrepulsive_dropped > 0)
     what << "; " << out.network.n_nonrepulsive_dropped << " of " << n_listed
          << " listed contacts were left out because their force is not repulsive: the force components are likely "
             "mapped to the wrong columns (fx and fy swapped, a sign) or given on the other disc"

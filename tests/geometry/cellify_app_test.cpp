@@ -59,8 +59,9 @@ nlohmann::json read_summary(const fs::path& folder) {
 }
 
 // hexagonal_loaded.packing with the force of its contact 0-1 (line 33,
-// "0 1 0 0 -2 -0") replaced, written to a file of the test's own.
-std::string loaded_lattice_with_force(const std::string& fx, const std::string& name) {
+// "0 1 0 0 -2 -0") replaced, and `meta` records after the version line,
+// written to a file of the test's own.
+std::string loaded_lattice_with_force(const std::string& fx, const std::string& name, const std::string& meta = "") {
   std::ifstream in(handmade + "/hexagonal_loaded.packing");
   std::string text, line;
   for (int number = 1; std::getline(in, line); ++number) {
@@ -69,6 +70,7 @@ std::string loaded_lattice_with_force(const std::string& fx, const std::string& 
       line = "0 1 0 0 " + fx + " -0";
     }
     text += line + "\n";
+    if (number == 1) text += meta;
   }
   const fs::path file = fs::temp_directory_path() / ("cellify_test_" + name + std::to_string(::getpid()) + ".packing");
   std::ofstream(file) << text;
@@ -271,6 +273,14 @@ TEST(CellifyForceBalance, TheLimitSitsBetweenRoundOffAndAWrongForce) {
   EXPECT_NE(errors.find("0.0075 times the mean contact force, beyond the limit 0.001"), std::string::npos) << errors;
   EXPECT_EQ(errors.find("--contact-columns"), std::string::npos) << errors;  // not a LAMMPS dump
   EXPECT_FALSE(fs::exists(out / "summary.json"));
+
+  // A run that stopped before it came to rest says so in its record.
+  const std::string snapshot = loaded_lattice_with_force("-2.01", "snapshot", "meta stop-reason max-steps\n");
+  EXPECT_EQ(run_cellify(snapshot + " -o " + out.string(), &errors), 2);
+  EXPECT_NE(errors.find("the packing's record says its run stopped by max-steps, before it came to rest"),
+            std::string::npos)
+      << errors;
+  fs::remove(snapshot);
 
   const std::string nearly = loaded_lattice_with_force("-2.0001", "nearly_balanced");
   ASSERT_EQ(run_cellify(nearly + " -o " + out.string()), 0);
