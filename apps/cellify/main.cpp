@@ -54,7 +54,7 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
 
 int run(int argc, char** argv) {
   std::string input, folder, contacts, contact_columns = io::default_contact_columns, force_on = "i";
-  std::string cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
+  std::string contact_law = "linear", cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
   double kn = 0, gap_tolerance = 0;
   int rattler_threshold = 2;
   po::options_description visible(
@@ -68,7 +68,11 @@ int run(int argc, char** argv) {
       ("contact-columns", po::value(&contact_columns),
        "i=COL,j=COL,fx=COL,fy=COL[,dx=COL,dy=COL]; a value may be a signed sum of columns")
       ("force-on", po::value(&force_on), "i|j: the atom the listed force acts on (default i)")
-      ("kn", po::value(&kn), "contacts from overlaps, normal force KN * overlap (positions only)")
+      ("kn", po::value(&kn),
+       "contacts from overlaps with normal stiffness KN (required for a packing of positions only)")
+      ("contact-law", po::value(&contact_law),
+       "linear|hertz: the force of an overlap delta, KN delta or KN delta sqrt(delta R), R = ri rj/(ri + rj) "
+       "(LAMMPS's gran/hertz/history at rest; default linear)")
       ("rattler-threshold", po::value(&rattler_threshold), "discs with fewer contacts are rattlers (default 2)")
       ("cell-stress", po::value(&cell_stress), "discs|boundary (default discs)")
       ("disc-weighting", po::value(&disc_weighting),
@@ -78,6 +82,9 @@ int run(int argc, char** argv) {
        "through the contact points (default centres)")
       ("gap-tolerance", po::value(&gap_tolerance),
        "largest gap accepted in a listed contact (default 1e-3 * mean radius)")
+      ("accept-unbalanced",
+       "accept listed forces that leave discs unbalanced (a packing out of equilibrium on purpose, e.g. a flowing "
+       "snapshot); recorded in summary.json")
       ("svg", po::value(&svg), "also draw the packing and its cells into this SVG file")
       ("svg-fill", po::value(&svg_fill), "order|h: what the cell colours show (default order)");
   po::options_description all;
@@ -91,6 +98,7 @@ int run(int argc, char** argv) {
   }
   if (input.empty()) throw UsageError("no packing FILE given");
   if (folder.empty()) throw UsageError("no output folder given (-o OUTDIR)");
+  cli::set_input(contacts.empty() ? input : input + " and " + contacts);
 
   geometry::Options options;
   options.show_progress = true;
@@ -99,12 +107,16 @@ int run(int argc, char** argv) {
     options.contacts_from_overlaps = true;
     options.kn = kn;
   }
+  options.contact_law = pick<mechanics::OverlapLaw>(
+      "contact-law", contact_law, {{"linear", mechanics::OverlapLaw::linear}, {"hertz", mechanics::OverlapLaw::hertz}});
+  if (vm.count("contact-law") && !vm.count("kn")) throw UsageError("--contact-law needs --kn, its stiffness");
   if (vm.count("gap-tolerance")) {
     if (!(gap_tolerance >= 0)) throw UsageError("--gap-tolerance must be >= 0");
     options.gap_tolerance = gap_tolerance;
   }
   if (rattler_threshold < 0) throw UsageError("--rattler-threshold must be >= 0");
   options.rattler_threshold = rattler_threshold;
+  options.accept_unbalanced = vm.count("accept-unbalanced") > 0;
   options.cell_stress = pick<geometry::CellStress>(
       "cell-stress", cell_stress, {{"discs", geometry::CellStress::discs}, {"boundary", geometry::CellStress::boundary}});
   options.cell_shape = pick<geometry::CellShape>(

@@ -122,6 +122,11 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   io::CellSummary s;
   s.program_version = cellstress::version;
   s.input = p.source;
+  s.input_hash = p.source_hash;
+  if (!p.contacts_source.empty()) {
+    s.contacts_input = p.contacts_source;
+    s.contacts_input_hash = p.contacts_source_hash;
+  }
   if (const std::string* v = io::find_metadata(p, "protocol")) s.protocol = *v;
   if (const std::string* v = io::find_metadata(p, "mu")) s.mu = metadata_value<double>(*v);
   if (const std::string* v = io::find_metadata(p, "seed")) s.seed = metadata_value<std::int64_t>(*v);
@@ -140,6 +145,9 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   s.stress_sum_residual = inv.stress_sum_residual;
   s.max_torque_residual = inv.max_torque_residual;
   s.max_net_force_ratio = inv.max_net_force_ratio;
+  s.force_balance = d.force_balance == ForceBalance::balanced              ? "balanced"
+                    : d.force_balance == ForceBalance::accepted_unbalanced ? "accepted_unbalanced"
+                                                                           : "not_checked";
   s.system_stress = stress_components(m.system_stress);
   s.system_stress_backbone = stress_components(m.system_stress_backbone);
   s.lx = p.lx;
@@ -148,7 +156,10 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   s.cell_stress = d.options.cell_stress == CellStress::discs ? "discs" : "boundary";
   s.disc_weighting = d.options.disc_weighting == DiscWeighting::distinct ? "distinct" : "per_occurrence";
   s.contacts_from = d.network.from_overlaps ? "overlaps" : "listed";
-  if (d.network.from_overlaps) s.kn = d.options.kn;
+  if (d.network.from_overlaps) {
+    s.kn = d.network.kn;
+    s.contact_law = d.options.contact_law == mechanics::OverlapLaw::hertz ? "hertz" : "linear";
+  }
   else s.gap_tolerance = d.network.gap_tolerance;
   s.n_small_gaps = d.network.n_small_gaps;
   s.n_nonrepulsive_dropped = d.network.n_nonrepulsive_dropped;

@@ -1,6 +1,7 @@
 // Contact network (listed and from overlaps) and rattler removal.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <tuple>
 
@@ -118,6 +119,46 @@ TEST(ListedContacts, OverlapsOptionIgnoresTheListedContacts) {
   EXPECT_NEAR(net.edges[0].force.x(), -1.0, 1e-12);  // kn * overlap = 100 * 0.01, pushing disc 1 left
 }
 
+TEST(OverlapContacts, HertzGivesKnDeltaSqrtDeltaRAlongTheLineOfCentres) {
+  // Three discs in a row across a box 5.97 wide: r = 1, 1, 0.5 at x = 0, 1.99, 3.48. Overlaps: 0.01 (1-2),
+  // 0.01 (2-3), and 3-1 through the box edge: 5.97 - 3.48 = 2.49 apart, overlap 1.5 - 2.49 < 0: none.
+  io::Packing p;
+  p.source = "ring.packing";
+  p.lx = 5.97;
+  p.ly = 10;
+  for (const auto& [x, r] : std::vector<std::pair<double, double>>{{0, 1}, {1.99, 1}, {3.48, 0.5}}) {
+    io::Disc d;
+    d.id = static_cast<std::int64_t>(p.discs.size()) + 1;
+    d.x = x;
+    d.y = 5;
+    d.r = r;
+    p.discs.push_back(d);
+  }
+  Options options;
+  options.kn = 1e4;
+  options.contact_law = mechanics::OverlapLaw::hertz;
+  const ContactNetwork net = build_contact_network(p, options);
+  ASSERT_EQ(net.edges.size(), 2u);
+  for (const ContactEdge& e : net.edges) {
+    const double ri = p.discs[e.i].r, rj = p.discs[e.j].r, delta = 0.01;
+    EXPECT_NEAR(e.overlap, delta, 1e-12);
+    // The force on i points from j to i (repulsion), |f| = kn delta sqrt(delta ri rj / (ri + rj)).
+    EXPECT_NEAR(-e.force.x(), 1e4 * delta * std::sqrt(delta * ri * rj / (ri + rj)), 1e-9);
+    EXPECT_EQ(e.force.y(), 0.0);
+  }
+}
+
+TEST(OverlapContacts, PositionsOnlyWithoutAStiffnessAreRefusedNamingTheFile) {
+  io::Packing p = testing::hexagonal_lattice(6, 4, 0.99, 0.5);
+  p.source = "positions.packing";
+  p.metadata.clear();  // no meta kn
+  EXPECT_NE(error_of(p).find("positions.packing: the packing has positions only"), std::string::npos) << error_of(p);
+  EXPECT_NE(error_of(p).find("--kn"), std::string::npos);
+  p.metadata.emplace_back("kn", "stiff");
+  EXPECT_NE(error_of(p).find("positions.packing: meta kn 'stiff' is not a positive number"), std::string::npos)
+      << error_of(p);
+}
+
 TEST(ListedContacts, ForcesOnTheWrongDiscLeaveNoBackboneAndSaySo) {
   // The hexagonal lattice with its overlap forces listed, reversed: as if
   // the force acted on j, not i.
@@ -148,6 +189,7 @@ TEST(Planarity, CrossingOverlapsNameTheDiscs) {
   // Square of side 1 with radius 0.75: the diagonals overlap too and cross.
   io::Packing p;
   p.source = "square4.packing";
+  p.metadata.emplace_back("kn", "1");
   p.lx = p.ly = 10;
   p.discs = {io::Disc{10, 4, 4, 0.75}, io::Disc{11, 5, 4, 0.75}, io::Disc{12, 5, 5, 0.75}, io::Disc{13, 4, 5, 0.75}};
   try {
@@ -165,6 +207,7 @@ TEST(Planarity, CollinearContactsAreAnError) {
   // Three discs on a line, the outer pair overlapping through the middle one.
   io::Packing p;
   p.source = "line.packing";
+  p.metadata.emplace_back("kn", "1");
   p.lx = p.ly = 20;
   p.discs = {io::Disc{1, 5, 5, 1.6}, io::Disc{2, 6.5, 5, 1.6}, io::Disc{3, 8, 5, 1.6}, io::Disc{4, 6.5, 6.5, 1.6}};
   try {
@@ -173,6 +216,56 @@ TEST(Planarity, CollinearContactsAreAnError) {
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
   }
+}
+
+// A packing made in memory is held to the readers' rule: a radius below
+// both box lengths.
+TEST(DiscSizes, ADiscAsLargeAsTheBoxIsRefused) {
+  io::Packing p;
+  p.source = "huge.packing";
+  p.lx = 4;
+  p.ly = 2;
+  p.discs = {io::Disc{1, 1, 1, 0.5}, io::Disc{2, 3, 1, 2}};
+  p.discs[1].line = 5;
+  try {
+    analyse_packing(p, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), "huge.packing");
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(e.message().find("disc 2 has a radius not smaller than the box"), std::string::npos) << e.what();
+  }
+}
+
+// One disc 0.6 box lengths in radius among 70,000 small ones makes the search
+// cells as wide as the box: 70,001^2 * 25 = 1.2e11 pair tests, refused
+// before any is made; 2,000 small ones (1e8 tests) are searched.
+TEST(DiscSizes, AnOverlapSearchBeyondTheLimitIsRefusedNamingTheLargestDisc) {
+  const auto packing_with_one_large_disc = [](std::size_t n_small) {
+    io::Packing p;
+    p.source = "one_large.packing";
+    p.lx = p.ly = 1000;
+    const std::size_t side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n_small))));
+    for (std::size_t k = 0; k < n_small; ++k)
+      p.discs.push_back(io::Disc{static_cast<std::int64_t>(k), (static_cast<double>(k % side) + 0.5) * p.lx / side,
+                                 (static_cast<double>(k / side) + 0.5) * p.ly / side, 0.01});
+    p.discs.push_back(io::Disc{77, 500.3, 500.7, 600});
+    p.discs.back().line = 70004;
+    return p;
+  };
+  const io::Packing large = packing_with_one_large_disc(70000);
+  try {
+    build_contact_network(large, Options{});
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), "one_large.packing");
+    EXPECT_EQ(e.line(), 70004);
+    EXPECT_NE(e.message().find("finding the overlaps of 70001 discs would test about 1.23e+11 pairs, beyond the limit "
+                               "1e+11: the largest disc (77, radius 600)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(build_contact_network(packing_with_one_large_disc(2000), Options{}));
 }
 
 }  // namespace

@@ -8,11 +8,17 @@
 // forces and options.contacts_from_overlaps is false) each listed contact is
 // validated and kept when its normal force is repulsive; otherwise every
 // overlapping pair, at every periodic image, is found with a cell grid in
-// O(N) (mechanics::PeriodicCellGrid) and gets the force kn * overlap along
-// the line of centres.
+// O(N) (mechanics::PeriodicCellGrid) and gets the force of options.contact_law
+// along the line of centres (mechanics/overlap_force.hpp), with the stiffness
+// options.kn or else the packing's `meta kn`; a packing with neither is an
+// io::InputError.
 // Throws io::InputError (file and line of the contact) for a contact naming
 // a missing disc, a disc in contact with itself at the same image, coincident
-// centres, a contact listed twice, or a gap beyond the tolerance.
+// centres, a contact listed twice, or a gap beyond the tolerance; and for
+// contacts from overlaps whose search would test more than
+// max_overlap_search_visits pairs (a disc far larger than the others makes
+// the grid's cells wide: naming the largest disc and its line), instead of
+// running for hours.
 
 #include <cstddef>
 #include <vector>
@@ -26,6 +32,11 @@
 
 namespace cellstress::geometry {
 
+// About 100 s of search (1e9 visits a second). A jammed packing visits 10
+// to 30 pairs per disc: only a disc far larger than the others comes near
+// the limit (one disc 0.6 box lengths in radius among 65,000 others).
+inline constexpr double max_overlap_search_visits = 1e11;
+
 struct ContactEdge {
   std::size_t i = 0, j = 0;  // disc indices; i == j for a disc touching its own image
   mechanics::Image image;    // j's image: branch = x_j + box.translation(image) - x_i
@@ -38,6 +49,7 @@ struct ContactEdge {
 struct ContactNetwork {
   std::vector<ContactEdge> edges;
   bool from_overlaps = false;
+  double kn = 0;                         // with from_overlaps: the stiffness used
   std::size_t n_small_gaps = 0;          // listed contacts accepted with a gap > 0
   std::size_t n_nonrepulsive_dropped = 0;  // listed contacts with fn <= 0, left out
   double gap_tolerance = 0;              // the tolerance applied

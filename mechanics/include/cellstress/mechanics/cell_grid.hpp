@@ -14,6 +14,10 @@
 // +reach, each cell's points in index order. A cell met through several
 // images (a small box) is visited once per image. for_each_neighbour_cell
 // hands over each cell's points as one sorted range.
+// expected_visits(): how many (point, neighbour) visits a for_each_neighbour
+// over every point's cell makes when the points are spread evenly, n^2 /
+// cells * (2 reach_x + 1) (2 reach_y + 1): what a caller weighs before the
+// search (one large disc makes the cells wide and the search quadratic).
 
 #include <algorithm>
 #include <cmath>
@@ -42,6 +46,11 @@ class PeriodicCellGrid {
   }
 
   std::size_t cell_count() const { return start_.size() - 1; }
+  double expected_visits() const {
+    const double n = static_cast<double>(cell_of_.size());
+    return n * n / static_cast<double>(cell_count()) * static_cast<double>(2 * reach_x_ + 1) *
+           static_cast<double>(2 * reach_y_ + 1);
+  }
   std::size_t cell_of(std::size_t point) const { return cell_of_[point]; }
   // The points sorted by cell (stable: by index within a cell).
   const std::vector<std::size_t>& points_in_cell_order() const { return members_; }
