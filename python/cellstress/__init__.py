@@ -96,7 +96,8 @@ class Table:
 class CellifyResult:
     """What cellify computes: cells, discs and neighbours (Table, the columns of
     cells.csv, discs.csv and cell_neighbours.csv) and summary (dict, the keys
-    of summary.json). cells["discs"] gives each cell's boundary disc ids (a
+    of summary.json but the tables' row counts and hashes, which belong to
+    written files). cells["discs"] gives each cell's boundary disc ids (a
     list of arrays); cell_discs() gives them flat with each cell's start."""
 
     def __init__(self, tables, name=""):
@@ -120,15 +121,18 @@ class CellifyResult:
                 f"z = {self.summary['z_mean']:.4f}>")
 
 
-def cellify(packing, *, kn=None, gap_tolerance=None, rattler_threshold=2, cell_stress="discs",
+def cellify(packing, *, kn=None, contact_law=None, accept_unbalanced=False, gap_tolerance=None, rattler_threshold=2, cell_stress="discs",
             disc_weighting="distinct", cell_shape="centres", output=None, svg=None, svg_fill="order",
             progress=False):
     """Cuts a packing into cells (the program cellify, in memory).
 
     packing: a Packing, or a path (read with read_packing's defaults).
     The options are the program's, with dashes as underscores, and the same
-    defaults: kn (contacts from overlaps, fn = kn * overlap), gap_tolerance
-    (default 1e-3 mean radii), rattler_threshold, cell_stress
+    defaults: kn (contacts from overlaps with this stiffness; a packing of
+    positions only needs it, or a `kn` metadata record), contact_law
+    ("linear"|"hertz", with kn), accept_unbalanced (listed forces that leave
+    discs unbalanced, recorded in the summary), gap_tolerance (default 1e-3
+    mean radii), rattler_threshold, cell_stress
     ("discs"|"boundary"), disc_weighting ("distinct"|"occurrence"),
     cell_shape ("centres"|"contacts"|"conic"). output: also write the
     folder cellify writes; svg, svg_fill: also draw it. progress: stage
@@ -136,7 +140,8 @@ def cellify(packing, *, kn=None, gap_tolerance=None, rattler_threshold=2, cell_s
     ValueError) for what the program rejects, with its message."""
     if not isinstance(packing, Packing):
         packing = read_packing(packing)
-    tables = _cellstress.cellify(packing, kn=kn, gap_tolerance=gap_tolerance, rattler_threshold=rattler_threshold,
+    tables = _cellstress.cellify(packing, kn=kn, contact_law=contact_law, accept_unbalanced=accept_unbalanced,
+                                 gap_tolerance=gap_tolerance, rattler_threshold=rattler_threshold,
                                  cell_stress=cell_stress, disc_weighting=disc_weighting, cell_shape=cell_shape,
                                  output=None if output is None else str(output), svg=None if svg is None else str(svg),
                                  svg_fill=svg_fill, progress=progress)

@@ -243,8 +243,8 @@ std::vector<Row> fill_rows(std::size_t n, const io::RowSource<Row>& source) {
   return rows;
 }
 
-CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, std::optional<double> gap_tolerance,
-                         int rattler_threshold, const std::string& cell_stress, const std::string& disc_weighting,
+CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, const std::optional<std::string>& contact_law,
+                         bool accept_unbalanced, std::optional<double> gap_tolerance, int rattler_threshold, const std::string& cell_stress, const std::string& disc_weighting,
                          const std::string& cell_shape, const std::optional<std::string>& output,
                          const std::optional<std::string>& svg, const std::string& svg_fill, bool progress) {
   geometry::Options options;
@@ -254,6 +254,12 @@ CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, s
     options.contacts_from_overlaps = true;
     options.kn = *kn;
   }
+  if (contact_law) {
+    if (!kn) throw py::value_error("contact_law needs kn, its stiffness");
+    options.contact_law = pick<mechanics::OverlapLaw>(
+        "contact_law", *contact_law, {{"linear", mechanics::OverlapLaw::linear}, {"hertz", mechanics::OverlapLaw::hertz}});
+  }
+  options.accept_unbalanced = accept_unbalanced;
   if (gap_tolerance) {
     if (!(*gap_tolerance >= 0)) throw py::value_error("gap_tolerance must be >= 0");
     options.gap_tolerance = gap_tolerance;
@@ -833,7 +839,7 @@ PYBIND11_MODULE(_cellstress, m) {
   }, py::arg("folder"));
 
   m.def("cellify", &cellify, py::arg("packing"), py::kw_only(), py::arg("kn") = py::none(),
-        py::arg("gap_tolerance") = py::none(), py::arg("rattler_threshold") = geometry::Options{}.rattler_threshold,
+        py::arg("contact_law") = py::none(), py::arg("accept_unbalanced") = false, py::arg("gap_tolerance") = py::none(), py::arg("rattler_threshold") = geometry::Options{}.rattler_threshold,
         py::arg("cell_stress") = "discs", py::arg("disc_weighting") = "distinct", py::arg("cell_shape") = "centres",
         py::arg("output") = py::none(), py::arg("svg") = py::none(), py::arg("svg_fill") = "order",
         py::arg("progress") = false);

@@ -56,12 +56,16 @@ def test_tables_equal_the_programs(path, tmp_path):
     assert_table_matches_file(result.cells, tmp_path / "program" / "cells.csv")
     assert_table_matches_file(result.discs, tmp_path / "program" / "discs.csv")
     assert_table_matches_file(result.neighbours, tmp_path / "program" / "cell_neighbours.csv")
-    assert result.summary == json.loads((tmp_path / "program" / "summary.json").read_text())
+    written = json.loads((tmp_path / "program" / "summary.json").read_text())
+    assert "tables" in written and "tables" not in result.summary  # the files' row counts and hashes
+    del written["tables"]
+    assert result.summary == written
 
 
 @pytest.mark.parametrize("options,program_options", [
     (dict(cell_shape="conic", cell_stress="boundary"), ["--cell-shape", "conic", "--cell-stress", "boundary"]),
     (dict(kn=3.0, disc_weighting="occurrence"), ["--kn", "3", "--disc-weighting", "occurrence"]),
+    (dict(kn=2.0, contact_law="hertz"), ["--kn", "2", "--contact-law", "hertz"]),
     (dict(rattler_threshold=1, gap_tolerance=0.01), ["--rattler-threshold", "1", "--gap-tolerance", "0.01"]),
 ])
 def test_options_as_the_programs(options, program_options, tmp_path):

@@ -59,7 +59,7 @@ def test_ctrl_c_raises_keyboard_interrupt_and_the_interpreter_goes_on():
     # Usable afterwards: another run and an analysis.
     assert len(cellstress.compress(N=40, max_steps=50, rigidity=False)) == 40
     assert len(cellstress.cellify(cellstress.Packing([0, 0.99, 0, 0.99], [0, 0, 0.99, 0.99], [0.5] * 4,
-                                                     (1.98, 1.98))).cells) == 4
+                                                     (1.98, 1.98)), kn=1.0).cells) == 4
 
 
 def test_option_of_the_wrong_type():

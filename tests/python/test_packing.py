@@ -10,7 +10,7 @@ from conftest import DATA
 
 def arrays_of(packing):
     return dict(x=np.array(packing.x), y=np.array(packing.y), r=np.array(packing.r), box=packing.box,
-                ids=np.array(packing.ids))
+                ids=np.array(packing.ids), metadata=packing.metadata)
 
 
 def assert_same_tables(a, b):
@@ -105,7 +105,17 @@ def test_repeated_contact_raises():
     (dict(kn=-1.0), "kn must be positive"),
     (dict(rattler_threshold=-1), "rattler_threshold must be >= 0"),
     (dict(gap_tolerance=-1e-3), "gap_tolerance must be >= 0"),
+    (dict(contact_law="hertz"), "contact_law needs kn"),
+    (dict(kn=1.0, contact_law="cubic"), "contact_law must be one of linear, hertz, got 'cubic'"),
 ])
 def test_bad_options_raise_value_error(options, message):
     with pytest.raises(ValueError, match=message):
         cellstress.cellify(DATA / "handmade" / "square.packing", **options)
+
+
+def test_positions_only_need_a_stiffness():
+    packing = cellstress.Packing(**square())
+    with pytest.raises(cellstress.InputError, match="kn"):
+        cellstress.cellify(packing)
+    assert len(cellstress.cellify(packing, kn=1.0).cells) == 4
+    assert len(cellstress.cellify(cellstress.Packing(**square(), metadata={"kn": "1"})).cells) == 4
