@@ -26,7 +26,8 @@ def main():
     packing = cellstress.read_packing(path)
     times = []
     for _ in range(runs):
-        seconds, result = cpu_seconds(lambda: cellstress.cellify(packing))
+        # accept_unbalanced: cellify_bench's packings carry forces that do not balance (fn = overlap).
+        seconds, result = cpu_seconds(lambda: cellstress.cellify(packing, accept_unbalanced=True))
         times.append(seconds)
     print(f"{len(packing)} discs, {len(result.cells)} cells: cellify from Python {statistics.median(times):.4f} s CPU "
           f"(median of {runs}; min {min(times):.4f}, max {max(times):.4f})")
