@@ -244,6 +244,7 @@ TEST(DiscSizes, AnOverlapSearchBeyondTheLimitIsRefusedNamingTheLargestDisc) {
   const auto packing_with_one_large_disc = [](std::size_t n_small) {
     io::Packing p;
     p.source = "one_large.packing";
+    p.metadata.emplace_back("kn", "1");
     p.lx = p.ly = 1000;
     const std::size_t side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n_small))));
     for (std::size_t k = 0; k < n_small; ++k)
