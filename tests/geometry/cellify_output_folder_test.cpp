@@ -62,17 +62,9 @@ class CellifyOutputFolder : public ::testing::Test {
 };
 
 TEST_F(CellifyOutputFolder, AWriteThatFailsAtEachOutputFileInTurnLeavesTheEarlierOutput) {
-  int failing = 1;
-  for (; failing < 20; ++failing) {
-    const int code = run(new_run_, failing_write(WRITE_FAULT_LIBRARY, failing), errors_);
-    if (code == 0) break;  // fewer files than `failing`: nothing failed
-    EXPECT_EQ(code, 1) << "write " << failing << ": " << read_text(errors_);
-    EXPECT_NE(read_text(errors_).find("No space left on device"), std::string::npos) << read_text(errors_);
-    EXPECT_EQ(read_tree(out_), earlier_) << "write " << failing;
-    EXPECT_EQ(names_in(parent_), std::set<std::string>{"out"}) << "write " << failing;
-  }
   // Each of the files cellify writes (all but notes.txt) failed once.
-  EXPECT_EQ(failing - 1, static_cast<int>(regular_files(complete_)) - 1);
+  EXPECT_EQ(check_failing_writes(new_run_, out_, earlier_, WRITE_FAULT_LIBRARY, 20, errors_),
+            static_cast<int>(regular_files(complete_)) - 1);
   EXPECT_EQ(read_tree(out_), complete_);
 }
 

@@ -197,4 +197,23 @@ inline Outcomes check_signals(const std::vector<std::string>& argv, const fs::pa
   return outcomes;
 }
 
+// Runs argv, which writes into target, with the k-th file it writes failing
+// halfway (k = 1, 2, ... up to max_writes, until a run writes fewer files and
+// succeeds): each failed run must exit 1 saying so and leave `earlier` in
+// target, byte for byte, with nothing beside it. Returns how many runs
+// failed, that is how many files the program writes.
+inline int check_failing_writes(const std::vector<std::string>& argv, const fs::path& target, const Tree& earlier,
+                                const std::string& fault_library, int max_writes, const fs::path& errors) {
+  int failing = 1;
+  for (; failing <= max_writes; ++failing) {
+    const int code = run(argv, failing_write(fault_library, failing), errors);
+    if (code == 0) break;  // fewer files than `failing`: nothing failed
+    EXPECT_EQ(code, 1) << "write " << failing << ": " << read_text(errors);
+    EXPECT_NE(read_text(errors).find("No space left on device"), std::string::npos) << read_text(errors);
+    EXPECT_EQ(read_tree(target), earlier) << "write " << failing;
+    EXPECT_EQ(names_in(target.parent_path()), std::set<std::string>{target.filename().string()}) << "write " << failing;
+  }
+  return failing - 1;
+}
+
 }  // namespace cellstress::output_faults
