@@ -41,10 +41,13 @@ TEST(RunProgram, OutOfMemoryNamesTheInput) {
   const Outcome outcome = run([]() -> int { throw std::bad_alloc(); });
   EXPECT_EQ(outcome.code, exit_run_failure);
   EXPECT_EQ(outcome.message, "prog: error: out of memory while working on in.packing\n");
-  // A real one: a petabyte.
+#ifndef __SANITIZE_ADDRESS__
+  // A real one: a petabyte. (AddressSanitizer ends the process on such a
+  // request instead of throwing, so its build tests the thrown one only.)
   const Outcome real = run([]() -> int { return static_cast<int>(std::vector<char>(std::size_t{1} << 50).size()); });
   EXPECT_EQ(real.code, exit_run_failure);
   EXPECT_EQ(real.message, "prog: error: out of memory while working on in.packing\n");
+#endif
 }
 
 TEST(RunProgram, LibraryExceptionsAreNamedAsInternalWithTheInput) {
