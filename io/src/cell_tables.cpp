@@ -5,7 +5,6 @@
 #include <charconv>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <future>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -16,6 +15,7 @@
 #include "cellstress/io/content_hash.hpp"
 #include "cellstress/io/csv.hpp"
 #include "cellstress/io/input_error.hpp"
+#include "text_input.hpp"
 #include "cellstress/io/number_text.hpp"
 
 namespace cellstress::io {
@@ -461,13 +461,7 @@ std::vector<Row> rows_of(const CsvTable& table, const std::vector<const Column<R
 
 std::string read_file(const std::string& path) {
   if (!fs::exists(path)) throw InputError(path, "missing file (is this a cellify output folder?)");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path, "cannot open file");
-  const std::streamoff size = in.tellg();
-  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) throw InputError(path, "cannot read file");
-  return text;
+  return detail::read_whole_file(path);
 }
 
 // A table and the content hash of its bytes.

@@ -2,10 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 
 #include "cellstress/io/input_error.hpp"
+#include "text_input.hpp"
 
 namespace cellstress::io {
 namespace {
@@ -52,15 +52,7 @@ bool parse_number(std::string_view text, double& value) {
   return true;
 }
 
-CsvTable CsvTable::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path, "cannot open file");
-  const std::streamoff size = in.tellg();
-  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) throw InputError(path, "cannot read file");
-  return parse(std::move(text), path);
-}
+CsvTable CsvTable::read(const std::string& path) { return parse(detail::read_whole_file(path), path); }
 
 CsvTable CsvTable::parse(std::string text, const std::string& source) {
   CsvTable table;

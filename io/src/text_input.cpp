@@ -3,6 +3,7 @@
 #include <charconv>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <system_error>
 
 namespace cellstress::io::detail {
@@ -137,6 +138,16 @@ std::int64_t parse_count(const LineReader& reader, std::string_view token, const
 std::size_t reserve_for_count(std::int64_t count, std::int64_t remaining_bytes) {
   const std::int64_t trusted = std::max<std::int64_t>(1 << 16, remaining_bytes / 2);
   return static_cast<std::size_t>(std::max<std::int64_t>(0, std::min(count, trusted)));
+}
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(path, "cannot open file");
+  const std::streamoff size = in.tellg();
+  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
+  in.seekg(0);
+  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) throw InputError(path, "cannot read file");
+  return text;
 }
 
 }  // namespace cellstress::io::detail

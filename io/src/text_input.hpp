@@ -40,6 +40,10 @@ class LineReader {
   long line_number_ = 0;
 };
 
+// The bytes of a whole file; an InputError naming it when it cannot be
+// opened or read.
+std::string read_whole_file(const std::string& path);
+
 // Splits on spaces and tabs; the views point into `line`. The second form
 // reuses `fields` (no allocation once it has grown).
 std::vector<std::string_view> split_fields(std::string_view line);
