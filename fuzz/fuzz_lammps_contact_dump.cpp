@@ -17,7 +17,7 @@ namespace {
 
 Packing ids_1_to_40() {
   Packing packing;
-  packing.lx = packing.ly = 11.4;
+  packing.box = cellstress::mechanics::Box(11.4, 11.4);
   for (int id = 1; id <= 40; ++id) {
     Disc disc;
     disc.id = id;
@@ -32,8 +32,7 @@ Packing ids_1_to_40() {
 // A box so small that discs overlap their own images (as data/lammps/tiny.atoms).
 Packing tiny_box() {
   Packing packing;
-  packing.lx = 4;
-  packing.ly = 2;
+  packing.box = cellstress::mechanics::Box(4, 2);
   packing.discs = {{5, 0.5, 1, 1.05}, {7, 2, 1, 0.5}, {9, 3.45, 1, 0.5}, {1, 0.5, 1, 1.05}, {2, 2, 1, 2.1}};
   return packing;
 }

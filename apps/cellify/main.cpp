@@ -31,7 +31,7 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
   const geometry::Measures& m = d.measures;
   const geometry::Invariants& inv = m.invariants;
   std::printf("cellify %s: %s\n", cellstress::version, p.source.c_str());
-  std::printf("  box %.6g x %.6g, %zu discs: %zu in the backbone, %zu rattlers\n", p.lx, p.ly, p.discs.size(),
+  std::printf("  box %.6g x %.6g, %zu discs: %zu in the backbone, %zu rattlers\n", p.box.lx(), p.box.ly(), p.discs.size(),
               d.backbone.n_discs, p.discs.size() - d.backbone.n_discs);
   std::printf("  %zu contacts (%s), %zu in the backbone; z = %.4f +- %.4f over backbone discs\n",
               d.network.edges.size(), d.network.from_overlaps ? "from overlaps" : "listed", d.backbone.edges.size(),

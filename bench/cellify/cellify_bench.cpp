@@ -44,18 +44,17 @@ io::Packing generate(std::size_t n_target, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.06, 0.06), radius(0.47, 0.57);
   io::Packing p;
-  p.lx = nx;
-  p.ly = ny * row;
+  p.box = mechanics::Box(nx, ny * row);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       io::Disc d;
       d.id = static_cast<std::int64_t>(p.discs.size());
       d.x = i + 0.5 * (j % 2) + jitter(rng);
       d.y = j * row + jitter(rng);
-      d.x -= p.lx * std::floor(d.x / p.lx);
-      d.y -= p.ly * std::floor(d.y / p.ly);
-      if (d.x >= p.lx) d.x = 0;
-      if (d.y >= p.ly) d.y = 0;
+      d.x -= p.box.lx() * std::floor(d.x / p.box.lx());
+      d.y -= p.box.ly() * std::floor(d.y / p.box.ly());
+      if (d.x >= p.box.lx()) d.x = 0;
+      if (d.y >= p.box.ly()) d.y = 0;
       d.r = radius(rng);
       p.discs.push_back(d);
     }

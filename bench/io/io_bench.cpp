@@ -18,11 +18,11 @@ Packing random_packing(std::size_t n) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> unit(0, 1);
   Packing p;
-  p.lx = p.ly = std::sqrt(n * M_PI * 1.037 / 0.84);  // area fraction 0.84, radii in [0.667, 1.333]
+  p.box = cellstress::mechanics::Box(std::sqrt(n * M_PI * 1.037 / 0.84), std::sqrt(n * M_PI * 1.037 / 0.84));  // area fraction 0.84, radii in [0.667, 1.333]
   p.has_velocities = true;
   p.has_forces = true;
   for (std::size_t k = 0; k < n; ++k)
-    p.discs.push_back({static_cast<std::int64_t>(k + 1), unit(rng) * p.lx, unit(rng) * p.ly, 0.667 + 0.666 * unit(rng),
+    p.discs.push_back({static_cast<std::int64_t>(k + 1), unit(rng) * p.box.lx(), unit(rng) * p.box.ly(), 0.667 + 0.666 * unit(rng),
                        unit(rng), unit(rng), unit(rng)});
   for (std::size_t k = 0; k < 2 * n; ++k) {
     Contact c;
@@ -44,8 +44,8 @@ std::string native_text(const Packing& p) {
 std::string atom_dump_text(const Packing& p) {
   std::ostringstream out;
   out.precision(17);
-  out << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n" << p.discs.size() << "\nITEM: BOX BOUNDS pp pp pp\n0 " << p.lx
-      << "\n0 " << p.ly << "\n-0.5 0.5\nITEM: ATOMS id type x y z radius vx vy omegaz\n";
+  out << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n" << p.discs.size() << "\nITEM: BOX BOUNDS pp pp pp\n0 " << p.box.lx()
+      << "\n0 " << p.box.ly() << "\n-0.5 0.5\nITEM: ATOMS id type x y z radius vx vy omegaz\n";
   for (const Disc& d : p.discs)
     out << d.id << " 1 " << d.x << ' ' << d.y << " 0 " << d.r << ' ' << d.vx << ' ' << d.vy << ' ' << d.omega << '\n';
   return out.str();

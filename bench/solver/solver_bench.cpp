@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
         out.precision(17);
         out << "start packing " << argv[2] << "\n\n"
             << p.discs.size() << " atoms\n1 atom types\n\n"
-            << "0 " << p.lx << " xlo xhi\n0 " << p.ly << " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
+            << "0 " << p.box.lx() << " xlo xhi\n0 " << p.box.ly() << " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
         // density as mass / volume of the sphere of that diameter, so that the
         // mass is that of the disc: m = pi r^2 (density 1 per area)
         for (const auto& d : p.discs)

@@ -14,15 +14,15 @@ namespace {
 
 // What the later stages rely on, checked again for packings made in memory.
 void check_packing(const io::Packing& p) {
-  if (!(p.lx > 0 && p.ly > 0 && std::isfinite(p.lx) && std::isfinite(p.ly)))
+  if (!(p.box.lx() > 0 && p.box.ly() > 0 && std::isfinite(p.box.lx()) && std::isfinite(p.box.ly())))
     throw io::InputError(p.source, "the box lengths must be positive and finite");
   if (p.discs.empty()) throw io::InputError(p.source, "the packing has no discs");
   for (const io::Disc& d : p.discs) {
     if (!(d.r > 0 && std::isfinite(d.r)))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " has a radius that is not positive");
-    if (!(d.x >= 0 && d.x < p.lx && d.y >= 0 && d.y < p.ly))
+    if (!(d.x >= 0 && d.x < p.box.lx() && d.y >= 0 && d.y < p.box.ly()))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " lies outside the box");
-    if (!(d.r < std::min(p.lx, p.ly)))
+    if (!(d.r < std::min(p.box.lx(), p.box.ly())))
       throw io::InputError(p.source, d.line,
                            "disc " + std::to_string(d.id) +
                                " has a radius not smaller than the box: a disc may overlap its first periodic images, "

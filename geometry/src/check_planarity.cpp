@@ -41,7 +41,7 @@ struct SegmentCopy {
 
 class PlanarityCheck {
  public:
-  PlanarityCheck(const io::Packing& p, const std::vector<ContactEdge>& edges) : p_(p), box_(box_of(p)), edges_(edges) {}
+  PlanarityCheck(const io::Packing& p, const std::vector<ContactEdge>& edges) : p_(p), box_(p.box), edges_(edges) {}
 
   void add_copies(std::size_t k) {
     const ContactEdge& e = edges_[k];
@@ -50,8 +50,8 @@ class PlanarityCheck {
     const double ymin = std::min(y0, y0 + e.branch.y()), ymax = std::max(y0, y0 + e.branch.y());
     // Every image whose bounding box meets the closed box [0, lx] x [0, ly]:
     // each point of the torus lies in the box, so every crossing shows there.
-    const int ox_lo = static_cast<int>(std::ceil(-xmax / p_.lx)), ox_hi = static_cast<int>(std::floor((p_.lx - xmin) / p_.lx));
-    const int oy_lo = static_cast<int>(std::ceil(-ymax / p_.ly)), oy_hi = static_cast<int>(std::floor((p_.ly - ymin) / p_.ly));
+    const int ox_lo = static_cast<int>(std::ceil(-xmax / p_.box.lx())), ox_hi = static_cast<int>(std::floor((p_.box.lx() - xmin) / p_.box.lx()));
+    const int oy_lo = static_cast<int>(std::ceil(-ymax / p_.box.ly())), oy_hi = static_cast<int>(std::floor((p_.box.ly() - ymin) / p_.box.ly()));
     for (int ox = ox_lo; ox <= ox_hi; ++ox)
       for (int oy = oy_lo; oy <= oy_hi; ++oy) {
         const mechanics::Image image{ox, oy};
@@ -189,7 +189,7 @@ class PlanarityCheck {
   }
 
   const io::Packing& p_;
-  const mechanics::PeriodicBox box_;
+  const mechanics::Box box_;
   const std::vector<ContactEdge>& edges_;
   std::vector<Box> boxes_;
   std::vector<SegmentCopy> copies_;

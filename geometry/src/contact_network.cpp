@@ -13,7 +13,7 @@
 namespace cellstress::geometry {
 namespace {
 
-Eigen::Vector2d branch_vector(const io::Packing& p, const mechanics::PeriodicBox& box, std::size_t i, std::size_t j,
+Eigen::Vector2d branch_vector(const io::Packing& p, const mechanics::Box& box, std::size_t i, std::size_t j,
                               mechanics::Image image) {
   const io::Disc& a = p.discs[i];
   const io::Disc& b = p.discs[j];
@@ -64,7 +64,7 @@ ContactNetwork listed_contacts(const io::Packing& p, double gap_tolerance) {
                          "contact between discs " + disc_name(p, second.i) + " and " + disc_name(p, second.j) +
                              " at this image is listed twice (first at line " + std::to_string(first.line) + ")");
   }
-  const mechanics::PeriodicBox box = box_of(p);
+  const mechanics::Box& box = p.box;
   net.edges.reserve(p.contacts.size());
   for (const io::Contact& k : p.contacts) {
     ContactEdge e;
@@ -107,8 +107,8 @@ ContactNetwork overlap_contacts(const io::Packing& p, mechanics::OverlapLaw law,
   const std::size_t n = p.discs.size();
   double r_max = 0;
   for (const io::Disc& d : p.discs) r_max = std::max(r_max, d.r);
-  const mechanics::PeriodicBox box = box_of(p);
-  const mechanics::PeriodicCellGrid grid(box, 2 * r_max, n, [&](std::size_t d) {
+  const mechanics::Box& box = p.box;
+  const mechanics::CellGrid grid(box, 2 * r_max, n, [&](std::size_t d) {
     return mechanics::Vector2{p.discs[d].x, p.discs[d].y};
   });
   if (grid.expected_visits() > max_overlap_search_visits) {
@@ -118,8 +118,8 @@ ContactNetwork overlap_contacts(const io::Packing& p, mechanics::OverlapLaw law,
     what.precision(3);
     what << "finding the overlaps of " << n << " discs would test about " << grid.expected_visits()
          << " pairs, beyond the limit " << max_overlap_search_visits << ": the largest disc (" << largest->id
-         << ", radius " << largest->r << ") makes the search cells " << 2 * r_max << " wide in a box of " << p.lx
-         << " x " << p.ly;
+         << ", radius " << largest->r << ") makes the search cells " << 2 * r_max << " wide in a box of " << p.box.lx()
+         << " x " << p.box.ly();
     throw io::InputError(p.source, largest->line, what.str());
   }
   net.edges.reserve(3 * n);

@@ -27,7 +27,7 @@ HalfEdgeView view(const io::Packing& p, const ContactNetwork& net, const Embeddi
   return {branch, {g.contact_x, g.contact_y}, at_j ? Eigen::Vector2d(-e.force) : e.force};
 }
 
-Eigen::Vector2d position(const io::Packing& p, const mechanics::PeriodicBox& box, std::size_t disc,
+Eigen::Vector2d position(const io::Packing& p, const mechanics::Box& box, std::size_t disc,
                          mechanics::Image image) {
   const mechanics::Vector2 t = box.translation(image);
   return {p.discs[disc].x + t.x, p.discs[disc].y + t.y};
@@ -79,7 +79,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const me
                        const Embedding& em, const Faces& faces, const Options& options) {
   Measures out;
   const std::size_t n_faces = faces.n_faces();
-  const mechanics::PeriodicBox box = box_of(p);
+  const mechanics::Box& box = p.box;
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);

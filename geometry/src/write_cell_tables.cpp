@@ -150,8 +150,8 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
                                                                            : "not_checked";
   s.system_stress = stress_components(m.system_stress);
   s.system_stress_backbone = stress_components(m.system_stress_backbone);
-  s.lx = p.lx;
-  s.ly = p.ly;
+  s.lx = p.box.lx();
+  s.ly = p.box.ly();
   s.cell_shape = cell_shape_name(d.options.cell_shape);
   s.cell_stress = d.options.cell_stress == CellStress::discs ? "discs" : "boundary";
   s.disc_weighting = d.options.disc_weighting == DiscWeighting::distinct ? "distinct" : "per_occurrence";

@@ -41,9 +41,9 @@ std::string h_colour(double h) {
 // shows inside the box.
 std::vector<Eigen::Vector2d> images_in_box(const io::Packing& p, Eigen::Vector2d lo, Eigen::Vector2d hi) {
   std::vector<Eigen::Vector2d> shifts;
-  const int x0 = static_cast<int>(std::ceil(-hi.x() / p.lx)), x1 = static_cast<int>(std::floor((p.lx - lo.x()) / p.lx));
-  const int y0 = static_cast<int>(std::ceil(-hi.y() / p.ly)), y1 = static_cast<int>(std::floor((p.ly - lo.y()) / p.ly));
-  const mechanics::PeriodicBox box = box_of(p);
+  const int x0 = static_cast<int>(std::ceil(-hi.x() / p.box.lx())), x1 = static_cast<int>(std::floor((p.box.lx() - lo.x()) / p.box.lx()));
+  const int y0 = static_cast<int>(std::ceil(-hi.y() / p.box.ly())), y1 = static_cast<int>(std::floor((p.box.ly() - lo.y()) / p.box.ly()));
+  const mechanics::Box& box = p.box;
   for (int ix = x0; ix <= x1; ++ix)
     for (int iy = y0; iy <= y1; ++iy) {
       const mechanics::Vector2 t = box.translation(mechanics::Image{ix, iy});
@@ -57,24 +57,24 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
   for (const io::Disc& disc : p.discs) mean_r += disc.r;
   mean_r /= static_cast<double>(p.discs.size());
   const double stroke = 0.06 * mean_r;
-  const mechanics::PeriodicBox box = box_of(p);
+  const mechanics::Box& box = p.box;
   // The legend keeps a readable size however many discs the box holds.
-  const double unit = std::max(mean_r, 0.025 * std::max(p.lx, p.ly));
+  const double unit = std::max(mean_r, 0.025 * std::max(p.box.lx(), p.box.ly()));
   const double margin = 2 * unit, size = 1.5 * unit, font = 1.2 * unit;
   const std::size_t legend_entries = fill == SvgFill::order ? order_colours.size() : 6;
   const double legend_width = 10 * unit;
   const double legend_height = 2 * margin + 4 * font + 1.4 * size * static_cast<double>(legend_entries);
-  const double width = p.lx + 2 * margin + legend_width, height = std::max(p.ly + 2 * margin, legend_height);
+  const double width = p.box.lx() + 2 * margin + legend_width, height = std::max(p.box.ly() + 2 * margin, legend_height);
   out.precision(6);
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << width << ' ' << height << "\" width=\""
       << std::min(2000.0, 800 * width / height) << "\" height=\"" << std::min(2000.0 * height / width, 800.0)
       << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << p.lx << "\" height=\"" << p.ly
+      << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << p.box.lx() << "\" height=\"" << p.box.ly()
       << "\"/></clipPath></defs>\n"
       // y points up in the packing, down in SVG.
-      << "<g transform=\"translate(" << margin << ' ' << margin + p.ly << ") scale(1 -1)\">\n"
+      << "<g transform=\"translate(" << margin << ' ' << margin + p.box.ly() << ") scale(1 -1)\">\n"
       << "<g clip-path=\"url(#box)\">\n";
 
   out << "<g stroke=\"none\" fill-opacity=\"0.75\">\n";
@@ -126,11 +126,11 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
           << "\" y2=\"" << b.y() + shift.y() << '"' << colour << "/>\n";
   }
   out << "</g>\n</g>\n";
-  out << "<rect x=\"0\" y=\"0\" width=\"" << p.lx << "\" height=\"" << p.ly << "\" fill=\"none\" stroke=\"black\" stroke-width=\""
+  out << "<rect x=\"0\" y=\"0\" width=\"" << p.box.lx() << "\" height=\"" << p.box.ly() << "\" fill=\"none\" stroke=\"black\" stroke-width=\""
       << stroke << "\"/>\n</g>\n";
 
   // Legend, in unflipped coordinates.
-  const double x0 = margin * 1.5 + p.lx;
+  const double x0 = margin * 1.5 + p.box.lx();
   double y = margin + font;
   out << "<g font-family=\"sans-serif\" font-size=\"" << font << "\">\n";
   out << "<text x=\"" << x0 << "\" y=\"" << y << "\">" << (fill == SvgFill::order ? "cell order n" : "stress ratio h")

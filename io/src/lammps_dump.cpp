@@ -229,8 +229,7 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
 
   Packing packing;
   packing.source = file;
-  packing.lx = header.xhi - header.xlo;
-  packing.ly = header.yhi - header.ylo;
+  packing.box = mechanics::Box(header.xhi - header.xlo, header.yhi - header.ylo);
   packing.has_velocities = vx_column && vy_column;
   packing.metadata.emplace_back("lammps_timestep", std::to_string(header.timestep));
   packing.discs.reserve(detail::reserve_for_count(header.count));
@@ -245,8 +244,8 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
     disc.id = detail::parse_id(reader, fields[*id_column], "atom id");
     const double x = detail::parse_real(reader, fields[x_column.index], header.columns[x_column.index]);
     const double y = detail::parse_real(reader, fields[y_column.index], header.columns[y_column.index]);
-    disc.x = x_column.scaled ? x * packing.lx : x - header.xlo;
-    disc.y = y_column.scaled ? y * packing.ly : y - header.ylo;
+    disc.x = x_column.scaled ? x * packing.box.lx() : x - header.xlo;
+    disc.y = y_column.scaled ? y * packing.box.ly() : y - header.ylo;
     if (!std::isfinite(disc.x) || !std::isfinite(disc.y)) reader.fail("atom position overflows");
     position_digits = std::max({position_digits, detail::significant_digits(fields[x_column.index]),
                                 detail::significant_digits(fields[y_column.index])});
@@ -332,14 +331,14 @@ bool nearest_shift(double target, double offset, double length, int& shift) {
 std::vector<mechanics::Image> images_within(double offset_x, double offset_y, double reach, bool self,
                                                const Packing& packing, const LineReader& reader,
                                                const std::string& what) {
-  if (reach > 10 * packing.lx || reach > 10 * packing.ly)
+  if (reach > 10 * packing.box.lx() || reach > 10 * packing.box.ly())
     reader.fail(what + " span more than 10 box lengths: map dx,dy in the contact columns");
-  const mechanics::PeriodicBox box(packing.lx, packing.ly);
+  const mechanics::Box& box = packing.box;
   std::vector<mechanics::Image> images;
-  const int lo_x = static_cast<int>(std::ceil((-reach - offset_x) / packing.lx));
-  const int hi_x = static_cast<int>(std::floor((reach - offset_x) / packing.lx));
-  const int lo_y = static_cast<int>(std::ceil((-reach - offset_y) / packing.ly));
-  const int hi_y = static_cast<int>(std::floor((reach - offset_y) / packing.ly));
+  const int lo_x = static_cast<int>(std::ceil((-reach - offset_x) / packing.box.lx()));
+  const int hi_x = static_cast<int>(std::floor((reach - offset_x) / packing.box.lx()));
+  const int lo_y = static_cast<int>(std::ceil((-reach - offset_y) / packing.box.ly()));
+  const int hi_y = static_cast<int>(std::floor((reach - offset_y) / packing.box.ly()));
   for (int sx = lo_x; sx <= hi_x; ++sx)
     for (int sy = lo_y; sy <= hi_y; ++sy) {
       const mechanics::Image image{sx, sy};
@@ -362,10 +361,10 @@ void image_without_branch(const Packing& packing, Contact& contact, const LineRe
   const double reach = a.r + b.r;
   const double offset_x = b.x - a.x, offset_y = b.y - a.y;
   if (contact.i != contact.j) {
-    contact.image.x = static_cast<int>(std::round(-offset_x / packing.lx));
-    contact.image.y = static_cast<int>(std::round(-offset_y / packing.ly));
+    contact.image.x = static_cast<int>(std::round(-offset_x / packing.box.lx()));
+    contact.image.y = static_cast<int>(std::round(-offset_y / packing.box.ly()));
     // Beyond half a box no second image can be within reach.
-    if (2 * reach < packing.lx && 2 * reach < packing.ly) return;
+    if (2 * reach < packing.box.lx() && 2 * reach < packing.box.ly()) return;
     const std::string pair = "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id);
     const auto images = images_within(offset_x, offset_y, reach, false, packing, reader, pair);
     if (images.size() > 1)
@@ -379,7 +378,7 @@ void image_without_branch(const Packing& packing, Contact& contact, const LineRe
   if (images.size() > 1)
     reader.fail(atom + " overlaps " + std::to_string(images.size()) +
                 " of its own periodic images: map dx,dy in the contact columns to tell which one each row is");
-  const mechanics::Vector2 t = mechanics::PeriodicBox(packing.lx, packing.ly).translation(images[0]);
+  const mechanics::Vector2 t = packing.box.translation(images[0]);
   const bool repulsive = contact.fx * t.x + contact.fy * t.y < 0;
   contact.image = repulsive ? images[0] : -images[0];
 }
@@ -433,9 +432,9 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
     if (has_branch) {
       const double dx = evaluate(dx_sum, fields, header, reader, "dx");
       const double dy = evaluate(dy_sum, fields, header, reader, "dy");
-      if (!nearest_shift(dx, offset_x, packing.lx, contact.image.x) || !nearest_shift(dy, offset_y, packing.ly, contact.image.y))
+      if (!nearest_shift(dx, offset_x, packing.box.lx(), contact.image.x) || !nearest_shift(dy, offset_y, packing.box.ly(), contact.image.y))
         reader.fail("branch vector of " + pair() + " is far beyond the box");
-      const mechanics::Vector2 t = mechanics::PeriodicBox(packing.lx, packing.ly).translation(contact.image);
+      const mechanics::Vector2 t = packing.box.translation(contact.image);
       const double miss = std::hypot(offset_x + t.x - dx, offset_y + t.y - dy);
       if (miss > 0.1 * (a.r + b.r))
         reader.fail("branch vector (" + std::to_string(dx) + ", " + std::to_string(dy) + ") matches no periodic image of " +
@@ -537,11 +536,11 @@ void read_lammps_contact_dump(std::istream& in, const std::string& name, const C
     throw InputError(name, "no snapshot at timestep " + std::to_string(*timestep) + " (the atom dump's); the last one is at timestep " +
                                std::to_string(header.timestep));
   const SnapshotHeader& used = chosen->header;
-  if (!same_length(used.xhi - used.xlo, packing.lx) || !same_length(used.yhi - used.ylo, packing.ly))
+  if (!same_length(used.xhi - used.xlo, packing.box.lx()) || !same_length(used.yhi - used.ylo, packing.box.ly()))
     throw InputError(name, used.box_line,
                      "the box (" + std::to_string(used.xhi - used.xlo) + " x " + std::to_string(used.yhi - used.ylo) +
-                         ") differs from the atom dump's (" + std::to_string(packing.lx) + " x " +
-                         std::to_string(packing.ly) + ")");
+                         ") differs from the atom dump's (" + std::to_string(packing.box.lx()) + " x " +
+                         std::to_string(packing.box.ly()) + ")");
   packing.contacts = std::move(chosen->contacts);
   packing.has_forces = true;
   packing.contacts_source = name;

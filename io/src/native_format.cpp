@@ -229,9 +229,8 @@ Packing read_native_packing(std::istream& in, const std::string& name) {
 
   if (fields[0] != "box") unexpected_section(reader, fields[0], "'meta KEY VALUE' or 'box LX LY'");
   if (fields.size() != 3) reader.fail("the box line must be 'box LX LY'");
-  packing.lx = detail::parse_real(reader, fields[1], "box LX");
-  packing.ly = detail::parse_real(reader, fields[2], "box LY");
-  if (!(packing.lx > 0 && packing.ly > 0)) reader.fail("box lengths must be > 0");
+  packing.box = mechanics::Box(detail::parse_real(reader, fields[1], "box LX"), detail::parse_real(reader, fields[2], "box LY"));
+  if (!(packing.box.lx() > 0 && packing.box.ly() > 0)) reader.fail("box lengths must be > 0");
 
   fields = next_section(reader, line, "the 'discs' line");
   if (fields[0] != "discs") unexpected_section(reader, fields[0], "'discs COUNT " + list_names(disc_columns) + "'");
@@ -302,9 +301,9 @@ void check_writable(const Packing& packing) {
     if (has_control_character(value))
       throw std::invalid_argument("cannot write a packing: metadata value of " + quoted(key) + " has a control character");
   }
-  if (!(packing.lx > 0 && packing.ly > 0)) throw std::invalid_argument("cannot write a packing: box lengths must be > 0");
-  require_finite(packing.lx, "box lx");
-  require_finite(packing.ly, "box ly");
+  if (!(packing.box.lx() > 0 && packing.box.ly() > 0)) throw std::invalid_argument("cannot write a packing: box lengths must be > 0");
+  require_finite(packing.box.lx(), "box lx");
+  require_finite(packing.box.ly(), "box ly");
   for (const Disc& d : packing.discs) {
     const std::string which = "disc " + std::to_string(d.id);
     for (double v : {d.x, d.y, d.r, d.vx, d.vy, d.omega}) require_finite(v, which + " data");
@@ -325,7 +324,7 @@ void write_native_packing(const Packing& packing, std::ostream& out) {
   for (const auto& [key, value] : packing.metadata) out << "meta " << key << (value.empty() ? "" : " ") << value << '\n';
   RowWriter row(out);
   out << "box ";
-  row.real(packing.lx).real(packing.ly).end_row();
+  row.real(packing.box.lx()).real(packing.box.ly()).end_row();
 
   out << "discs " << packing.discs.size() << " id x y r" << (packing.has_velocities ? " vx vy omega" : "") << '\n';
   for (const Disc& d : packing.discs) {

@@ -18,12 +18,12 @@ bool within_wrap_range(double x, double length) { return std::fabs(std::floor(x 
 
 void wrap_discs_into_box(Packing& packing, const std::string& file) {
   const std::size_t n = packing.discs.size();
-  const mechanics::PeriodicBox box(packing.lx, packing.ly);
+  const mechanics::Box& box = packing.box;
   std::vector<mechanics::Image> moved_by(n);
   std::size_t moved = 0;
   for (std::size_t k = 0; k < n; ++k) {
     Disc& disc = packing.discs[k];
-    if (!within_wrap_range(disc.x, packing.lx) || !within_wrap_range(disc.y, packing.ly))
+    if (!within_wrap_range(disc.x, packing.box.lx()) || !within_wrap_range(disc.y, packing.box.ly()))
       throw InputError(file, disc.line,
                        "disc " + std::to_string(disc.id) + " lies more than 1e6 box lengths outside the box");
     const mechanics::WrappedPoint wrapped = box.wrap(disc.x, disc.y);
@@ -47,13 +47,13 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
 }
 
 void check_disc_sizes(const Packing& packing, const std::string& file) {
-  const double side = std::min(packing.lx, packing.ly);
+  const double side = std::min(packing.box.lx(), packing.box.ly());
   for (const Disc& disc : packing.discs)
     if (!(disc.r < side)) {
       std::ostringstream what;
       what.precision(6);
-      what << "disc " << disc.id << " has radius " << disc.r << ", not smaller than the box (" << packing.lx << " x "
-           << packing.ly << "): a disc may overlap its first periodic images, not the next ones";
+      what << "disc " << disc.id << " has radius " << disc.r << ", not smaller than the box (" << packing.box.lx() << " x "
+           << packing.box.ly() << "): a disc may overlap its first periodic images, not the next ones";
       throw InputError(file, disc.line, what.str());
     }
 }

@@ -16,7 +16,7 @@ namespace cellstress::io::detail {
 constexpr double max_wrap_box_lengths = 1e6;
 
 // Wraps every disc centre of `packing` into [0, lx) x [0, ly)
-// (mechanics::PeriodicBox::wrap). Contacts
+// (mechanics::Box::wrap). Contacts
 // already present keep their branch vectors: the image shift and the
 // contact point of each are adjusted to the moved discs. Adds a note with
 // the number of discs moved. Throws InputError(file, disc line) for a centre

@@ -2,7 +2,7 @@
 
 namespace cellstress::mechanics {
 
-void PeriodicCellGrid::sort_into_cells() {
+void CellGrid::sort_into_cells() {
   start_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
   for (std::size_t c : cell_of_) ++start_[c + 1];
   for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];

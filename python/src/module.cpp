@@ -138,8 +138,7 @@ io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const 
                           std::to_string(ly) + ")");
   io::Packing p;
   p.source = name;
-  p.lx = lx;
-  p.ly = ly;
+  p.box = mechanics::Box(lx, ly);
   p.discs.resize(static_cast<std::size_t>(n));
   std::unordered_set<std::int64_t> seen_ids;
   if (ids_in) {
@@ -195,7 +194,7 @@ io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const 
   }
   // Centres into the box: with contacts, moving a disc would change their
   // images, so the caller wraps (and shifts the images); without, the one wrap.
-  const mechanics::PeriodicBox periodic(lx, ly);
+  const mechanics::Box periodic(lx, ly);
   std::size_t wrapped = 0;
   for (std::size_t k = 0; k < p.discs.size(); ++k) {
     io::Disc& d = p.discs[k];
@@ -778,7 +777,7 @@ PYBIND11_MODULE(_cellstress, m) {
            py::arg("forces") = py::none(), py::arg("metadata") = std::map<std::string, std::string>{},
            py::arg("name") = "arrays")
       .def("__len__", [](const io::Packing& p) { return p.discs.size(); })
-      .def_property_readonly("box", [](const io::Packing& p) { return std::make_pair(p.lx, p.ly); })
+      .def_property_readonly("box", [](const io::Packing& p) { return std::make_pair(p.box.lx(), p.box.ly()); })
       .def_property_readonly("ids", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::id, self); })
       .def_property_readonly("x", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::x, self); })
       .def_property_readonly("y", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::y, self); })

@@ -306,7 +306,7 @@ void Engine::rebuild() {
       if (pxi_[p] != 0) history.push_back({static_cast<std::int64_t>(i), pj_[p], image_of(p), pxi_[p]});
 
   // Into the box; a pair's image of j moves with the periods each disc came back by.
-  const mechanics::PeriodicBox periodic = box();
+  const mechanics::Box periodic = box();
   std::vector<mechanics::Image> came_from(n);
   for (std::size_t i = 0; i < n; ++i) {
     const mechanics::WrappedPoint wrapped = periodic.wrap(x_[i], y_[i]);
@@ -351,15 +351,15 @@ void Engine::rebuild() {
   ++rebuilds_;
 }
 
-mechanics::PeriodicCellGrid Engine::neighbour_grid() const {
-  return mechanics::PeriodicCellGrid(box(), 2 * r_max_ + settings_.skin, size(),
+mechanics::CellGrid Engine::neighbour_grid() const {
+  return mechanics::CellGrid(box(), 2 * r_max_ + settings_.skin, size(),
                                      [&](std::size_t i) { return mechanics::Vector2{x_[i], y_[i]}; });
 }
 
 void Engine::build_pairs() {
   const std::size_t n = size();
   const double skin = settings_.skin;
-  const mechanics::PeriodicCellGrid grid = neighbour_grid();
+  const mechanics::CellGrid grid = neighbour_grid();
   const int nthreads = n >= parallel_threshold ? omp_get_max_threads() : 1;
   std::vector<std::vector<std::int32_t>> part_j(nthreads);
   std::vector<std::vector<std::int8_t>> part_sx(nthreads), part_sy(nthreads);

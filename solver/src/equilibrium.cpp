@@ -52,7 +52,7 @@ class StaticProblem {
     residual.assign(unknowns(), 0);
     const LinearCoulombLaw& law = e_.settings().law;
     const std::vector<double>&x = e_.x(), &y = e_.y(), &r = e_.r();
-    const mechanics::PeriodicBox box = e_.box();
+    const mechanics::Box box = e_.box();
     double force_sum = 0;
     long count = 0;
     for (std::size_t c = 0; c < pairs_.size(); ++c) {

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "cellstress/io/input_error.hpp"
 #include "cellstress/version.hpp"
 
 namespace cellstress::solver {
@@ -56,8 +57,7 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   const Engine& e = run.engine();
   const std::size_t n = e.size();
   io::Packing packing;
-  packing.lx = e.lx();
-  packing.ly = e.ly();
+  packing.box = e.box();
   packing.has_velocities = true;
   packing.has_forces = true;
 
@@ -67,7 +67,7 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
   std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return e.id()[a] < e.id()[b]; });
   std::vector<std::size_t> out_index(n);
   std::vector<mechanics::Image> came_from(n);
-  const mechanics::PeriodicBox box = e.box();
+  const mechanics::Box box = e.box();
   packing.discs.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];
@@ -161,9 +161,14 @@ io::Packing to_packing(const Compression& run, const RunRecord& record) {
 }
 
 StartDiscs start_from_packing(const io::Packing& packing) {
+  // The engine's box is the doubly periodic rectangle.
+  if (!packing.box.fully_periodic() || packing.box.tilted())
+    throw io::InputError(packing.source,
+                         "compress starts only from a packing in a rectangular box periodic in x and y; this one is " +
+                             std::string(packing.box.tilted() ? "tilted" : "bounded"));
   StartDiscs start;
-  start.lx = packing.lx;
-  start.ly = packing.ly;
+  start.lx = packing.box.lx();
+  start.ly = packing.box.ly();
   for (const io::Disc& d : packing.discs) {
     start.x.push_back(d.x);
     start.y.push_back(d.y);

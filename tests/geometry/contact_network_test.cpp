@@ -20,7 +20,7 @@ std::set<std::tuple<std::size_t, std::size_t, int, int>> brute_force_contacts(co
       for (int sx = -2; sx <= 2; ++sx)
         for (int sy = -2; sy <= 2; ++sy) {
           if (i == j && std::make_pair(sx, sy) <= std::make_pair(0, 0)) continue;
-          const double dx = p.discs[j].x + sx * p.lx - p.discs[i].x, dy = p.discs[j].y + sy * p.ly - p.discs[i].y;
+          const double dx = p.discs[j].x + sx * p.box.lx() - p.discs[i].x, dy = p.discs[j].y + sy * p.box.ly() - p.discs[i].y;
           const double reach = p.discs[i].r + p.discs[j].r;
           if (dx * dx + dy * dy < reach * reach) found.insert({i, j, sx, sy});
         }
@@ -52,7 +52,7 @@ TEST(OverlapContacts, CellGridFindsExactlyTheOverlappingPairs) {
 io::Packing two_discs_listed(double gap, double fx) {
   io::Packing p;
   p.source = "pair.packing";
-  p.lx = p.ly = 10;
+  p.box = mechanics::Box(10, 10);
   p.discs = {io::Disc{1, 2, 2, 0.5}, io::Disc{2, 3 + gap, 2, 0.5}};
   io::Contact c;
   c.i = 0;
@@ -124,8 +124,7 @@ TEST(OverlapContacts, HertzGivesKnDeltaSqrtDeltaRAlongTheLineOfCentres) {
   // 0.01 (2-3), and 3-1 through the box edge: 5.97 - 3.48 = 2.49 apart, overlap 1.5 - 2.49 < 0: none.
   io::Packing p;
   p.source = "ring.packing";
-  p.lx = 5.97;
-  p.ly = 10;
+  p.box = mechanics::Box(5.97, 10);
   for (const auto& [x, r] : std::vector<std::pair<double, double>>{{0, 1}, {1.99, 1}, {3.48, 0.5}}) {
     io::Disc d;
     d.id = static_cast<std::int64_t>(p.discs.size()) + 1;
@@ -190,7 +189,7 @@ TEST(Planarity, CrossingOverlapsNameTheDiscs) {
   io::Packing p;
   p.source = "square4.packing";
   p.metadata.emplace_back("kn", "1");
-  p.lx = p.ly = 10;
+  p.box = mechanics::Box(10, 10);
   p.discs = {io::Disc{10, 4, 4, 0.75}, io::Disc{11, 5, 4, 0.75}, io::Disc{12, 5, 5, 0.75}, io::Disc{13, 4, 5, 0.75}};
   try {
     analyse_packing(p, Options{});
@@ -208,7 +207,7 @@ TEST(Planarity, CollinearContactsAreAnError) {
   io::Packing p;
   p.source = "line.packing";
   p.metadata.emplace_back("kn", "1");
-  p.lx = p.ly = 20;
+  p.box = mechanics::Box(20, 20);
   p.discs = {io::Disc{1, 5, 5, 1.6}, io::Disc{2, 6.5, 5, 1.6}, io::Disc{3, 8, 5, 1.6}, io::Disc{4, 6.5, 6.5, 1.6}};
   try {
     analyse_packing(p, Options{});
@@ -223,8 +222,7 @@ TEST(Planarity, CollinearContactsAreAnError) {
 TEST(DiscSizes, ADiscAsLargeAsTheBoxIsRefused) {
   io::Packing p;
   p.source = "huge.packing";
-  p.lx = 4;
-  p.ly = 2;
+  p.box = mechanics::Box(4, 2);
   p.discs = {io::Disc{1, 1, 1, 0.5}, io::Disc{2, 3, 1, 2}};
   p.discs[1].line = 5;
   try {
@@ -245,11 +243,11 @@ TEST(DiscSizes, AnOverlapSearchBeyondTheLimitIsRefusedNamingTheLargestDisc) {
     io::Packing p;
     p.source = "one_large.packing";
     p.metadata.emplace_back("kn", "1");
-    p.lx = p.ly = 1000;
+    p.box = mechanics::Box(1000, 1000);
     const std::size_t side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n_small))));
     for (std::size_t k = 0; k < n_small; ++k)
-      p.discs.push_back(io::Disc{static_cast<std::int64_t>(k), (static_cast<double>(k % side) + 0.5) * p.lx / side,
-                                 (static_cast<double>(k / side) + 0.5) * p.ly / side, 0.01});
+      p.discs.push_back(io::Disc{static_cast<std::int64_t>(k), (static_cast<double>(k % side) + 0.5) * p.box.lx() / side,
+                                 (static_cast<double>(k / side) + 0.5) * p.box.ly() / side, 0.01});
     p.discs.push_back(io::Disc{77, 500.3, 500.7, 600});
     p.discs.back().line = 70004;
     return p;

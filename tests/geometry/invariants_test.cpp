@@ -48,12 +48,12 @@ TEST_P(RandomPacking, InvariantsHold) {
     EXPECT_GT(cell.area, 0);
     cell_area += cell.area;
   }
-  EXPECT_NEAR(cell_area, p.lx * p.ly, 1e-10 * p.lx * p.ly);
+  EXPECT_NEAR(cell_area, p.box.lx() * p.box.ly(), 1e-10 * p.box.lx() * p.box.ly());
   // Each contact borders two cell walks, so the boundary stresses add up to
   // twice the system stress.
   Eigen::Matrix2d boundary_sum = Eigen::Matrix2d::Zero();
   for (const CellMeasures& cell : m.cells) boundary_sum += cell.area * principal_stress(cell.stress_boundary).tensor;
-  const Eigen::Matrix2d bb = m.system_stress_backbone * p.lx * p.ly;
+  const Eigen::Matrix2d bb = m.system_stress_backbone * p.box.lx() * p.box.ly();
   EXPECT_LT((boundary_sum - (bb + bb.transpose())).norm(), 1e-12 * bb.norm());
   // z statistics over backbone discs only.
   double z = 0;

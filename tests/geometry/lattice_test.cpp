@@ -261,7 +261,7 @@ TEST(ShiftedLattice, DiscsStraddlingTheBoundaryChangeNothing) {
   const io::Packing shifted = hexagonal_lattice(6, 4, a, 0.5, 0.37 * a, 0.21 * a);
   int straddling = 0;
   for (const io::Disc& disc : shifted.discs)
-    straddling += disc.x < 0.5 || disc.x > shifted.lx - 0.5 || disc.y < 0.5 || disc.y > shifted.ly - 0.5;
+    straddling += disc.x < 0.5 || disc.x > shifted.box.lx() - 0.5 || disc.y < 0.5 || disc.y > shifted.box.ly() - 0.5;
   EXPECT_GE(straddling, 8);  // the precondition of this test
   const CellDecomposition d = analyse(shifted);
   expect_exact_invariants(d);
@@ -273,17 +273,16 @@ TEST(ShiftedLattice, DiscsStraddlingTheBoundaryChangeNothing) {
   for (const CellMeasures& cell : d.measures.cells) {
     EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
     EXPECT_GE(cell.centre.x(), 0);
-    EXPECT_LT(cell.centre.x(), shifted.lx);
+    EXPECT_LT(cell.centre.x(), shifted.box.lx());
     EXPECT_GE(cell.centre.y(), 0);
-    EXPECT_LT(cell.centre.y(), shifted.ly);
+    EXPECT_LT(cell.centre.y(), shifted.box.ly());
   }
 }
 
 io::Packing single_disc(double lx, double ly) {
   io::Packing p;
   p.metadata.emplace_back("kn", "1");
-  p.lx = lx;
-  p.ly = ly;
+  p.box = mechanics::Box(lx, ly);
   p.discs.push_back(io::Disc{7, lx / 3, ly / 4, 0.5});
   return p;
 }
@@ -328,7 +327,7 @@ TEST(Cluster, ABackboneThatDoesNotWrapTheBoxHasAnOuterFace) {
   // A disc and its six neighbours, alone in a large box.
   io::Packing p;
   p.metadata.emplace_back("kn", "1");
-  p.lx = p.ly = 20;
+  p.box = mechanics::Box(20, 20);
   p.discs.push_back(io::Disc{0, 10, 10, 0.5});
   for (int k = 0; k < 6; ++k)
     p.discs.push_back(io::Disc{k + 1, 10 + 0.99 * std::cos(k * M_PI / 3), 10 + 0.99 * std::sin(k * M_PI / 3), 0.5});
@@ -400,8 +399,7 @@ TEST(DanglingDisc, CellMeetsItsHostTwiceAndTheWeightingOptionCounts) {
 TEST(TwoImages, TwoDiscsTouchingThroughTwoImagesHaveTwoEdges) {
   io::Packing p;
   p.metadata.emplace_back("kn", "1");
-  p.lx = 2 * 0.99;
-  p.ly = 3;
+  p.box = mechanics::Box(2 * 0.99, 3);
   p.discs.push_back(io::Disc{0, 0.2, 1.0, 0.5});
   p.discs.push_back(io::Disc{1, 0.2 + 0.99, 1.0, 0.5});
   const CellDecomposition d = analyse(p);

@@ -18,10 +18,10 @@ io::Packing unit_stiffness_packing() {
 void add_disc(io::Packing& p, double x, double y, double r) {
   io::Disc d;
   d.id = static_cast<std::int64_t>(p.discs.size());
-  d.x = x - p.lx * std::floor(x / p.lx);
-  d.y = y - p.ly * std::floor(y / p.ly);
-  if (d.x >= p.lx) d.x = 0;
-  if (d.y >= p.ly) d.y = 0;
+  d.x = x - p.box.lx() * std::floor(x / p.box.lx());
+  d.y = y - p.box.ly() * std::floor(y / p.box.ly());
+  if (d.x >= p.box.lx()) d.x = 0;
+  if (d.y >= p.box.ly()) d.y = 0;
   d.r = r;
   p.discs.push_back(d);
 }
@@ -31,8 +31,7 @@ void add_disc(io::Packing& p, double x, double y, double r) {
 io::Packing hexagonal_lattice(int nx, int ny, double a, double r, double shift_x, double shift_y) {
   io::Packing p = unit_stiffness_packing();
   const double row = a * std::sqrt(3.0) / 2;
-  p.lx = nx * a;
-  p.ly = ny * row;
+  p.box = mechanics::Box(nx * a, ny * row);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) add_disc(p, (i + 0.5 * (j % 2)) * a + shift_x, j * row + shift_y, r);
   return p;
@@ -40,8 +39,7 @@ io::Packing hexagonal_lattice(int nx, int ny, double a, double r, double shift_x
 
 io::Packing square_lattice(int nx, int ny, double a, double r) {
   io::Packing p = unit_stiffness_packing();
-  p.lx = nx * a;
-  p.ly = ny * a;
+  p.box = mechanics::Box(nx * a, ny * a);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) add_disc(p, i * a, j * a, r);
   return p;
@@ -49,8 +47,7 @@ io::Packing square_lattice(int nx, int ny, double a, double r) {
 
 io::Packing centred_rectangular_lattice(int nx, int ny, double b, double c, double r) {
   io::Packing p = unit_stiffness_packing();
-  p.lx = nx * b;
-  p.ly = ny * c;
+  p.box = mechanics::Box(nx * b, ny * c);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) add_disc(p, (i + 0.5 * (j % 2)) * b, j * c, r);
   return p;
@@ -59,8 +56,7 @@ io::Packing centred_rectangular_lattice(int nx, int ny, double b, double c, doub
 io::Packing square_triangle_tiling(int nx, int periods, double a, double r) {
   io::Packing p = unit_stiffness_packing();
   const double h = a * std::sqrt(3.0) / 2;
-  p.lx = nx * a;
-  p.ly = periods * (2 * a + 2 * h);
+  p.box = mechanics::Box(nx * a, periods * (2 * a + 2 * h));
   for (int k = 0; k < periods; ++k) {
     const double y0 = k * (2 * a + 2 * h);
     const double rows[4] = {y0, y0 + a, y0 + a + h, y0 + 2 * a + h};
@@ -76,8 +72,7 @@ io::Packing jittered_packing(int nx, int ny, double jitter, double r_min, double
   std::uniform_real_distribution<double> offset(-jitter, jitter), radius(r_min, r_max);
   io::Packing p = unit_stiffness_packing();
   const double row = std::sqrt(3.0) / 2;
-  p.lx = nx;
-  p.ly = ny * row;
+  p.box = mechanics::Box(nx, ny * row);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const double dx = offset(rng), dy = offset(rng);

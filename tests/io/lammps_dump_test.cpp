@@ -79,8 +79,8 @@ TEST(LammpsDump, TinyPairReadsToTheExpectedPacking) {
   const Packing p = read_packing_file(atoms, tiny_options());
   EXPECT_EQ(p.source, atoms);
   EXPECT_EQ(p.contacts_source, data_dir + "/lammps/tiny.contacts");
-  EXPECT_DOUBLE_EQ(p.lx, 4.0);
-  EXPECT_DOUBLE_EQ(p.ly, 2.0);
+  EXPECT_DOUBLE_EQ(p.box.lx(), 4.0);
+  EXPECT_DOUBLE_EQ(p.box.ly(), 2.0);
   ASSERT_EQ(p.discs.size(), 3u);
   // The last snapshot (timestep 200), scaled coordinates, shifted box.
   EXPECT_EQ(p.discs[0].id, 7);
@@ -122,8 +122,8 @@ TEST(LammpsDump, TinyPairReadsToTheExpectedPacking) {
     EXPECT_EQ(c.image.y, e.sy) << k;
     EXPECT_DOUBLE_EQ(c.fx, e.fx) << k;
     EXPECT_DOUBLE_EQ(c.fy, e.fy) << k;
-    EXPECT_NEAR(p.discs[c.j].x + c.image.x * p.lx - p.discs[c.i].x, e.dx, 1e-14) << k;
-    EXPECT_NEAR(p.discs[c.j].y + c.image.y * p.ly - p.discs[c.i].y, e.dy, 1e-14) << k;
+    EXPECT_NEAR(p.discs[c.j].x + c.image.x * p.box.lx() - p.discs[c.i].x, e.dx, 1e-14) << k;
+    EXPECT_NEAR(p.discs[c.j].y + c.image.y * p.box.ly() - p.discs[c.i].y, e.dy, 1e-14) << k;
     EXPECT_EQ(c.line, e.line) << k;
     EXPECT_FALSE(c.has_point);
   }
@@ -236,8 +236,8 @@ Packing expect_lammps_forces_add_up(const std::string& stem) {
     sum[c.j].first -= c.fx, sum[c.j].second -= c.fy;
     mean_force += std::hypot(c.fx, c.fy) / p.contacts.size();
     // Only touching pairs ("cutoff radius"), through the right image.
-    const double dx = p.discs[c.j].x + c.image.x * p.lx - p.discs[c.i].x;
-    const double dy = p.discs[c.j].y + c.image.y * p.ly - p.discs[c.i].y;
+    const double dx = p.discs[c.j].x + c.image.x * p.box.lx() - p.discs[c.i].x;
+    const double dy = p.discs[c.j].y + c.image.y * p.box.ly() - p.discs[c.i].y;
     EXPECT_LT(std::hypot(dx, dy), p.discs[c.i].r + p.discs[c.j].r);
     EXPECT_LT(c.fx * dx + c.fy * dy, 0.0);
   }
@@ -284,8 +284,8 @@ TEST(LammpsAtomDump, ShiftsTheBoxToTheOrigin) {
   const Packing p = read_atoms(
       "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n-5 5\n100 102.5\n-1 1\n"
       "ITEM: ATOMS id x y radius\n1 0 101 0.5\n");
-  EXPECT_DOUBLE_EQ(p.lx, 10);
-  EXPECT_DOUBLE_EQ(p.ly, 2.5);
+  EXPECT_DOUBLE_EQ(p.box.lx(), 10);
+  EXPECT_DOUBLE_EQ(p.box.ly(), 2.5);
   EXPECT_DOUBLE_EQ(p.discs[0].x, 5);
   EXPECT_DOUBLE_EQ(p.discs[0].y, 1);
 }

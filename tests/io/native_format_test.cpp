@@ -30,8 +30,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 Packing awkward_packing() {
   Packing p;
-  p.lx = 10.0 / 3.0;
-  p.ly = std::nextafter(7.0, 8.0);
+  p.box = cellstress::mechanics::Box(10.0 / 3.0, std::nextafter(7.0, 8.0));
   p.metadata = {{"protocol", "iso"}, {"mu", "0.5"}, {"note", "two words  and spaces"}, {"empty", ""}};
   p.has_velocities = true;
   p.has_forces = true;
@@ -57,8 +56,8 @@ TEST(NativeFormat, RoundTripIsBitExact) {
   write_native_packing(original, first);
   const Packing back = read_text(first.str());
 
-  ASSERT_TRUE(same_bits(back.lx, original.lx));
-  ASSERT_TRUE(same_bits(back.ly, original.ly));
+  ASSERT_TRUE(same_bits(back.box.lx(), original.box.lx()));
+  ASSERT_TRUE(same_bits(back.box.ly(), original.box.ly()));
   EXPECT_EQ(back.metadata, original.metadata);
   EXPECT_TRUE(back.has_velocities);
   EXPECT_TRUE(back.has_forces);
@@ -84,7 +83,7 @@ TEST(NativeFormat, RoundTripIsBitExact) {
 
 TEST(NativeFormat, WritesTheDocumentedLayout) {
   Packing p;
-  p.lx = 4, p.ly = 2.5;
+  p.box = cellstress::mechanics::Box(4, 2.5);
   p.metadata = {{"seed", "42"}};
   p.discs = {{1, 1, 1, 0.5}, {2, 2, 1, 0.5}};
   p.has_forces = true;
@@ -107,7 +106,7 @@ TEST(NativeFormat, WritesTheDocumentedLayout) {
 
 TEST(NativeFormat, PositionsOnlyPackingHasNoContactSection) {
   Packing p;
-  p.lx = p.ly = 3;
+  p.box = cellstress::mechanics::Box(3, 3);
   p.discs = {{5, 1, 1, 1}};
   std::ostringstream out;
   write_native_packing(p, out);
@@ -170,7 +169,7 @@ TEST(NativeFormat, WrapsOutsideDiscsAndKeepsContactBranchVectors) {
   EXPECT_EQ(c.i, 1u);
   EXPECT_EQ(c.image.x, -1);
   EXPECT_EQ(c.image.y, 0);
-  EXPECT_DOUBLE_EQ(p.discs[c.j].x + c.image.x * p.lx - p.discs[c.i].x, -1.0);
+  EXPECT_DOUBLE_EQ(p.discs[c.j].x + c.image.x * p.box.lx() - p.discs[c.i].x, -1.0);
   EXPECT_DOUBLE_EQ(c.px, 0.0);
   ASSERT_EQ(p.notes.size(), 1u);
   EXPECT_EQ(p.notes[0], "2 discs lay outside the box and were wrapped into it");
@@ -328,7 +327,7 @@ TEST(NativeFormatErrors, HugeCountsDoNotAllocate) {
 
 TEST(NativeFormatWriter, RejectsWhatTheFormatCannotHold) {
   Packing p;
-  p.lx = p.ly = 1;
+  p.box = cellstress::mechanics::Box(1, 1);
   p.metadata = {{"two words", "x"}};
   std::ostringstream out;
   EXPECT_THROW(write_native_packing(p, out), std::invalid_argument);

@@ -90,8 +90,8 @@ TEST(ReadPackingFile, NativeCopyOfTheLammpsSampleIsIdentical) {
   options.contacts_path = data_dir + "/lammps/discs.contacts";
   const Packing lammps = read_packing_file(data_dir + "/lammps/discs.atoms", options);
   const Packing native = read_packing_file(data_dir + "/samples/lammps_discs40.packing", {});
-  EXPECT_EQ(native.lx, lammps.lx);
-  EXPECT_EQ(native.ly, lammps.ly);
+  EXPECT_EQ(native.box.lx(), lammps.box.lx());
+  EXPECT_EQ(native.box.ly(), lammps.box.ly());
   ASSERT_EQ(native.discs.size(), lammps.discs.size());
   for (std::size_t k = 0; k < native.discs.size(); ++k) {
     const Disc &a = native.discs[k], &b = lammps.discs[k];

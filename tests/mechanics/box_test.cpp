@@ -1,4 +1,5 @@
-// The periodic box: translations of images and the one wrap.
+// The box: translations of images and the one wrap, rectangular, tilted
+// and bounded.
 
 #include <gtest/gtest.h>
 
@@ -9,16 +10,16 @@
 
 using namespace cellstress::mechanics;
 
-TEST(PeriodicBox, TranslationOfAnImageIsWholeBoxLengths) {
-  const PeriodicBox box(3.0, 5.0);
+TEST(Box, TranslationOfAnImageIsWholeBoxLengths) {
+  const Box box(3.0, 5.0);
   const Vector2 t = box.translation(Image{2, -1});
   EXPECT_EQ(t.x, 6.0);
   EXPECT_EQ(t.y, -5.0);
   EXPECT_EQ(box.area(), 15.0);
 }
 
-TEST(PeriodicBox, WrapRemovesWholeLengthsAndCountsThem) {
-  const PeriodicBox box(2.0, 4.0);
+TEST(Box, WrapRemovesWholeLengthsAndCountsThem) {
+  const Box box(2.0, 4.0);
   const WrappedPoint w = box.wrap(5.5, -1.0);
   EXPECT_EQ(w.position.x, 1.5);
   EXPECT_EQ(w.position.y, 3.0);
@@ -33,8 +34,8 @@ TEST(PeriodicBox, WrapRemovesWholeLengthsAndCountsThem) {
 // wrapped coordinate would sit on the far edge. It becomes 0 of the image 0,
 // and the count follows the position (counting -1 with the position 0 would
 // put the disc one box off its contacts).
-TEST(PeriodicBox, CoordinateThatRoundsOntoTheFarEdgeWrapsToZeroOfTheNextImage) {
-  const PeriodicBox box(1.0, 1.0);
+TEST(Box, CoordinateThatRoundsOntoTheFarEdgeWrapsToZeroOfTheNextImage) {
+  const Box box(1.0, 1.0);
   ASSERT_EQ(1.0 - 1e-17, 1.0);
   const WrappedPoint w = box.wrap(-1e-17, 0.5);
   EXPECT_EQ(w.position.x, 0.0);
@@ -42,7 +43,7 @@ TEST(PeriodicBox, CoordinateThatRoundsOntoTheFarEdgeWrapsToZeroOfTheNextImage) {
   // The same through x / lx rounding onto an integer from below the edge:
   // -0.20000000000000004 / 0.1 = -2.0000000000000004, floor -3, and the
   // remainder rounds to 0.1.
-  const PeriodicBox narrow(0.1, 1.0);
+  const Box narrow(0.1, 1.0);
   const WrappedPoint v = narrow.wrap(-0.20000000000000004, 0.5);
   EXPECT_EQ(v.position.x, 0.0);
   EXPECT_EQ(v.image.x, -2);
@@ -52,8 +53,8 @@ TEST(PeriodicBox, CoordinateThatRoundsOntoTheFarEdgeWrapsToZeroOfTheNextImage) {
 // x / lx can also round up to the next integer: 3.4999999999999996 / 0.7
 // gives 5.0 while x < 5 lx. The remainder is negative and takes one length
 // back.
-TEST(PeriodicBox, CoordinateWhoseQuotientRoundsUpStaysInItsImage) {
-  const PeriodicBox box(0.7, 1.0);
+TEST(Box, CoordinateWhoseQuotientRoundsUpStaysInItsImage) {
+  const Box box(0.7, 1.0);
   const WrappedPoint w = box.wrap(3.4999999999999996, 0.5);
   EXPECT_EQ(w.image.x, 4);
   EXPECT_GE(w.position.x, 0.0);
@@ -63,15 +64,15 @@ TEST(PeriodicBox, CoordinateWhoseQuotientRoundsUpStaysInItsImage) {
 
 // The smallest negative double: the remainder rounds onto ly twice over
 // (first below 0, then, a length added, onto ly).
-TEST(PeriodicBox, SmallestNegativeCoordinateWrapsToZero) {
-  const PeriodicBox box(1.0, 3.3);
+TEST(Box, SmallestNegativeCoordinateWrapsToZero) {
+  const Box box(1.0, 3.3);
   const WrappedPoint w = box.wrap(0.25, -std::numeric_limits<double>::denorm_min());
   EXPECT_EQ(w.position.y, 0.0);
   EXPECT_EQ(w.image.y, 0);
 }
 
-TEST(PeriodicBox, EveryWrappedCoordinateIsInTheBoxAndMatchesItsImage) {
-  const PeriodicBox box(0.1, 482.4);
+TEST(Box, EveryWrappedCoordinateIsInTheBoxAndMatchesItsImage) {
+  const Box box(0.1, 482.4);
   for (int n = -50; n <= 50; ++n) {
     for (double x : {n * 0.1, n * 482.4}) {
       double near = x;
@@ -98,4 +99,55 @@ TEST(Image, ArithmeticAndOrder) {
   EXPECT_TRUE((Image{0, -1} < Image{0, 0}));
   EXPECT_FALSE((Image{0, 0} < Image{0, 0}));
   EXPECT_NE((Image{0, 1}), Image{});
+}
+
+TEST(Box, TiltedTranslationIsAnIntegerCombinationOfTheBoxVectors) {
+  const Box box(3.0, 5.0, 1.25, true, true);
+  const Vector2 t = box.translation(Image{2, -1});
+  EXPECT_EQ(t.x, 2 * 3.0 - 1.25);
+  EXPECT_EQ(t.y, -5.0);
+  EXPECT_EQ(box.area(), 15.0);
+  EXPECT_DOUBLE_EQ(box.width_x(), 15.0 / std::hypot(1.25, 5.0));
+  EXPECT_EQ(box.width_y(), 5.0);
+}
+
+// A tilted wrap lands in the parallelogram (fractional x in [0, lx), y in
+// [0, ly)) and the image it reports translates the wrapped point back.
+TEST(Box, TiltedWrapLandsInTheParallelogramAndMatchesItsImage) {
+  const Box box(2.0, 3.0, -0.7, true, true);
+  for (double x = -9.3; x < 9.3; x += 0.37)
+    for (double y = -8.1; y < 8.1; y += 0.41) {
+      const WrappedPoint w = box.wrap(x, y);
+      const Vector2 s = box.fractional(w.position);
+      ASSERT_GE(s.x, 0.0);
+      ASSERT_LT(s.x, 2.0);
+      ASSERT_GE(s.y, 0.0);
+      ASSERT_LT(s.y, 3.0);
+      const Vector2 t = box.translation(w.image);
+      ASSERT_NEAR(w.position.x + t.x, x, 1e-13);
+      ASSERT_NEAR(w.position.y + t.y, y, 1e-13);
+    }
+}
+
+TEST(Box, FractionalCoordinatesOfARectangularBoxAreThePointItself) {
+  const Box box(2.0, 3.0);
+  const Vector2 s = box.fractional({1.75, -0.0});
+  EXPECT_EQ(s.x, 1.75);
+  EXPECT_EQ(s.y, 0.0);
+}
+
+TEST(Box, BoundedDirectionIsNeverWrapped) {
+  const Box box(2.0, 3.0, 0.0, true, false);
+  const WrappedPoint w = box.wrap(5.5, 7.0);
+  EXPECT_EQ(w.position.x, 1.5);
+  EXPECT_EQ(w.position.y, 7.0);
+  EXPECT_EQ(w.image, (Image{2, 0}));
+  EXPECT_TRUE(box.periodic_x());
+  EXPECT_FALSE(box.periodic_y());
+  EXPECT_FALSE(box.fully_periodic());
+}
+
+TEST(Box, TiltNeedsBothDirectionsPeriodic) {
+  EXPECT_THROW(Box(2.0, 3.0, 0.5, true, false), std::invalid_argument);
+  EXPECT_NO_THROW(Box(2.0, 3.0, 0.0, false, false));
 }

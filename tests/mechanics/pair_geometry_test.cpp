@@ -12,7 +12,7 @@ using namespace cellstress::mechanics;
 // Disc i (r 1.5) at (9, 1) in a 10 x 10 box; disc j (r 1.25) at (0.5, 3)
 // touches it through the image (1, 0): d = (1.5, 2), |d| = 2.5, overlap 0.25.
 TEST(PairGeometry, BranchNormalTangentOverlapAndArmsOfAPairAcrossTheBoundary) {
-  const PeriodicBox box(10, 10);
+  const Box box(10, 10);
   const Vector2 d = branch_vector(box, {9, 1}, {0.5, 3}, Image{1, 0});
   EXPECT_EQ(d.x, 1.5);
   EXPECT_EQ(d.y, 2.0);

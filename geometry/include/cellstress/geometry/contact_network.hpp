@@ -8,7 +8,7 @@
 // forces and options.contacts_from_overlaps is false) each listed contact is
 // validated and kept when its normal force is repulsive; otherwise every
 // overlapping pair, at every periodic image, is found with a cell grid in
-// O(N) (mechanics::PeriodicCellGrid) and gets the force of options.contact_law
+// O(N) (mechanics::CellGrid) and gets the force of options.contact_law
 // along the line of centres (mechanics/overlap_force.hpp), with the stiffness
 // options.kn or else the packing's `meta kn`; a packing with neither is an
 // io::InputError.
@@ -56,9 +56,6 @@ struct ContactNetwork {
 };
 
 ContactNetwork build_contact_network(const io::Packing& packing, const Options& options);
-
-// The box of a packing.
-inline mechanics::PeriodicBox box_of(const io::Packing& packing) { return {packing.lx, packing.ly}; }
 
 // The discs of every edge, in edge order: the contacts find_backbone takes.
 std::vector<mechanics::DiscPair> disc_pairs(const std::vector<ContactEdge>& edges);

@@ -33,7 +33,7 @@ struct PairGeometryOf {
 using PairGeometry = PairGeometryOf<double>;
 
 // The branch vector from centre (xi, yi) to the image of centre (xj, yj).
-inline Vector2 branch_vector(const PeriodicBox& box, Vector2 centre_i, Vector2 centre_j, Image image_of_j) {
+inline Vector2 branch_vector(const Box& box, Vector2 centre_i, Vector2 centre_j, Image image_of_j) {
   const Vector2 t = box.translation(image_of_j);
   return {centre_j.x + t.x - centre_i.x, centre_j.y + t.y - centre_i.y};
 }

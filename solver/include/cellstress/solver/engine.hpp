@@ -126,7 +126,7 @@ class Engine {
   const std::vector<std::int64_t>& id() const { return id_; }
   double lx() const { return lx_; }
   double ly() const { return ly_; }
-  mechanics::PeriodicBox box() const { return {lx_, ly_}; }
+  mechanics::Box box() const { return {lx_, ly_}; }
   const EngineSettings& settings() const { return settings_; }
   const Totals& totals() const { return totals_; }
   long rebuilds() const { return rebuilds_; }
@@ -247,7 +247,7 @@ class Engine {
     double box_x, box_y;  // box lengths of this evaluation
   };
 
-  mechanics::PeriodicCellGrid neighbour_grid() const;  // cells at least 2 r_max + skin wide
+  mechanics::CellGrid neighbour_grid() const;  // cells at least 2 r_max + skin wide
   void build_pairs();
   void rebuild_columns();
   void derive_constants();  // disc masses, pair keys, disc views; blocks invalid
