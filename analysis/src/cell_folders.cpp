@@ -28,18 +28,18 @@ std::string format_mu(double mu) {
   return out.str();
 }
 
-CellFolder read_cell_folder(const std::string& dir) {
+CellFolder read_cell_folder(const std::string& dir, const FolderOptions& options) {
   // Only the columns used below: the others are not parsed.
   io::CellTableColumns columns;
   // area: checked (> 0) for contractible cells.
-  columns.cells = {"contractible", "area", "h", "theta_c", "theta_s", "dtheta", "tau_over_p"};
+  columns.cells = {"contractible", "kind", "area", "h", "theta_c", "theta_s", "dtheta", "tau_over_p"};
   for (const auto& shape : shape_definitions) columns.cells.push_back(io::theta_c_column(shape));
   for (const auto& stress : stress_definitions) columns.cells.push_back(io::theta_s_column(stress));
   columns.discs = {"z", "rattler"};
-  return cell_folder_from_tables(io::read_cell_tables(dir, columns), dir);
+  return cell_folder_from_tables(io::read_cell_tables(dir, columns), dir, options);
 }
 
-CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::string& dir) {
+CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::string& dir, const FolderOptions& options) {
   const io::CellSummary& summary = tables.summary;
   CellFolder folder;
   folder.dir = dir;
@@ -56,8 +56,8 @@ CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::stri
     throw InputError(in_dir(dir, io::cell_summary_file), "system_stress yy is 0: no stress ratio");
   folder.stress_ratio = summary.system_stress.xx / summary.system_stress.yy;
 
-  // Non-contractible faces keep their order here (for the neighbour
-  // edges) but are marked as skipped.
+  // Faces left out keep their order here (for the neighbour edges) but are
+  // marked as skipped.
   std::vector<std::int64_t> order_of_id(tables.cells.size());
   std::vector<char> skipped_id(tables.cells.size(), 0);
   // Each column copied: from which field of the rows, into which vector.
@@ -76,16 +76,27 @@ CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::stri
   for (const io::CellRow& cell : tables.cells) {
     const auto id = static_cast<std::size_t>(cell.cell);
     order_of_id[id] = cell.order;
-    if (!cell.contractible) {
+    std::size_t* skipped = nullptr;
+    if (cell.kind == io::CellKind::open)
+      skipped = &folder.skipped_open;
+    else if (!cell.contractible)
+      skipped = &folder.skipped_noncontractible;
+    else if (cell.kind == io::CellKind::wall && !options.keep_wall_cells)
+      skipped = &folder.skipped_wall;
+    if (skipped) {
       skipped_id[id] = 1;
-      ++folder.skipped_noncontractible;
+      ++*skipped;
       continue;
     }
+    if (cell.kind == io::CellKind::wall) ++folder.kept_wall;
     folder.order.push_back(cell.order);
     for (auto& [field, values] : copies) values->push_back(cell.*field);
   }
   if (folder.order.empty())
-    throw InputError(in_dir(dir, io::cells_file), "no contractible cells (every face has contractible 0)");
+    throw InputError(in_dir(dir, io::cells_file),
+                     folder.skipped_wall > 0 ? "no interior cells (every closed face is a wall cell; --keep-wall-cells "
+                                               "takes them)"
+                                             : "no contractible cells (every face has contractible 0 or is open)");
   if (std::none_of(folder.h.begin(), folder.h.end(), [](double h) { return std::isfinite(h); }))
     throw InputError(in_dir(dir, io::cells_file),
                      "h is nan (undefined: p <= 0) for every contractible cell: no stress ratio to analyse");
@@ -107,13 +118,13 @@ CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::stri
   return folder;
 }
 
-std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
+std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs, const FolderOptions& options,
                                           const std::function<void(std::size_t)>& on_done) {
   std::vector<CellFolder> folders(dirs.size());
   std::mutex reporting;
   std::size_t done = 0;
   run_on_two_threads(dirs.size(), [&](std::size_t i) {
-    folders[i] = read_cell_folder(dirs[i]);
+    folders[i] = read_cell_folder(dirs[i], options);
     const std::lock_guard<std::mutex> lock(reporting);
     ++done;
     if (on_done) on_done(done);

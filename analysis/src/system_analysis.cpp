@@ -19,7 +19,7 @@ struct PooledCells {
   std::map<std::string, std::vector<double>> theta_c_by_shape, theta_s_by_stress;
   std::vector<std::pair<std::int64_t, std::int64_t>> neighbour_orders;
   std::vector<double> backbone_z, stress_ratios;
-  std::size_t self_neighbour_edges = 0, skipped_noncontractible = 0;
+  std::size_t self_neighbour_edges = 0, skipped_noncontractible = 0, skipped_open = 0, skipped_wall = 0, kept_wall = 0;
   std::string chosen_shape, chosen_stress;
 };
 
@@ -44,6 +44,9 @@ PooledCells pool(const std::vector<const CellFolder*>& folders) {
     cells.stress_ratios.push_back(f->stress_ratio);
     cells.self_neighbour_edges += f->self_neighbour_edges;
     cells.skipped_noncontractible += f->skipped_noncontractible;
+    cells.skipped_open += f->skipped_open;
+    cells.skipped_wall += f->skipped_wall;
+    cells.kept_wall += f->kept_wall;
     const std::string shape = cells.chosen_shape.empty() || cells.chosen_shape == f->cell_shape ? f->cell_shape : "mixed";
     const std::string stress = cells.chosen_stress.empty() || cells.chosen_stress == f->cell_stress ? f->cell_stress : "mixed";
     cells.chosen_shape = shape;
@@ -213,6 +216,9 @@ SystemResult analyse_cells(const PooledCells& cells, const Options& options, boo
   result.n_cells = cells.order.size();
   if (cells.skipped_noncontractible > 0)
     result.notes.push_back({NoteKind::noncontractible_faces_left_out, 0, cells.skipped_noncontractible});
+  if (cells.skipped_open > 0) result.notes.push_back({NoteKind::open_cells_left_out, 0, cells.skipped_open});
+  if (cells.skipped_wall > 0) result.notes.push_back({NoteKind::wall_cells_left_out, 0, cells.skipped_wall});
+  if (cells.kept_wall > 0) result.notes.push_back({NoteKind::wall_cells_kept, 0, cells.kept_wall});
   result.chosen_shape = cells.chosen_shape;
   result.chosen_stress = cells.chosen_stress;
   result.z = st::mean_with_error(cells.backbone_z);

@@ -44,6 +44,7 @@ int run(int argc, char** argv) {
   double mu = NAN;
   Options options;
   bool require_figures = false, allow_same_input = false;
+  FolderOptions folder_options;
   po::options_description visible("stresscorr DIR... -o OUTDIR [options]\n\n"
                                   "Tables (Markdown, CSV), fits.json and figures (SVG, PNG) of the cell-shape / "
                                   "cell-stress study from cellify output folders. Folders with the same protocol and "
@@ -62,6 +63,7 @@ int run(int argc, char** argv) {
       ("seed", po::value(&options.seed)->default_value(options.seed), "seed of the bootstrap and of the scatter subsample")
       ("gnuplot", po::value(&gnuplot), "gnuplot executable (default: gnuplot from PATH)")
       ("require-figures", po::bool_switch(&require_figures), "fail when the figures cannot be made")
+      ("keep-wall-cells", po::bool_switch(&folder_options.keep_wall_cells), "analyse the wall cells of bounded packings (cells.csv kind wall) with the interior ones (open cells are always left out)")
       ("allow-same-input", po::bool_switch(&allow_same_input), "accept one folder, or folders of one input packing, given more than once (pooled as if distinct seeds)");
   po::options_description hidden;
   hidden.add_options()("dir", po::value(&dirs)->composing());
@@ -99,7 +101,7 @@ int run(int argc, char** argv) {
 
   cellstress::io::Progress reading("read", static_cast<double>(dirs.size()), "folders");
   const std::vector<CellFolder> folders =
-      read_cell_folders(dirs, [&](std::size_t done) { reading.update(static_cast<double>(done)); });
+      read_cell_folders(dirs, folder_options, [&](std::size_t done) { reading.update(static_cast<double>(done)); });
   reading.finish();
   for (const auto& folder : folders)
     for (const auto& note : folder.notes) std::cerr << "stresscorr: note: " << note << "\n";
@@ -145,11 +147,16 @@ int run(int argc, char** argv) {
     throw std::runtime_error(problem + "\n" + outdir + " is not changed (--require-figures)");
   write_tables(output.path(), results, pooled, options, drawn);
   output.commit();
-  std::size_t skipped = 0;
-  for (const auto& folder : folders) skipped += folder.skipped_noncontractible;
+  std::size_t skipped = 0, skipped_wall = 0, skipped_open = 0;
+  for (const auto& folder : folders) {
+    skipped += folder.skipped_noncontractible;
+    skipped_wall += folder.skipped_wall;
+    skipped_open += folder.skipped_open;
+  }
   std::cout << "stresscorr: " << systems.size() << " systems, " << pooled.n_cells << " cells from " << folders.size()
-            << " folders (" << skipped << " non-contractible faces skipped) -> " << outdir << "/tables.md, fits.json, "
-            << scripts.size() << " figures\n";
+            << " folders (" << skipped << " non-contractible faces skipped";
+  if (skipped_wall + skipped_open > 0) std::cout << "; " << skipped_wall << " wall and " << skipped_open << " open cells";
+  std::cout << ") -> " << outdir << "/tables.md, fits.json, " << scripts.size() << " figures\n";
   if (!problem.empty()) std::cerr << "stresscorr: warning: " << problem << "\n";
   return cli::exit_success;
 }

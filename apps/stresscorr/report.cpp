@@ -45,6 +45,16 @@ std::string note_text(const Note& note, const Options& options) {
       return std::to_string(note.count) +
              " non-contractible faces (cells.csv contractible = 0: the walk wraps the torus) are left out of every "
              "statistic, with the contact edges they border";
+    case NoteKind::open_cells_left_out:
+      return count_text(note.count) +
+             " of kind open (cells.csv kind: the outer face of a packing that is not periodic in both directions) "
+             "have no area, shape or stress and are left out of every statistic, with the contact edges they border";
+    case NoteKind::wall_cells_left_out:
+      return count_text(note.count) +
+             " of kind wall (closed by a wall segment) are left out of every statistic, with the contact edges they "
+             "border; --keep-wall-cells takes them";
+    case NoteKind::wall_cells_kept:
+      return count_text(note.count) + " of kind wall (closed by a wall segment) are among the cells analysed (--keep-wall-cells)";
     case NoteKind::neighbour_class_skipped:
       return "Q(n | n'=" + std::to_string(note.order) + "): skipped, " + std::to_string(note.count) +
              " neighbour pairs < --min-cells " + min_cells;

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 // ---- The columns: name, type, and the row field, in file order. ----------
 
-enum class Type { integer, number, flag, list };
+enum class Type { integer, number, flag, list, kind };
 
 // The values a number column may hold besides nan (cell_tables.hpp).
 enum class Domain { any, stress_ratio, axial_angle, angle_difference };
@@ -41,6 +41,9 @@ struct Column {
   // A variant column usually repeats the chosen one (same double): the
   // writer copies that column's text instead of formatting it again.
   double Row::*same_as = nullptr;
+  // The format version that added the column: older folders lack it and
+  // their rows keep the default.
+  int since_version = 1;
 };
 
 template <class Row>
@@ -53,9 +56,12 @@ constexpr Column<Row> number_column(std::string_view name, double Row::*field, D
   return {name, Type::number, nullptr, field, nullptr, domain, same_as};
 }
 template <class Row>
-constexpr Column<Row> flag_column(std::string_view name, bool Row::*field) {
-  return {name, Type::flag, nullptr, nullptr, field, Domain::any, nullptr};
+constexpr Column<Row> flag_column(std::string_view name, bool Row::*field, int since_version = 1) {
+  return {name, Type::flag, nullptr, nullptr, field, Domain::any, nullptr, since_version};
 }
+
+constexpr std::array<std::pair<CellKind, std::string_view>, 3> cell_kind_names{
+    {{CellKind::interior, "interior"}, {CellKind::wall, "wall"}, {CellKind::open, "open"}}};
 
 using C = CellRow;
 constexpr Column<CellRow> cell_columns[] = {
@@ -88,6 +94,7 @@ constexpr Column<CellRow> cell_columns[] = {
     number_column("theta_s_boundary", &C::theta_s_boundary, Domain::axial_angle, &C::theta_s),
     number_column("h_boundary", &C::h_boundary, Domain::stress_ratio, &C::h),
     {"discs", Type::list},
+    {"kind", Type::kind, nullptr, nullptr, nullptr, Domain::any, nullptr, 3},
 };
 
 using D = DiscRow;
@@ -95,7 +102,7 @@ constexpr Column<DiscRow> disc_columns[] = {
     integer_column("disc", &D::disc), number_column("x", &D::x),     number_column("y", &D::y),
     number_column("r", &D::r),        integer_column("z", &D::z),    flag_column("rattler", &D::rattler),
     number_column("area", &D::area),  number_column("sxx", &D::sxx), number_column("sxy", &D::sxy),
-    number_column("syx", &D::syx),    number_column("syy", &D::syy),
+    number_column("syx", &D::syx),    number_column("syy", &D::syy),    flag_column("outline", &D::outline, 3),
 };
 
 constexpr Column<NeighbourRow> neighbour_columns[] = {
@@ -147,6 +154,10 @@ class RowText {
       first = false;
       size_ = static_cast<std::size_t>(write_integer(buffer_.data() + size_, x) - buffer_.data());
     }
+  }
+  void word(std::string_view text) {
+    std::memcpy(field(text.size()), text.data(), text.size());
+    size_ += text.size();
   }
   void end() {
     reserve(1);
@@ -204,6 +215,8 @@ void format_field(RowText& text, const Row& row, std::size_t* begin, std::size_t
     text.integer(row.*column.flag ? 1 : 0);
   } else if constexpr (column.type == Type::list) {
     text.list(row.discs);
+  } else if constexpr (column.type == Type::kind) {
+    text.word(cell_kind_name(row.kind));
   } else {
     const double x = row.*column.number;
     constexpr std::size_t source = copy_source<Row, K>();
@@ -349,6 +362,8 @@ Json summary_json(const CellSummary& s) {
   for (const auto& [order, count] : s.order_histogram) histogram[std::to_string(order)] = count;
   j["order_histogram"] = histogram;
   j["n_noncontractible_faces"] = s.n_noncontractible_faces;
+  j["n_wall_cells"] = s.n_wall_cells;
+  j["n_open_cells"] = s.n_open_cells;
   j["n_nonsimple_cells"] = s.n_nonsimple_cells;
   j["n_cells_p_nonpositive"] = s.n_cells_p_nonpositive;
   if (s.n_cells_conic_fallback) j["n_cells_conic_fallback"] = *s.n_cells_conic_fallback;
@@ -384,10 +399,11 @@ std::string number_text(double x) {
   return {text, write_shortest(text, x)};
 }
 
-// The columns named in `wanted` (all when it is empty, and always those in `always`).
+// The columns named in `wanted` (all when it is empty, and always those in
+// `always`) that a folder of `format_version` has.
 template <class Row, std::size_t N>
 std::vector<const Column<Row>*> selected(const Column<Row> (&columns)[N], const std::vector<std::string_view>& wanted,
-                                         std::initializer_list<std::string_view> always = {}) {
+                                         int format_version, std::initializer_list<std::string_view> always = {}) {
   for (const auto name : wanted)
     if (std::none_of(std::begin(columns), std::end(columns), [&](const Column<Row>& c) { return c.name == name; }))
       throw std::invalid_argument("read_cell_tables: no column '" + std::string(name) + "' in the format");
@@ -396,6 +412,7 @@ std::vector<const Column<Row>*> selected(const Column<Row> (&columns)[N], const 
     const auto named = [&](std::initializer_list<std::string_view> names) {
       return std::find(names.begin(), names.end(), column.name) != names.end();
     };
+    if (column.since_version > format_version) continue;
     if (wanted.empty() || std::find(wanted.begin(), wanted.end(), column.name) != wanted.end() || named(always))
       chosen.push_back(&column);
   }
@@ -435,6 +452,19 @@ std::vector<Row> rows_of(const CsvTable& table, const std::vector<const Column<R
         }
         break;
       }
+      case Type::kind:
+        if constexpr (std::is_same_v<Row, CellRow>) {
+          const auto names = table.strings(name);
+          for (std::size_t r = 0; r < rows.size(); ++r) {
+            const auto known = std::find_if(cell_kind_names.begin(), cell_kind_names.end(),
+                                            [&](const auto& kind) { return kind.second == names[r]; });
+            if (known == cell_kind_names.end())
+              throw InputError(table.source(), table.line_of_row(r),
+                               "column '" + name + "': '" + names[r] + "' is not interior, wall or open");
+            rows[r].kind = known->first;
+          }
+        }
+        break;
       case Type::list:
         if constexpr (std::is_same_v<Row, CellRow>) {
           const auto lists = table.strings(name);
@@ -492,17 +522,18 @@ void check_record(const HashedTable& read, const TableRecord& record, const std:
 }
 
 // cellify writes a folder only for a non-empty backbone: there is a cell.
-std::vector<CellRow> cells_of(const CsvTable& table, const std::vector<std::string_view>& wanted) {
+std::vector<CellRow> cells_of(const CsvTable& table, const std::vector<std::string_view>& wanted, int format_version) {
   if (table.rows() == 0) throw InputError(table.source(), "no cells");
-  const auto columns = selected(cell_columns, wanted, {"cell", "order"});
+  const auto columns = selected(cell_columns, wanted, format_version, {"cell", "order"});
   std::vector<CellRow> rows = rows_of(table, columns);
   const auto has = [&](std::string_view name) {
     return std::any_of(columns.begin(), columns.end(), [&](const Column<CellRow>* c) { return c->name == name; });
   };
-  // cellify marks a face contractible only when its area is > 0.
+  // cellify marks a face contractible only when its area is > 0 (an open
+  // face has none).
   if (has("area") && has("contractible"))
     for (std::size_t r = 0; r < rows.size(); ++r)
-      if (rows[r].contractible && !(rows[r].area > 0))
+      if (rows[r].contractible && rows[r].kind != CellKind::open && !(rows[r].area > 0))
         throw InputError(table.source(), table.line_of_row(r),
                          "column 'area': " + number_text(rows[r].area) +
                              " for a contractible cell (contractible 1 needs area > 0)");
@@ -593,6 +624,12 @@ class SummaryKeys {
 
 }  // namespace
 
+std::string_view cell_kind_name(CellKind kind) {
+  for (const auto& [known, name] : cell_kind_names)
+    if (known == kind) return name;
+  throw std::invalid_argument("cell_kind_name: not a cell kind");
+}
+
 double CellRow::*theta_c_field(std::string_view shape) {
   if (shape == cell_shape_variants[0]) return &CellRow::theta_c_centres;
   if (shape == cell_shape_variants[1]) return &CellRow::theta_c_contacts;
@@ -652,15 +689,15 @@ std::string cell_neighbours_csv_text(const std::vector<NeighbourRow>& rows) {
 std::string cell_summary_text(const CellSummary& summary) { return summary_json(summary).dump(2) + "\n"; }
 
 std::vector<CellRow> parse_cells_csv(std::string text, const std::string& source) {
-  return cells_of(CsvTable::parse(std::move(text), source), {});
+  return cells_of(CsvTable::parse(std::move(text), source), {}, cell_tables_format_version);
 }
 
 std::vector<DiscRow> parse_discs_csv(std::string text, const std::string& source) {
-  return rows_of(CsvTable::parse(std::move(text), source), selected(disc_columns, {}));
+  return rows_of(CsvTable::parse(std::move(text), source), selected(disc_columns, {}, cell_tables_format_version));
 }
 
 std::vector<NeighbourRow> parse_cell_neighbours_csv(std::string text, const std::string& source) {
-  return rows_of(CsvTable::parse(std::move(text), source), selected(neighbour_columns, {}));
+  return rows_of(CsvTable::parse(std::move(text), source), selected(neighbour_columns, {}, cell_tables_format_version));
 }
 
 CellSummary parse_cell_summary(const std::string& text, const std::string& source) {
@@ -751,6 +788,8 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
     }
   }
   keys.integer("n_noncontractible_faces", s.n_noncontractible_faces);
+  keys.integer("n_wall_cells", s.n_wall_cells);
+  keys.integer("n_open_cells", s.n_open_cells);
   keys.integer("n_nonsimple_cells", s.n_nonsimple_cells);
   keys.integer("n_cells_p_nonpositive", s.n_cells_p_nonpositive);
   if (const Json* v = keys.find("n_cells_conic_fallback"))
@@ -781,10 +820,11 @@ CellTables read_cell_tables(const std::string& folder, const CellTableColumns& c
   };
 
   const HashedTable cells = read_table((dir / cells_file).string());
-  tables.cells = cells_of(cells.table, columns.cells);
+  const int version = tables.summary.format_version;
+  tables.cells = cells_of(cells.table, columns.cells, version);
   check(cells, &TableRecords::cells);
   const HashedTable neighbours = read_table((dir / cell_neighbours_file).string());
-  tables.neighbours = rows_of(neighbours.table, selected(neighbour_columns, {}));
+  tables.neighbours = rows_of(neighbours.table, selected(neighbour_columns, {}, version));
   check(neighbours, &TableRecords::cell_neighbours);
   for (std::size_t r = 0; r < tables.neighbours.size(); ++r)
     for (const std::int64_t id : {tables.neighbours[r].cell_a, tables.neighbours[r].cell_b})
@@ -792,7 +832,7 @@ CellTables read_cell_tables(const std::string& folder, const CellTableColumns& c
         throw InputError(neighbours.table.source(), neighbours.table.line_of_row(r),
                          "cell " + std::to_string(id) + " is not in cells.csv");
   const HashedTable discs = read_table((dir / discs_file).string());
-  tables.discs = rows_of(discs.table, selected(disc_columns, columns.discs));
+  tables.discs = rows_of(discs.table, selected(disc_columns, columns.discs, version));
   check(discs, &TableRecords::discs);
   return tables;
 }

@@ -98,12 +98,13 @@ class CellifyResult:
     cells.csv, discs.csv and cell_neighbours.csv) and summary (dict, the keys
     of summary.json but the tables' row counts and hashes, which belong to
     written files). cells["discs"] gives each cell's boundary disc ids (a
-    list of arrays); cell_discs() gives them flat with each cell's start."""
+    list of arrays); cell_discs() gives them flat with each cell's start;
+    cells["kind"] each cell's kind (interior, wall, open)."""
 
     def __init__(self, tables, name=""):
         self._tables = tables
         self.name = name
-        self.cells = Table(tables.cell_columns(), {"discs": self._discs_lists})
+        self.cells = Table(tables.cell_columns(), {"discs": self._discs_lists, "kind": tables.cell_kinds})
         self.discs = Table(tables.disc_columns())
         self.neighbours = Table(tables.neighbour_columns())
         self.summary = json.loads(tables.summary_json())
@@ -174,7 +175,7 @@ def compress(*, start=None, progress=None, progress_interval=2000, **options):
 compress.defaults = _cellstress.compress_defaults()
 
 
-def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=200, seed=1):
+def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=200, seed=1, keep_wall_cells=False):
     """stresscorr's statistics of one system, its seeds pooled.
 
     tables: a CellifyResult or a list of them (seeds of one system). The
@@ -184,7 +185,8 @@ def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=2
     and error, Weibull fit of h / hbar(n), angle correlations), hbar_slope
     (slope, slope_error, bootstrap_error, ...), weibull (the collapse:
     lambda, m with errors, KS), rayleigh (test of m = 2), hazard, notes (what
-    was left out and why)."""
+    was left out and why: open cells always, wall cells unless
+    keep_wall_cells)."""
     if isinstance(tables, CellifyResult):
         tables = [tables]
     tables = list(tables)
@@ -194,4 +196,4 @@ def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=2
         label = (f"{summary['protocol']} mu={summary['mu']}" if "protocol" in summary and "mu" in summary
                  else names[0] if tables else "")
     return _cellstress.system_statistics([t._tables for t in tables], names, label, min_cells, bins, angle_bins,
-                                         bootstrap, seed)
+                                         bootstrap, seed, keep_wall_cells)

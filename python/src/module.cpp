@@ -303,7 +303,8 @@ CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, c
 
 // Columns of cells.csv, discs.csv and cell_neighbours.csv in file order
 // (docs/cell-tables.md); tests/python checks them against the files'
-// headers. cells.csv's `discs` lists come from cell_discs().
+// headers. cells.csv's `discs` lists come from cell_discs(), its `kind`
+// names from cell_kinds().
 template <class Row>
 void add_column(py::dict& columns, const char* name, const std::vector<Row>& rows, const py::object& owner,
                 double Row::*field) {
@@ -370,6 +371,7 @@ py::dict disc_columns(const py::object& self) {
   add_column(c, "sxy", rows, self, &R::sxy);
   add_column(c, "syx", rows, self, &R::syx);
   add_column(c, "syy", rows, self, &R::syy);
+  add_column(c, "outline", rows, self, &R::outline);
   return c;
 }
 
@@ -380,6 +382,13 @@ py::dict neighbour_columns(const py::object& self) {
   add_column(c, "cell_a", rows, self, &R::cell_a);
   add_column(c, "cell_b", rows, self, &R::cell_b);
   return c;
+}
+
+// cells.csv's `kind` column: the names (a copy; numpy has no view of an enum as text).
+py::object cell_kinds(const CellTablesHolder& holder) {
+  py::list kinds;
+  for (const auto& row : holder.tables.cells) kinds.append(py::str(std::string(io::cell_kind_name(row.kind))));
+  return py::module_::import("numpy").attr("array")(kinds);
 }
 
 // cells.csv's `discs` column as (flat ids, start of each cell's ids; one more than cells).
@@ -619,10 +628,14 @@ const char* note_kind_name(analysis::NoteKind kind) {
   using K = analysis::NoteKind;
   switch (kind) {
     case K::noncontractible_faces_left_out: return "noncontractible_faces_left_out";
+    case K::open_cells_left_out: return "open_cells_left_out";
+    case K::wall_cells_left_out: return "wall_cells_left_out";
+    case K::wall_cells_kept: return "wall_cells_kept";
     case K::neighbour_class_skipped: return "neighbour_class_skipped";
     case K::self_neighbour_edges_left_out: return "self_neighbour_edges_left_out";
     case K::kgamma_zero_neighbours_left_out: return "kgamma_zero_neighbours_left_out";
     case K::kgamma_fit_failed: return "kgamma_fit_failed";
+    case K::kgamma_estimator_failed: return "kgamma_estimator_failed";
     case K::undefined_h_left_out: return "undefined_h_left_out";
     case K::order_class_skipped: return "order_class_skipped";
     case K::hbar_slope_too_few_classes: return "hbar_slope_too_few_classes";
@@ -729,7 +742,7 @@ py::dict system_dict(const analysis::SystemResult& s) {
 // stresscorr's analysis of one system: the tables are its seeds, pooled.
 py::dict system_statistics(const std::vector<const CellTablesHolder*>& tables, const std::vector<std::string>& names,
                            const std::string& label, std::size_t min_cells, std::size_t bins, std::size_t angle_bins,
-                           std::size_t bootstrap, std::uint64_t seed) {
+                           std::size_t bootstrap, std::uint64_t seed, bool keep_wall_cells) {
   if (tables.empty()) throw py::value_error("stats: no tables given");
   if (min_cells < 3 || bootstrap < 2) throw py::value_error("min_cells must be >= 3 and bootstrap >= 2");
   analysis::Options options;
@@ -744,7 +757,7 @@ py::dict system_statistics(const std::vector<const CellTablesHolder*>& tables, c
     std::vector<analysis::CellFolder> folders;
     folders.reserve(tables.size());
     for (std::size_t k = 0; k < tables.size(); ++k)
-      folders.push_back(analysis::cell_folder_from_tables(tables[k]->tables, names[k]));
+      folders.push_back(analysis::cell_folder_from_tables(tables[k]->tables, names[k], {keep_wall_cells}));
     analysis::System system;
     system.label = label;
     system.protocol = folders.front().protocol.value_or("");
@@ -830,6 +843,7 @@ PYBIND11_MODULE(_cellstress, m) {
       .def("disc_columns", &disc_columns)
       .def("neighbour_columns", &neighbour_columns)
       .def("cell_discs", &cell_discs)
+      .def("cell_kinds", &cell_kinds)
       .def("summary_json", [](const CellTablesHolder& h) { return io::cell_summary_text(h.tables.summary); });
 
   m.def("read_cell_tables", [](const std::string& folder) {
@@ -848,5 +862,6 @@ PYBIND11_MODULE(_cellstress, m) {
         py::arg("progress_interval"));
 
   m.def("system_statistics", &system_statistics, py::arg("tables"), py::arg("names"), py::arg("label"),
-        py::arg("min_cells"), py::arg("bins"), py::arg("angle_bins"), py::arg("bootstrap"), py::arg("seed"));
+        py::arg("min_cells"), py::arg("bins"), py::arg("angle_bins"), py::arg("bootstrap"), py::arg("seed"),
+        py::arg("keep_wall_cells"));
 }

@@ -1,4 +1,5 @@
 add_executable(analysis_tests
+  cell_folders_test.cpp
   system_analysis_test.cpp
 )
 target_link_libraries(analysis_tests PRIVATE cellstress::analysis GTest::gtest_main)

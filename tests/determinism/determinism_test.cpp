@@ -82,5 +82,5 @@ TEST(Determinism, WholeCompressionAnisoMu01) {
 TEST(Determinism, CellsOfTheAnisoSample) {
   const std::string out = dir + "aniso_sample_cells";
   run(CELLIFY_EXE, std::string(SAMPLES_DIR) + "/aniso_mu0.5_N1000.packing -o " + out);
-  EXPECT_EQ(hash_of(slurp(out + "/cells.csv")), "6b9122ef15d044e8");
+  EXPECT_EQ(hash_of(slurp(out + "/cells.csv")), "9a5c33b412b30f3d");
 }

@@ -86,8 +86,8 @@ TEST(CellifyApp, WritesTheTablesOfTheContract) {
   EXPECT_EQ(first_line(out / "cells.csv"),
             "cell,order,cx,cy,area,aspect,theta_c,sxx,sxy,syy,s1,s2,p,q,h,theta_s,dtheta,tau_over_p,simple,"
             "contractible,theta_c_centres,aspect_centres,theta_c_contacts,aspect_contacts,theta_s_discs,h_discs,"
-            "theta_s_boundary,h_boundary,discs");
-  EXPECT_EQ(first_line(out / "discs.csv"), "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy");
+            "theta_s_boundary,h_boundary,discs,kind");
+  EXPECT_EQ(first_line(out / "discs.csv"), "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy,outline");
   EXPECT_EQ(first_line(out / "cell_neighbours.csv"), "cell_a,cell_b");
   EXPECT_EQ(count_lines(out / "cells.csv"), 1u + 48);
   EXPECT_EQ(count_lines(out / "discs.csv"), 1u + 24);

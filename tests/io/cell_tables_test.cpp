@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 const std::string cells_header =
     "cell,order,cx,cy,area,aspect,theta_c,sxx,sxy,syy,s1,s2,p,q,h,theta_s,dtheta,tau_over_p,simple,"
     "contractible,theta_c_centres,aspect_centres,theta_c_contacts,aspect_contacts,theta_s_discs,h_discs,"
-    "theta_s_boundary,h_boundary,discs\n";
+    "theta_s_boundary,h_boundary,discs,kind\n";
 
 CellRow cell_row(std::int64_t id) {
   CellRow row;
@@ -43,6 +44,7 @@ CellRow cell_row(std::int64_t id) {
   row.tau_over_p = NAN;
   row.simple = true;
   row.contractible = id != 1;
+  row.kind = id == 1 ? CellKind::wall : CellKind::interior;
   row.theta_c_centres = 0.1;   // the chosen shape
   row.aspect_centres = 1.25;
   row.theta_c_contacts = 0.15;
@@ -59,7 +61,7 @@ TEST(CellTables, CellsTextIsTheDocumentedFormat) {
   const std::string text = cells_csv_text({cell_row(0)});
   EXPECT_EQ(text, cells_header +
                       "0,3,0.5,2.5e-05,1e+05,1.25,0.1,1,-0,0.30000000000000004,1.5,0.5,1,0.5,0.5,0.2,0.1,nan,1,1,"
-                      "0.1,1.25,0.15,1.5,0.2,0.5,0.3,1,12 40 7\n");
+                      "0.1,1.25,0.15,1.5,0.2,0.5,0.3,1,12 40 7,interior\n");
 }
 
 TEST(CellTables, RowsReadBackBitForBit) {
@@ -69,14 +71,18 @@ TEST(CellTables, RowsReadBackBitForBit) {
   EXPECT_EQ(cells_csv_text(read), cells_csv_text(cells));
   EXPECT_EQ(read[1].order, 4);
   EXPECT_FALSE(read[1].contractible);
+  EXPECT_EQ(read[1].kind, CellKind::wall);
+  EXPECT_EQ(read[0].kind, CellKind::interior);
   EXPECT_EQ(std::vector<std::int64_t>(read[0].discs.begin(), read[0].discs.end()), (std::vector<std::int64_t>{12, 40, 7}));
   EXPECT_EQ(read[0].*theta_c_field("contacts"), 0.15);
   EXPECT_EQ(read[0].*theta_s_field("boundary"), 0.3);
   EXPECT_TRUE(std::isnan(read[0].tau_over_p));
 
-  DiscRow disc{7, 1.5, 2.5, 0.5, 3, false, 0.75, 1, 0.5, 0.25, 2};
+  DiscRow disc{7, 1.5, 2.5, 0.5, 3, false, NAN, 1, 0.5, 0.25, 2, true};
   const auto discs = parse_discs_csv(discs_csv_text({disc}), "discs.csv");
-  EXPECT_EQ(discs_csv_text(discs), "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy\n7,1.5,2.5,0.5,3,0,0.75,1,0.5,0.25,2\n");
+  EXPECT_EQ(discs_csv_text(discs),
+            "disc,x,y,r,z,rattler,area,sxx,sxy,syx,syy,outline\n7,1.5,2.5,0.5,3,0,nan,1,0.5,0.25,2,1\n");
+  EXPECT_TRUE(discs[0].outline);
   EXPECT_EQ(parse_cell_neighbours_csv(cell_neighbours_csv_text({{0, 1}, {1, 1}}), "n.csv")[1].cell_a, 1);
 }
 
@@ -100,7 +106,7 @@ TEST(CellTables, SummaryReadsBackAndKeepsTextMetadata) {
   s.contacts_input_hash = 0xau;
   s.tables = TableRecords{{4, 0xfedcba9876543210u}, {2, 1}, {6, 2}};
   const std::string text = cell_summary_text(s);
-  EXPECT_NE(text.find("\"format\": \"cellstress-cells\",\n  \"format_version\": 2,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"format\": \"cellstress-cells\",\n  \"format_version\": 3,"), std::string::npos) << text;
   EXPECT_NE(text.find("\"input_xxh3_64\": \"0123456789abcdef\",\n  \"contacts_input\": \"a.contacts\",\n"
                       "  \"contacts_input_xxh3_64\": \"000000000000000a\",\n  \"tables\": {\n    \"cells.csv\": {\n"
                       "      \"rows\": 4,\n      \"xxh3_64\": \"fedcba9876543210\"\n    },"),
@@ -109,7 +115,7 @@ TEST(CellTables, SummaryReadsBackAndKeepsTextMetadata) {
   EXPECT_NE(text.find("\"z_mean\": null"), std::string::npos);
   const CellSummary read = parse_cell_summary(text, "summary.json");
   EXPECT_EQ(cell_summary_text(read), text);
-  EXPECT_EQ(read.format_version, 2);
+  EXPECT_EQ(read.format_version, 3);
   EXPECT_EQ(read.input_hash, 0x0123456789abcdefu);
   ASSERT_TRUE(read.tables);
   EXPECT_EQ(read.tables->cells, (TableRecord{4, 0xfedcba9876543210u}));
@@ -190,10 +196,10 @@ TEST(CellTables, BadSummariesNameTheKey) {
   expect_input_error([&] { parse_cell_summary("{\"format\": 5555555E5555555555554}", "s.json"); }, "s.json", 0,
                      "not valid JSON");
   expect_input_error([&] { parse_cell_summary("{\"format\": 1}", "s.json"); }, "s.json", 0, "not a cellify summary");
-  for (const char* version : {"3", "0", "1.5", "\"2\""})
+  for (const char* version : {"4", "0", "1.5", "\"2\""})
     expect_input_error(
         [&] { parse_cell_summary(std::string("{\"format\": \"cellstress-cells\", \"format_version\": ") + version + "}", "s.json"); },
-        "s.json", 0, "unsupported format_version (this reader reads versions 1 to 2)");
+        "s.json", 0, "unsupported format_version (this reader reads versions 1 to 3)");
   expect_input_error([&] { parse_cell_summary(head + "}", "s.json"); }, "s.json", 0, "missing key 'system_stress'");
   expect_input_error([&] { parse_cell_summary(head + stress + ", \"n_cells\": -3}", "s.json"); }, "s.json", 0,
                      "key 'n_cells': not a non-negative integer");
@@ -355,6 +361,52 @@ TEST_F(CellTablesFolder, VersionOneFolderReadsWithANoteThatNothingWasChecked) {
   // Version 2 must record them.
   put(summary, "{\"format\": \"cellstress-cells\", \"format_version\": 2, \"system_stress\": {\"xx\": 1, \"yy\": 2}}");
   expect_input_error([&] { read_cell_tables(folder("a")); }, summary, 0, "missing key 'tables'");
+}
+
+// An open cell has no area: contractible or not, its nan area is not an
+// error; a kind the format does not know is.
+TEST(CellTables, KindsReadBackAndAnUnknownKindIsAnError) {
+  std::vector<CellRow> cells{cell_row(0), cell_row(1)};
+  cells[1].contractible = true;
+  cells[1].kind = CellKind::open;
+  cells[1].area = NAN;
+  const std::string text = cells_csv_text(cells);
+  const auto read = parse_cells_csv(text, "cells.csv");
+  EXPECT_EQ(read[1].kind, CellKind::open);
+  std::string bad = text;
+  bad.replace(bad.find(",open\n"), 6, ",outer\n");
+  expect_input_error([&] { parse_cells_csv(bad, "cells.csv"); }, "cells.csv", 3,
+                     "column 'kind': 'outer' is not interior, wall or open");
+  cells[1].kind = CellKind::wall;
+  expect_input_error([&] { parse_cells_csv(cells_csv_text(cells), "cells.csv"); }, "cells.csv", 3,
+                     "column 'area': nan for a contractible cell");
+}
+
+// A folder before version 3 (doubly periodic packings) has no kind or
+// outline columns: its cells read as interior, its discs as enclosed.
+TEST_F(CellTablesFolder, FolderBeforeVersionThreeReadsAsInterior) {
+  write_cell_tables(folder("a"), folder_source(30, 0, {{1, 2}}));
+  // The columns of version 3 are the last of their tables.
+  const auto drop_last_column = [](const std::string& text) {
+    std::string out;
+    for (std::size_t start = 0; start < text.size();) {
+      const std::size_t end = text.find('\n', start);
+      out += text.substr(start, text.rfind(',', end) - start) + "\n";
+      start = end + 1;
+    }
+    return out;
+  };
+  const std::string without_kinds = drop_last_column(slurp(file("a", cells_file)));
+  put(file("a", cells_file), without_kinds);
+  put(file("a", discs_file), drop_last_column(slurp(file("a", discs_file))));
+  const std::string summary = file("a", cell_summary_file);
+  put(summary, "{\"format\": \"cellstress-cells\", \"format_version\": 1, \"system_stress\": {\"xx\": 1, \"yy\": 2}}");
+  const CellTables tables = read_cell_tables(folder("a"));
+  ASSERT_EQ(tables.cells.size(), 30u);
+  EXPECT_TRUE(std::all_of(tables.cells.begin(), tables.cells.end(), [](const CellRow& c) { return c.kind == CellKind::interior; }));
+  EXPECT_TRUE(std::none_of(tables.discs.begin(), tables.discs.end(), [](const DiscRow& d) { return d.outline; }));
+  // Read as the current version, the table lacks a column.
+  EXPECT_THROW(parse_cells_csv(without_kinds, "cells.csv"), InputError);
 }
 
 }  // namespace

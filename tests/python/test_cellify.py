@@ -43,6 +43,9 @@ def assert_table_matches_file(table, path):
             got = [" ".join(str(i) for i in ids) for ids in table["discs"]]
             assert got == columns[name]
             continue
+        if name == "kind":
+            assert list(table["kind"]) == columns[name]
+            continue
         values = table[name]
         assert len(values) == len(columns[name])
         bad = [k for k, (text, v) in enumerate(zip(columns[name], values)) if not same_number(text, float(v))]

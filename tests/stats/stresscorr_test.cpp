@@ -388,7 +388,7 @@ fs::path StresscorrOnCellifyFolders::root_;
 
 TEST_F(StresscorrOnCellifyFolders, RecordTheirInputAndTablesAndPassTheChecks) {
   const auto summary = nlohmann::json::parse(slurp(fs::path(made("vacancy")) / "summary.json"));
-  EXPECT_EQ(summary["format_version"], 2);
+  EXPECT_EQ(summary["format_version"], 3);
   std::ifstream packing(std::string(HANDMADE_DIR) + "/hexagonal_vacancy.packing", std::ios::binary);
   EXPECT_EQ(summary["input_xxh3_64"],
             cellstress::io::hash_text(cellstress::io::content_hash(packing, "hexagonal_vacancy.packing")));

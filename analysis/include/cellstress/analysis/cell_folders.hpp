@@ -3,7 +3,8 @@
 // into the columns the analysis uses, and grouping folders into systems.
 //
 // Input: a folder holding cells.csv, discs.csv, cell_neighbours.csv,
-// summary.json. Output: a CellFolder (contractible cells only). Every
+// summary.json. Output: a CellFolder (contractible interior cells, and
+// wall cells when asked: FolderOptions). Every
 // problem is an io::InputError naming the file (and line): those of
 // io::read_cell_tables (tables that do not match their summary, values
 // outside their domain), and a folder with nothing to analyse (no
@@ -41,7 +42,13 @@ struct CellFolder {
   // that does not wrap the box). Their geometry is not a cell's: they are
   // left out of every entry below, with the contact edges they border.
   std::size_t skipped_noncontractible = 0;
-  // One entry per contractible cell.
+  // Cells of a packing that is not periodic in both directions (cells.csv
+  // `kind`, METHOD.md section 8): open cells have no area, shape or stress
+  // and are always left out, like non-contractible faces; wall cells are
+  // left out unless FolderOptions::keep_wall_cells (then counted in
+  // kept_wall).
+  std::size_t skipped_open = 0, skipped_wall = 0, kept_wall = 0;
+  // One entry per cell kept.
   std::vector<std::int64_t> order;
   std::vector<double> h, theta_c, theta_s, dtheta, tau_over_p;
   // theta_c_<shape> and theta_s_<stress> for every definition above.
@@ -55,14 +62,20 @@ struct CellFolder {
   double stress_ratio = 0;  // system_stress xx / yy
 };
 
-CellFolder read_cell_folder(const std::string& dir);
+// Which cells of a folder the statistics use besides the interior ones.
+struct FolderOptions {
+  bool keep_wall_cells = false;
+};
+
+CellFolder read_cell_folder(const std::string& dir, const FolderOptions& options = {});
 // The same from tables already in memory; `dir` names them in the folder
 // and in messages.
-CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::string& dir);
+CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::string& dir,
+                                   const FolderOptions& options = {});
 // Every folder, two at a time; after each, on_done(folders read so far)
 // (from either thread, one call at a time). The first bad folder, in
 // the order given, is thrown.
-std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs,
+std::vector<CellFolder> read_cell_folders(const std::vector<std::string>& dirs, const FolderOptions& options = {},
                                           const std::function<void(std::size_t)>& on_done = {});
 
 // Pooled as seeds, one packing given twice would count twice and shrink

@@ -66,6 +66,9 @@ struct KGammaEstimate {
 // Something left out of a result, and why.
 enum class NoteKind {
   noncontractible_faces_left_out,  // count: faces with contractible 0
+  open_cells_left_out,             // count: cells of kind open (no area, shape or stress)
+  wall_cells_left_out,             // count: cells of kind wall (keep_wall_cells takes them)
+  wall_cells_kept,                 // count: cells of kind wall among those analysed
   neighbour_class_skipped,         // order: n'; count: its neighbour pairs, below min_cells
   self_neighbour_edges_left_out,   // count: edges with the same cell on both sides
   kgamma_zero_neighbours_left_out, // count: neighbours of order <= 2 (x = 0)

@@ -1,5 +1,5 @@
 #pragma once
-// cell_tables: the cellify output folder, format version 2
+// cell_tables: the cellify output folder, format version 3
 // (docs/cell-tables.md): cells.csv, discs.csv, cell_neighbours.csv and
 // summary.json. The format's one owner: file names, column names, their
 // domains and summary keys are defined here (and in cell_tables.cpp's
@@ -23,10 +23,13 @@
 // cell, a summary key of the wrong type, a table whose row count or
 // content hash is not the one summary.json records). Columns are looked up
 // by name, so columns added later are ignored. summary.json needs
-// `format`, `format_version` (1 or 2) and `system_stress`; every other key
+// `format`, `format_version` (1 to 3) and `system_stress`; every other key
 // is read when present (and checked), left at its default otherwise.
 // A version 1 folder records no row counts or hashes: it is read without
-// those checks, and CellTables::notes says so.
+// those checks, and CellTables::notes says so. Folders before version 3
+// have no cell kinds or outline flags: every cell reads as interior and no
+// disc as on the outline (they come from doubly periodic packings, where
+// that holds).
 
 #include <array>
 #include <cmath>
@@ -48,16 +51,24 @@ inline constexpr std::string_view cells_file = "cells.csv";
 inline constexpr std::string_view discs_file = "discs.csv";
 inline constexpr std::string_view cell_neighbours_file = "cell_neighbours.csv";
 inline constexpr std::string_view cell_summary_file = "summary.json";
-inline constexpr int cell_tables_format_version = 2;  // what the writer writes; 1 still reads
+inline constexpr int cell_tables_format_version = 3;  // what the writer writes; 1 and 2 still read
 
 // The variants written side by side in cells.csv: theta_c_<shape> and
 // aspect_<shape>; theta_s_<stress> and h_<stress>.
 inline constexpr std::array<std::string_view, 2> cell_shape_variants{"centres", "contacts"};
 inline constexpr std::array<std::string_view, 2> cell_stress_variants{"discs", "boundary"};
 
+// What bounds a cell (METHOD.md section 8): disc-disc contacts only
+// (interior), a wall segment between two wall contacts (wall), or nothing
+// on some side (open: the outer face of a packing that is not periodic in
+// both directions, and any face not closed). Written as the names below.
+enum class CellKind : std::uint8_t { interior, wall, open };
+std::string_view cell_kind_name(CellKind kind);
+
 // One row of cells.csv; the unsuffixed columns hold the chosen variants.
 struct CellRow {
   std::int64_t cell = 0, order = 0;
+  CellKind kind = CellKind::interior;
   double cx = NAN, cy = NAN, area = NAN, aspect = NAN, theta_c = NAN;
   double sxx = NAN, sxy = NAN, syy = NAN, s1 = NAN, s2 = NAN, p = NAN, q = NAN, h = NAN;
   double theta_s = NAN, dtheta = NAN, tau_over_p = NAN;
@@ -84,6 +95,7 @@ struct DiscRow {
   std::int64_t z = 0;
   bool rattler = false;
   double area = NAN, sxx = NAN, sxy = NAN, syx = NAN, syy = NAN;
+  bool outline = false;  // on an open face: no enclosed area
 };
 
 // One row of cell_neighbours.csv: the cells on the two sides of a contact edge.
@@ -139,6 +151,7 @@ struct CellSummary {
   std::int64_t rattler_threshold = 0;
   std::map<std::int64_t, std::size_t> order_histogram;
   std::size_t n_noncontractible_faces = 0, n_nonsimple_cells = 0, n_cells_p_nonpositive = 0;
+  std::size_t n_wall_cells = 0, n_open_cells = 0;  // of n_cells; the rest are interior
   std::optional<std::size_t> n_cells_conic_fallback;  // with cell_shape conic
   std::vector<std::string> notes;
 };
@@ -199,7 +212,9 @@ CellTables read_cell_tables(const std::string& folder, const CellTableColumns& c
 //   h, h_<stress>                  in [0, 1 + cell_h_round_off]
 //   theta_c*, theta_s*             in [0, pi)
 //   dtheta                         in [-pi/2, pi/2)
-//   area                           > 0 where contractible is 1 (with both read)
+//   area                           > 0 where contractible is 1 and the cell is
+//                                  not open (with those read)
+//   kind                           interior, wall or open
 // A value outside is an InputError naming the file, the line and the column.
 // h = q/p is at most 1 (sigma_2 >= 0) for a cell whose stress has no
 // tensile principal part; where sigma_2 is 0 in exact arithmetic the
