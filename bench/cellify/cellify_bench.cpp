@@ -62,7 +62,9 @@ io::Packing generate(std::size_t n_target, std::uint64_t seed) {
 }
 
 void add_listed_contacts(io::Packing& p) {
-  const geometry::ContactNetwork net = geometry::build_contact_network(p, geometry::Options{});
+  geometry::Options overlaps;
+  overlaps.kn = 1.0;  // fn = overlap
+  const geometry::ContactNetwork net = geometry::build_contact_network(p, overlaps);
   for (const geometry::ContactEdge& e : net.edges) {
     io::Contact c;
     c.i = e.i;
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
     io::save_native_packing(generated, file);
     geometry::Options options;
     options.contacts_from_overlaps = from_overlaps;
+    if (from_overlaps) options.kn = 1.0;
     std::map<std::string, std::vector<double>> times;
     std::vector<double> totals, cpus;
     std::size_t n_contacts = 0, n_cells = 0;
