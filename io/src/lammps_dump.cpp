@@ -61,8 +61,12 @@ struct SnapshotHeader {
   std::int64_t timestep = 0;
   long timestep_line = 0;
   std::int64_t count = 0;
-  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
-  long box_line = 0;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;  // the untilted box: its lower edge runs from xlo to xhi
+  double xy = 0;                              // tilt, a length (LAMMPS's xy)
+  char face_flags[4] = {'p', 'p', 'p', 'p'};  // xlo, xhi, ylo, yhi: p, f, s or m
+  long box_line = 0;                          // the x bounds line; y follows
+  bool periodic_x() const { return face_flags[0] == 'p'; }
+  bool periodic_y() const { return face_flags[2] == 'p'; }
   std::vector<std::string> columns;
   long columns_line = 0;
 };
@@ -158,32 +162,64 @@ class DumpSnapshots {
     return fields[0];
   }
 
+  // ITEM: BOX BOUNDS [xy xz yz] XX YY ZZ: one boundary flag per face (p
+  // periodic; f fixed, s and m shrink-wrapped: bounded) and three bounds
+  // lines, each "lo hi" or, in a triclinic box, "lo_bound hi_bound tilt".
   void read_box(std::string_view flag_text, SnapshotHeader& header) {
     auto flags = detail::split_fields(flag_text);
+    const bool triclinic = !flags.empty() && flags[0] == "xy";
+    if (triclinic) {
+      if (flags.size() < 3 || flags[1] != "xz" || flags[2] != "yz")
+        reader_.fail("a triclinic ITEM: BOX BOUNDS names its tilts 'xy xz yz', as in 'ITEM: BOX BOUNDS xy xz yz pp pp pp'");
+      flags.erase(flags.begin(), flags.begin() + 3);
+    }
     for (auto flag : flags)
       if (flag == "xy" || flag == "xz" || flag == "yz" || flag == "abc" || flag == "origin")
-        reader_.fail("triclinic boxes are not supported: the box must be orthogonal ('ITEM: BOX BOUNDS pp pp pp')");
+        reader_.fail("a general triclinic box (ITEM: BOX BOUNDS " + std::string(trim(flag_text)) +
+                     ") is not supported: the box must have the restricted form 'xy xz yz pp pp pp'");
     if (flags.size() != 3)
       reader_.fail("ITEM: BOX BOUNDS must name the three boundary flags, as in 'ITEM: BOX BOUNDS pp pp pp'");
-    if (flags[0] != "pp" || flags[1] != "pp")
-      reader_.fail("the box must be periodic in x and y (boundary flags " + quoted(flags[0]) + " " + quoted(flags[1]) +
-                   ", expected 'pp pp')");
-    double bounds[3][2];
+    for (int a = 0; a < 2; ++a) {
+      const std::string_view flag = flags[a];
+      const bool known = flag.size() == 2 && std::string_view("pfsm").find(flag[0]) != std::string_view::npos &&
+                         std::string_view("pfsm").find(flag[1]) != std::string_view::npos;
+      if (!known) reader_.fail("boundary flags " + quoted(flag) + ": expected two of p, f, s, m (as in 'pp' or 'fm')");
+      if ((flag[0] == 'p') != (flag[1] == 'p'))
+        reader_.fail("boundary flags " + quoted(flag) + ": a direction is periodic at both faces or at neither");
+      header.face_flags[2 * a] = flag[0];
+      header.face_flags[2 * a + 1] = flag[1];
+    }
+    double bounds[3][3] = {};
     const char* axis = "xyz";
+    const char* tilt_names[] = {"xy", "xz", "yz"};
     for (int a = 0; a < 3; ++a) {
       const std::string what = std::string(1, axis[a]) + " bounds";
       if (!reader_.next(line_))
         throw InputError(reader_.name(), reader_.line_number(), "file ends inside ITEM: BOX BOUNDS (truncated?)");
       if (a == 0) header.box_line = reader_.line_number();
       auto fields = detail::split_fields(line_);
-      if (fields.size() != 2) reader_.fail("a box bounds line must hold two values, lo and hi");
-      bounds[a][0] = detail::parse_real(reader_, fields[0], what);
-      bounds[a][1] = detail::parse_real(reader_, fields[1], what);
+      if (fields.size() != (triclinic ? 3u : 2u))
+        reader_.fail(triclinic ? "a triclinic box bounds line must hold three values, lo_bound hi_bound tilt"
+                               : "a box bounds line must hold two values, lo and hi");
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        bounds[a][k] = detail::parse_real(reader_, fields[k], k < 2 ? what : std::string(tilt_names[a]));
+      if (a == 1 && bounds[1][2] != 0) reader_.fail("xz tilt " + quoted(fields[2]) + ": a 2D box has xz = 0");
+      if (a == 2 && bounds[2][2] != 0) reader_.fail("yz tilt " + quoted(fields[2]) + ": a 2D box has yz = 0");
+      if (a == 0 && triclinic) {
+        // The bounds line holds the extent of the tilted box; its lower
+        // edge runs from xlo to xhi (LAMMPS Howto triclinic).
+        const double xy = bounds[0][2];
+        bounds[0][0] -= std::min(0.0, xy);
+        bounds[0][1] -= std::max(0.0, xy);
+      }
       if (a < 2 && !(bounds[a][1] > bounds[a][0] && std::isfinite(bounds[a][1] - bounds[a][0])))
-        reader_.fail(what + ": hi must be above lo");
+        reader_.fail(what + ": hi must be above lo" + (triclinic && a == 0 ? " (after removing the tilt xy)" : ""));
     }
     header.xlo = bounds[0][0], header.xhi = bounds[0][1];
     header.ylo = bounds[1][0], header.yhi = bounds[1][1];
+    header.xy = bounds[0][2];
+    if (header.xy != 0 && !(header.periodic_x() && header.periodic_y()))
+      reader_.fail("a tilted box (xy = " + std::to_string(header.xy) + ") must be periodic in x and y");
   }
 
   LineReader reader_;
@@ -215,7 +251,89 @@ CoordinateColumn find_coordinate(const SnapshotHeader& header, const std::string
                        axis + "su)");
 }
 
-Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const std::string& file) {
+// The columns of `fix ID wall/gran ... contacts` dumped as f_ID[1..8]: a
+// contact flag, the wall's force on the atom (2-4) and the contact point
+// on the wall (5-7).
+struct WallFixColumns {
+  std::string fix;
+  std::size_t flag = 0, fx = 0, fy = 0, px = 0, py = 0;
+};
+
+WallFixColumns find_wall_fix_columns(const SnapshotHeader& header, const std::string& fix, const std::string& file) {
+  auto column = [&](int k) {
+    const std::string name = "f_" + fix + "[" + std::to_string(k) + "]";
+    auto index = find_column(header, name);
+    if (!index)
+      throw InputError(file, header.columns_line,
+                       "ITEM: ATOMS has no column " + name + " of the wall contacts of fix " + fix +
+                           " (dump f_" + fix + "[1] to f_" + fix + "[8] of 'fix " + fix + " ... wall/gran ... contacts')");
+    return *index;
+  };
+  return {fix, column(1), column(2), column(3), column(5), column(6)};
+}
+
+// A wall contact as read, before its wall is known.
+struct WallContactRow {
+  std::size_t disc = 0;
+  double fx = 0, fy = 0, px = 0, py = 0;  // the point relative to the box's lower corner
+  long line = 0;
+  const std::string* fix = nullptr;
+};
+
+// Moves the shrink-wrapped (s, m) faces of the bounded directions out to
+// the outermost centres: LAMMPS resets them only when it rebuilds its
+// neighbour lists, and atoms drift past them in between.
+void extend_shrink_wrapped_faces(const SnapshotHeader& header, Packing& packing, std::vector<WallContactRow>& wall_rows,
+                                 double& lx, double& ly) {
+  if (packing.discs.empty()) return;
+  double low[2] = {0, 0}, high[2] = {lx, ly};
+  for (const Disc& disc : packing.discs) {
+    low[0] = std::min(low[0], disc.x), high[0] = std::max(high[0], disc.x);
+    low[1] = std::min(low[1], disc.y), high[1] = std::max(high[1], disc.y);
+  }
+  std::size_t moved_faces = 0;
+  double shift[2] = {0, 0};
+  double* length[2] = {&lx, &ly};
+  for (int a = 0; a < 2; ++a) {
+    const char lo_flag = header.face_flags[2 * a], hi_flag = header.face_flags[2 * a + 1];
+    const bool lo_open = lo_flag == 's' || lo_flag == 'm', hi_open = hi_flag == 's' || hi_flag == 'm';
+    if (lo_open && low[a] < 0) shift[a] = -low[a], *length[a] += shift[a], ++moved_faces;
+    if (hi_open && high[a] > *length[a] - shift[a]) *length[a] = high[a] + shift[a], ++moved_faces;
+  }
+  if (moved_faces == 0) return;
+  for (Disc& disc : packing.discs) disc.x += shift[0], disc.y += shift[1];
+  for (WallContactRow& row : wall_rows) row.px += shift[0], row.py += shift[1];
+  packing.notes.push_back("atoms lay beyond " + std::string(moved_faces == 1 ? "a shrink-wrapped face" : "shrink-wrapped faces") +
+                          " of the box in " + packing.source + "; the box was extended to their centres");
+}
+
+// The walls of a LAMMPS box: one on each face with boundary flag f, where
+// `fix wall/gran` walls sit.
+void add_walls_on_fixed_faces(const SnapshotHeader& header, Packing& packing) {
+  const BoxFace faces[] = {BoxFace::xlo, BoxFace::xhi, BoxFace::ylo, BoxFace::yhi};
+  for (int f = 0; f < 4; ++f)
+    if (header.face_flags[f] == 'f') packing.walls.push_back({faces[f], header.box_line + f / 2});
+}
+
+// Gives each wall contact row the wall its contact point lies on.
+void attach_wall_contacts(const std::vector<WallContactRow>& rows, Packing& packing, const std::string& file) {
+  const double tolerance = 1e-9 * (packing.box.lx() + packing.box.ly());
+  for (const WallContactRow& row : rows) {
+    std::optional<std::size_t> wall;
+    for (std::size_t w = 0; w < packing.walls.size(); ++w)
+      if (detail::distance_to_face(packing.box, packing.walls[w].face, row.px, row.py) <= tolerance) wall = w;
+    if (!wall)
+      throw InputError(file, row.line,
+                       "wall contact of atom " + std::to_string(packing.discs[row.disc].id) + " (fix " + *row.fix +
+                           "): its contact point lies on no wall; walls are taken at the box faces with boundary flag f, "
+                           "so a fix wall/gran plane must sit on such a face");
+    packing.wall_contacts.push_back({row.disc, *wall, row.fx, row.fy, row.line});
+  }
+  packing.has_wall_forces = true;
+}
+
+Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const std::string& file,
+                           const std::vector<std::string>& wall_contact_fixes) {
   const CoordinateColumn x_column = find_coordinate(header, "x", file);
   const CoordinateColumn y_column = find_coordinate(header, "y", file);
   const auto id_column = find_column(header, "id");
@@ -226,15 +344,20 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
   if (!size_column) throw InputError(file, header.columns_line, "ITEM: ATOMS has neither a radius nor a diameter column");
   const auto vx_column = find_column(header, "vx"), vy_column = find_column(header, "vy");
   const auto omega_column = find_column(header, "omegaz");
+  const auto mass_column = find_column(header, "mass");
+  std::vector<WallFixColumns> wall_fixes;
+  for (const std::string& fix : wall_contact_fixes) wall_fixes.push_back(find_wall_fix_columns(header, fix, file));
 
   Packing packing;
   packing.source = file;
-  packing.box = mechanics::Box(header.xhi - header.xlo, header.yhi - header.ylo);
+  double lx = header.xhi - header.xlo, ly = header.yhi - header.ylo;
+  const bool tilted = header.xy != 0;
   packing.has_velocities = vx_column && vy_column;
   packing.metadata.emplace_back("lammps_timestep", std::to_string(header.timestep));
   packing.discs.reserve(detail::reserve_for_count(header.count));
   std::unordered_map<std::int64_t, long> line_of_id;
   std::vector<std::string_view> fields;
+  std::vector<WallContactRow> wall_rows;
   const LineReader& reader = dump.reader();
   int position_digits = 0;
   for (std::int64_t k = 0; k < header.count; ++k) {
@@ -244,8 +367,13 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
     disc.id = detail::parse_id(reader, fields[*id_column], "atom id");
     const double x = detail::parse_real(reader, fields[x_column.index], header.columns[x_column.index]);
     const double y = detail::parse_real(reader, fields[y_column.index], header.columns[y_column.index]);
-    disc.x = x_column.scaled ? x * packing.box.lx() : x - header.xlo;
-    disc.y = y_column.scaled ? y * packing.box.ly() : y - header.ylo;
+    disc.y = y_column.scaled ? y * ly : y - header.ylo;
+    if (!x_column.scaled)
+      disc.x = x - header.xlo;
+    else if (!tilted)
+      disc.x = x * lx;
+    else  // x = xlo + xs lx + ys xy
+      disc.x = x * lx + (y_column.scaled ? y : disc.y / ly) * header.xy;
     if (!std::isfinite(disc.x) || !std::isfinite(disc.y)) reader.fail("atom position overflows");
     position_digits = std::max({position_digits, detail::significant_digits(fields[x_column.index]),
                                 detail::significant_digits(fields[y_column.index])});
@@ -257,13 +385,37 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
       disc.vy = detail::parse_real(reader, fields[*vy_column], "vy");
     }
     if (omega_column) disc.omega = detail::parse_real(reader, fields[*omega_column], "omegaz");
+    if (mass_column) {
+      disc.mass = detail::parse_real(reader, fields[*mass_column], "mass");
+      if (!(disc.mass > 0)) reader.fail("atom " + std::to_string(disc.id) + ": mass must be > 0");
+    }
+    for (const WallFixColumns& fix : wall_fixes) {
+      if (detail::parse_real(reader, fields[fix.flag], header.columns[fix.flag]) == 0) continue;
+      WallContactRow row{packing.discs.size(),
+                         detail::parse_real(reader, fields[fix.fx], header.columns[fix.fx]),
+                         detail::parse_real(reader, fields[fix.fy], header.columns[fix.fy]),
+                         detail::parse_real(reader, fields[fix.px], header.columns[fix.px]) - header.xlo,
+                         detail::parse_real(reader, fields[fix.py], header.columns[fix.py]) - header.ylo,
+                         disc.line, &fix.fix};
+      wall_rows.push_back(row);
+    }
     auto [where, inserted] = line_of_id.emplace(disc.id, disc.line);
     if (!inserted)
       reader.fail("duplicate atom id " + std::to_string(disc.id) + " (first at line " + std::to_string(where->second) + ")");
     packing.discs.push_back(disc);
   }
+  extend_shrink_wrapped_faces(header, packing, wall_rows, lx, ly);
+  try {
+    packing.box = mechanics::Box(lx, ly, header.xy, header.periodic_x(), header.periodic_y());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(file, header.box_line, error.what());
+  }
+  add_walls_on_fixed_faces(header, packing);
+  detail::check_discs_inside_bounded_box(packing, file);
   detail::wrap_discs_into_box(packing, file);
   detail::check_disc_sizes(packing, file);
+  if (!wall_fixes.empty()) attach_wall_contacts(wall_rows, packing, file);
+  detail::check_walls(packing, file);
   // Default dump formats print 6 digits: overlaps of ~1e-5 radii are lost.
   if (!packing.discs.empty() && position_digits < 10)
     packing.notes.push_back("positions in " + file + " have at most " + std::to_string(position_digits) +
@@ -317,35 +469,40 @@ struct ContactSnapshot {
   SnapshotHeader header;
 };
 
-// Image shift (in box lengths) that brings `offset` closest to `target`.
-bool nearest_shift(double target, double offset, double length, int& shift) {
-  const double s = std::round((target - offset) / length);
-  if (!(std::fabs(s) <= detail::max_wrap_box_lengths)) return false;
-  shift = static_cast<int>(s);
+// The image whose translation is closest to (tx, ty): whole periods along
+// b first, then along a; 0 along a bounded direction. False when it lies
+// beyond 1e6 box lengths.
+bool nearest_image(const mechanics::Box& box, double tx, double ty, mechanics::Image& image) {
+  const double sy = box.periodic_y() ? std::round(ty / box.ly()) : 0;
+  const double sx = box.periodic_x() ? std::round((tx - sy * box.xy()) / box.lx()) : 0;
+  if (!(std::fabs(sx) <= detail::max_wrap_box_lengths && std::fabs(sy) <= detail::max_wrap_box_lengths)) return false;
+  image = {static_cast<int>(sx), static_cast<int>(sy)};
   return true;
 }
 
-// Shifts s (in box lengths) for which |offset + (sx lx, sy ly)| < reach;
-// for a disc and its own images (`self`, offset zero) s != 0, one of each
-// pair +-s. Fails when reach exceeds 10 box lengths.
+// Images s for which |offset + translation(s)| < reach; along a bounded
+// direction only 0. For a disc and its own images (`self`, offset zero)
+// s != 0, one of each pair +-s. Fails when reach exceeds 10 box widths.
 std::vector<mechanics::Image> images_within(double offset_x, double offset_y, double reach, bool self,
                                                const Packing& packing, const LineReader& reader,
                                                const std::string& what) {
-  if (reach > 10 * packing.box.lx() || reach > 10 * packing.box.ly())
-    reader.fail(what + " span more than 10 box lengths: map dx,dy in the contact columns");
   const mechanics::Box& box = packing.box;
+  if ((box.periodic_x() && reach > 10 * box.width_x()) || (box.periodic_y() && reach > 10 * box.width_y()))
+    reader.fail(what + " span more than 10 box lengths: map dx,dy in the contact columns");
   std::vector<mechanics::Image> images;
-  const int lo_x = static_cast<int>(std::ceil((-reach - offset_x) / packing.box.lx()));
-  const int hi_x = static_cast<int>(std::floor((reach - offset_x) / packing.box.lx()));
-  const int lo_y = static_cast<int>(std::ceil((-reach - offset_y) / packing.box.ly()));
-  const int hi_y = static_cast<int>(std::floor((reach - offset_y) / packing.box.ly()));
-  for (int sx = lo_x; sx <= hi_x; ++sx)
-    for (int sy = lo_y; sy <= hi_y; ++sy) {
+  const int lo_y = box.periodic_y() ? static_cast<int>(std::ceil((-reach - offset_y) / box.ly())) : 0;
+  const int hi_y = box.periodic_y() ? static_cast<int>(std::floor((reach - offset_y) / box.ly())) : 0;
+  for (int sy = lo_y; sy <= hi_y; ++sy) {
+    const double row_offset_x = offset_x + sy * box.xy();  // where this row of images starts along a
+    const int lo_x = box.periodic_x() ? static_cast<int>(std::ceil((-reach - row_offset_x) / box.lx())) : 0;
+    const int hi_x = box.periodic_x() ? static_cast<int>(std::floor((reach - row_offset_x) / box.lx())) : 0;
+    for (int sx = lo_x; sx <= hi_x; ++sx) {
       const mechanics::Image image{sx, sy};
       if (self && !(mechanics::Image{} < image)) continue;
       const mechanics::Vector2 t = box.translation(image);
       if (std::hypot(offset_x + t.x, offset_y + t.y) < reach) images.push_back(image);
     }
+  }
   return images;
 }
 
@@ -361,15 +518,18 @@ void image_without_branch(const Packing& packing, Contact& contact, const LineRe
   const double reach = a.r + b.r;
   const double offset_x = b.x - a.x, offset_y = b.y - a.y;
   if (contact.i != contact.j) {
-    contact.image.x = static_cast<int>(std::round(-offset_x / packing.box.lx()));
-    contact.image.y = static_cast<int>(std::round(-offset_y / packing.box.ly()));
-    // Beyond half a box no second image can be within reach.
-    if (2 * reach < packing.box.lx() && 2 * reach < packing.box.ly()) return;
+    nearest_image(packing.box, -offset_x, -offset_y, contact.image);
+    // In a rectangular box, beyond half a period no second image can be
+    // within reach.
+    const mechanics::Box& box = packing.box;
+    if (!box.tilted() && (!box.periodic_x() || 2 * reach < box.lx()) && (!box.periodic_y() || 2 * reach < box.ly()))
+      return;
     const std::string pair = "atoms " + std::to_string(a.id) + " and " + std::to_string(b.id);
     const auto images = images_within(offset_x, offset_y, reach, false, packing, reader, pair);
     if (images.size() > 1)
       reader.fail(pair + " overlap through " + std::to_string(images.size()) +
                   " periodic images: map dx,dy in the contact columns to tell which one each row is");
+    if (images.size() == 1) contact.image = images[0];
     return;
   }
   const std::string atom = "atom " + std::to_string(a.id);
@@ -432,14 +592,15 @@ ContactSnapshot read_contact_snapshot(DumpSnapshots& dump, const SnapshotHeader&
     if (has_branch) {
       const double dx = evaluate(dx_sum, fields, header, reader, "dx");
       const double dy = evaluate(dy_sum, fields, header, reader, "dy");
-      if (!nearest_shift(dx, offset_x, packing.box.lx(), contact.image.x) || !nearest_shift(dy, offset_y, packing.box.ly(), contact.image.y))
+      if (!nearest_image(packing.box, dx - offset_x, dy - offset_y, contact.image))
         reader.fail("branch vector of " + pair() + " is far beyond the box");
       const mechanics::Vector2 t = packing.box.translation(contact.image);
       const double miss = std::hypot(offset_x + t.x - dx, offset_y + t.y - dy);
       if (miss > 0.1 * (a.r + b.r))
         reader.fail("branch vector (" + std::to_string(dx) + ", " + std::to_string(dy) + ") matches no periodic image of " +
                     pair() + " (off by " + std::to_string(miss) +
-                    "): dx,dy must map to the vector from atom i to atom j (check the sign)");
+                    "): dx,dy must map to the vector from atom i to atom j (check the sign; along a bounded "
+                    "direction only image 0 exists)");
     } else {
       image_without_branch(packing, contact, reader);
     }
@@ -496,13 +657,14 @@ ContactColumns parse_contact_columns(const std::string& spec) {
   return columns;
 }
 
-Packing read_lammps_atom_dump(std::istream& in, const std::string& name) {
+Packing read_lammps_atom_dump(std::istream& in, const std::string& name,
+                              const std::vector<std::string>& wall_contact_fixes) {
   DumpSnapshots dump(in, name, DumpKind::atoms);
   SnapshotHeader header;
   Packing last;
   std::size_t snapshots = 0;
   while (dump.next_header(header)) {
-    last = read_atom_snapshot(dump, header, name);
+    last = read_atom_snapshot(dump, header, name, wall_contact_fixes);
     ++snapshots;
   }
   if (snapshots == 0) throw InputError(name, "empty file: no snapshot (expected 'ITEM: TIMESTEP')");
@@ -536,11 +698,22 @@ void read_lammps_contact_dump(std::istream& in, const std::string& name, const C
     throw InputError(name, "no snapshot at timestep " + std::to_string(*timestep) + " (the atom dump's); the last one is at timestep " +
                                std::to_string(header.timestep));
   const SnapshotHeader& used = chosen->header;
-  if (!same_length(used.xhi - used.xlo, packing.box.lx()) || !same_length(used.yhi - used.ylo, packing.box.ly()))
+  const mechanics::Box& box = packing.box;
+  // Along a bounded direction the atom dump's box may have been extended
+  // to its atoms; the periods and the tilt must agree.
+  const bool same_box =
+      used.periodic_x() == box.periodic_x() && used.periodic_y() == box.periodic_y() &&
+      (!box.periodic_x() || same_length(used.xhi - used.xlo, box.lx())) &&
+      (!box.periodic_y() || same_length(used.yhi - used.ylo, box.ly())) &&
+      std::fabs(used.xy - box.xy()) <= 1e-9 * box.lx();
+  if (!same_box)
     throw InputError(name, used.box_line,
                      "the box (" + std::to_string(used.xhi - used.xlo) + " x " + std::to_string(used.yhi - used.ylo) +
-                         ") differs from the atom dump's (" + std::to_string(packing.box.lx()) + " x " +
-                         std::to_string(packing.box.ly()) + ")");
+                         (used.xy != 0 ? ", tilt " + std::to_string(used.xy) : std::string()) +
+                         (used.periodic_x() && used.periodic_y() ? "" : ", not periodic in both directions") +
+                         ") differs from the atom dump's (" + std::to_string(box.lx()) + " x " +
+                         std::to_string(box.ly()) + (box.tilted() ? ", tilt " + std::to_string(box.xy()) : std::string()) +
+                         (box.fully_periodic() ? "" : ", not periodic in both directions") + ")");
   packing.contacts = std::move(chosen->contacts);
   packing.has_forces = true;
   packing.contacts_source = name;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -47,15 +48,105 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
 }
 
 void check_disc_sizes(const Packing& packing, const std::string& file) {
-  const double side = std::min(packing.box.lx(), packing.box.ly());
+  const mechanics::Box& box = packing.box;
+  if (!box.periodic_x() && !box.periodic_y()) return;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double side = std::min(box.periodic_x() ? box.width_x() : inf, box.periodic_y() ? box.width_y() : inf);
   for (const Disc& disc : packing.discs)
     if (!(disc.r < side)) {
       std::ostringstream what;
       what.precision(6);
-      what << "disc " << disc.id << " has radius " << disc.r << ", not smaller than the box (" << packing.box.lx() << " x "
-           << packing.box.ly() << "): a disc may overlap its first periodic images, not the next ones";
+      what << "disc " << disc.id << " has radius " << disc.r << ", not smaller than the box (" << box.lx() << " x "
+           << box.ly() << "): a disc may overlap its first periodic images, not the next ones";
       throw InputError(file, disc.line, what.str());
     }
+}
+
+const char* face_name(BoxFace face) {
+  switch (face) {
+    case BoxFace::xlo: return "xlo";
+    case BoxFace::xhi: return "xhi";
+    case BoxFace::ylo: return "ylo";
+    case BoxFace::yhi: return "yhi";
+  }
+  return "?";
+}
+
+double distance_to_face(const mechanics::Box& box, BoxFace face, double x, double y) {
+  switch (face) {
+    case BoxFace::xlo: return std::fabs(x);
+    case BoxFace::xhi: return std::fabs(box.lx() - x);
+    case BoxFace::ylo: return std::fabs(y);
+    case BoxFace::yhi: return std::fabs(box.ly() - y);
+  }
+  return 0;
+}
+
+void check_discs_inside_bounded_box(const Packing& packing, const std::string& file) {
+  const mechanics::Box& box = packing.box;
+  auto has_wall = [&](BoxFace face) {
+    return std::any_of(packing.walls.begin(), packing.walls.end(), [&](const Wall& wall) { return wall.face == face; });
+  };
+  auto refuse = [&](const Disc& disc, BoxFace face, double centre) {
+    std::ostringstream what;
+    what.precision(17);
+    what << "disc " << disc.id;
+    if (has_wall(face))
+      what << " crosses the wall at " << face_name(face) << ": its centre (" << centre
+           << ") lies beyond the wall (a disc may overlap a wall by less than its radius)";
+    else
+      what << " lies outside the box: its centre (" << centre << ") is beyond the bounded face " << face_name(face);
+    throw InputError(file, disc.line, what.str());
+  };
+  for (const Disc& disc : packing.discs) {
+    if (!box.periodic_x()) {
+      if (!(disc.x >= 0)) refuse(disc, BoxFace::xlo, disc.x);
+      if (!(disc.x <= box.lx())) refuse(disc, BoxFace::xhi, disc.x);
+    }
+    if (!box.periodic_y()) {
+      if (!(disc.y >= 0)) refuse(disc, BoxFace::ylo, disc.y);
+      if (!(disc.y <= box.ly())) refuse(disc, BoxFace::yhi, disc.y);
+    }
+  }
+}
+
+void check_walls(const Packing& packing, const std::string& file) {
+  const mechanics::Box& box = packing.box;
+  for (std::size_t k = 0; k < packing.walls.size(); ++k) {
+    const Wall& wall = packing.walls[k];
+    const bool along_x = wall.face == BoxFace::xlo || wall.face == BoxFace::xhi;
+    if (along_x ? box.periodic_x() : box.periodic_y())
+      throw InputError(file, wall.line,
+                       std::string("a wall at ") + face_name(wall.face) + ", but the box is periodic in " +
+                           (along_x ? "x" : "y") + ": walls go on the faces of bounded directions");
+    for (std::size_t earlier = 0; earlier < k; ++earlier)
+      if (packing.walls[earlier].face == wall.face)
+        throw InputError(file, wall.line, std::string("two walls at ") + face_name(wall.face));
+  }
+  for (const WallContact& contact : packing.wall_contacts) {
+    const Disc& disc = packing.discs[contact.disc];
+    const BoxFace face = packing.walls[contact.wall].face;
+    const double distance = distance_to_face(box, face, disc.x, disc.y);
+    if (!(distance <= disc.r * (1 + 1e-9))) {
+      std::ostringstream what;
+      what.precision(17);
+      what << "wall contact of disc " << disc.id << " with the wall at " << face_name(face)
+           << ": the disc does not touch that wall (its centre lies " << distance << " from it, its radius is " << disc.r
+           << ")";
+      throw InputError(file, contact.line, what.str());
+    }
+  }
+}
+
+void check_contact_images(const Packing& packing, const std::string& file) {
+  for (const Contact& contact : packing.contacts) {
+    const bool across_x = contact.image.x != 0 && !packing.box.periodic_x();
+    const bool across_y = contact.image.y != 0 && !packing.box.periodic_y();
+    if (across_x || across_y)
+      throw InputError(file, contact.line,
+                       describe_contact(packing, contact) + " has an image along " + (across_x ? "x" : "y") +
+                           ", which is bounded: only image 0 exists there");
+  }
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> find_repeated_contact(const std::vector<Contact>& contacts) {

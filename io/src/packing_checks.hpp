@@ -15,20 +15,44 @@ namespace cellstress::io::detail {
 // is treated as corrupt input rather than wrapped.
 constexpr double max_wrap_box_lengths = 1e6;
 
-// Wraps every disc centre of `packing` into [0, lx) x [0, ly)
-// (mechanics::Box::wrap). Contacts
+// Wraps every disc centre of `packing` into the box along its periodic
+// directions (mechanics::Box::wrap). Contacts
 // already present keep their branch vectors: the image shift and the
 // contact point of each are adjusted to the moved discs. Adds a note with
 // the number of discs moved. Throws InputError(file, disc line) for a centre
 // farther than max_wrap_box_lengths from the box.
 void wrap_discs_into_box(Packing& packing, const std::string& file);
 
-// Refuses a disc whose radius is not below both box lengths (InputError
-// naming the file, the disc's line and id): it would overlap its own image
-// twice along a side, two contacts on one line (no planar network), and the
-// search for its overlaps would cover a number of box images that grows
-// with its size. A disc may overlap its first images (self-contacts).
+// Refuses a disc whose radius is not below the box's width along each
+// periodic direction (InputError naming the file, the disc's line and id):
+// it would overlap its own image twice along a side, two contacts on one
+// line (no planar network), and the search for its overlaps would cover a
+// number of box images that grows with its size. A disc may overlap its
+// first images (self-contacts).
 void check_disc_sizes(const Packing& packing, const std::string& file);
+
+// Along each bounded direction, refuses (InputError at the disc's line) a
+// centre outside [0, l]: beyond a face with a wall the disc crosses the
+// wall (it overlaps it by more than its radius), beyond a face without one
+// it lies outside the box. Call before wrap_discs_into_box.
+void check_discs_inside_bounded_box(const Packing& packing, const std::string& file);
+
+// The distance from a point to the line of a face of the box (bounded
+// directions only: the face is the line x = 0, x = lx, y = 0 or y = ly).
+double distance_to_face(const mechanics::Box& box, BoxFace face, double x, double y);
+
+// Refuses a wall on a face of a periodic direction (at the wall's line), a
+// face given two walls, and a wall contact whose disc does not touch its
+// wall (centre farther than r from the wall's line, up to a relative 1e-9),
+// at the contact's line.
+void check_walls(const Packing& packing, const std::string& file);
+
+// Refuses a contact whose image is not 0 along a bounded direction, at
+// the contact's line.
+void check_contact_images(const Packing& packing, const std::string& file);
+
+// "xlo", "xhi", "ylo", "yhi".
+const char* face_name(BoxFace face);
 
 // The first contact of `contacts` (in list order) that repeats an earlier
 // one, as (earlier index, later index); a contact and its mirror

@@ -66,7 +66,7 @@ Packing read_packing_file(const std::string& path, const ReadOptions& options) {
     packing.source_hash = hash;
     return packing;
   }
-  Packing packing = read_lammps_atom_dump(in, path);
+  Packing packing = read_lammps_atom_dump(in, path, options.wall_contact_fixes);
   packing.source_hash = hash;
   if (!options.contacts_path.empty()) {
     ContactColumns columns;

@@ -290,10 +290,16 @@ TEST(LammpsAtomDump, ShiftsTheBoxToTheOrigin) {
   EXPECT_DOUBLE_EQ(p.discs[0].y, 1);
 }
 
-TEST(LammpsAtomDumpErrors, BoxMustBeOrthogonalAndPeriodic) {
-  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", "xy xz yz pp pp pp"), 5, "triclinic");
-  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", "pp fm pp"), 5, "periodic in x and y");
+TEST(LammpsAtomDumpErrors, BoxFlagsAndBounds) {
+  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", "xy xz yz pp pp pp"), 6,
+                    "a triclinic box bounds line must hold three values");
+  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", "pp pq pp"), 5,
+                    "boundary flags 'pq': expected two of p, f, s, m");
+  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", "pf pp pp"), 5,
+                    "periodic at both faces or at neither");
   expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", ""), 5, "three boundary flags");
+  expect_atom_error(atom_snapshot("1 1 1 1 0 0.5\n", "id type x y z radius", "abc origin pp pp pp"), 5,
+                    "general triclinic box");
   expect_atom_error("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n5 5\n0 1\n0 1\n", 6,
                     "hi must be above lo");
 }

@@ -7,6 +7,7 @@
 
 #include <istream>
 #include <string>
+#include <vector>
 
 #include "cellstress/io/packing.hpp"
 
@@ -36,20 +37,32 @@ ContactColumns parse_contact_columns(const std::string& spec);
 // Reads the LAST snapshot of an atom dump (the state at the end of a run;
 // earlier snapshots are checked, then dropped). Columns are matched by
 // name on the ITEM: ATOMS line: id; x from x, xu, xs or xsu (the first
-// present, scaled ones converted), y likewise; radius, or diameter/2;
-// optional vx vy (velocities) and omegaz (spin). The box must be
-// orthogonal and periodic in x and y; it is shifted to [0, Lx) x [0, Ly)
-// and every disc wrapped in. Metadata gets lammps_timestep. No contacts,
-// has_forces false. Throws InputError(name, line, message).
-Packing read_lammps_atom_dump(std::istream& in, const std::string& name);
+// present, scaled ones converted, x = xlo + xs lx + ys xy), y likewise;
+// radius, or diameter/2; optional vx vy (velocities), omegaz (spin) and
+// mass. The box keeps its boundary flags: pp periodic, f s m bounded, a
+// wall on every f face (where `fix wall/gran` walls sit), s and m faces
+// open and moved out to the outermost centre if atoms lie beyond them. A
+// triclinic box (ITEM: BOX BOUNDS xy xz yz ...) keeps its tilt xy, with
+// xz = yz = 0. The box is shifted to start at the origin and every disc
+// wrapped in along its periodic directions. For each fix ID of
+// `wall_contact_fixes` (a `fix ID ... wall/gran ... contacts`, dumped as
+// f_ID[1] to f_ID[8]) the atoms it flags in contact become wall contacts
+// with their forces (has_wall_forces), on the wall their contact point
+// lies on. Metadata gets lammps_timestep. No contacts, has_forces false.
+// Throws InputError(name, line, message), also for a disc crossing a wall
+// or outside the box along a bounded direction and a wall contact whose
+// disc does not touch its wall.
+Packing read_lammps_atom_dump(std::istream& in, const std::string& name,
+                              const std::vector<std::string>& wall_contact_fixes = {});
 
 // Reads the contacts of `packing` from a local dump. The snapshot used is
 // the last one whose timestep equals the packing's lammps_timestep
 // metadata (the last snapshot when the packing has none); its box must
-// match the packing's. Each row gives a contact between atoms i and j with
+// match the packing's (boundary flags, tilt, and lengths along periodic
+// directions). Each row gives a contact between atoms i and j with
 // force (fx, fy) on i from j, or on j from i when force_on is ForceOn::j
-// (then negated). The periodic image is the one whose branch vector is
-// closest to (dx, dy) when those are mapped. Otherwise: for two atoms the
+// (then negated). The periodic image (0 along a bounded direction) is the
+// one whose branch vector is closest to (dx, dy) when those are mapped. Otherwise: for two atoms the
 // minimum image (an error if they overlap through several images); for an
 // atom paired with itself the one image it overlaps, on the side where the
 // normal force is repulsive (an error if it overlaps several). Rows

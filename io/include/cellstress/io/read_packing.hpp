@@ -3,6 +3,7 @@
 // packing or a LAMMPS atom dump (with, optionally, a local dump of contacts).
 
 #include <string>
+#include <vector>
 
 #include "cellstress/io/lammps_dump.hpp"
 #include "cellstress/io/packing.hpp"
@@ -13,6 +14,9 @@ struct ReadOptions {
   std::string contacts_path;                              // LAMMPS local dump of contacts (only with a LAMMPS atom dump)
   std::string contact_columns = default_contact_columns;  // see parse_contact_columns
   ForceOn force_on = ForceOn::i;
+  // Fix ids of `fix ID ... wall/gran ... contacts` whose per-atom wall
+  // contacts a LAMMPS atom dump holds (see read_lammps_atom_dump).
+  std::vector<std::string> wall_contact_fixes;
 };
 
 // Opens `path` and recognises its format by the first line: native
