@@ -3,6 +3,7 @@ add_executable(io_tests
   output_folder_test.cpp
   progress_test.cpp
   native_format_test.cpp
+  native_format_v2_test.cpp
   lammps_dump_test.cpp
   lammps_box_test.cpp
   read_packing_test.cpp

@@ -188,7 +188,7 @@ TEST(NativeFormat, WrappedCoordinatesStayInsideTheBoxDespiteRounding) {
 TEST(NativeFormatErrors, EmptyFile) { expect_error("", 0, "empty file"); }
 
 TEST(NativeFormatErrors, UnknownVersionSaysWhichVersionsAreKnown) {
-  expect_error("cellstress-packing 2\nbox 1 1\n", 1, "version '2' is not supported; this reader knows version 1");
+  expect_error("cellstress-packing 3\nbox 1 1\n", 1, "version '3' is not supported; this reader knows versions 1 and 2");
 }
 
 TEST(NativeFormatErrors, NotAPacking) { expect_error("hello\n", 1, "not a cellstress packing"); }
