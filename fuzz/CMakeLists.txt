@@ -9,7 +9,7 @@ set(CELLSTRESS_FUZZ_SANITIZERS address,undefined)
 target_compile_options(cellstress_io PRIVATE -fsanitize=fuzzer-no-link,${CELLSTRESS_FUZZ_SANITIZERS}
   -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-foreach(target fuzz_native_packing fuzz_lammps_atom_dump fuzz_lammps_contact_dump fuzz_cell_tables)
+foreach(target fuzz_native_packing fuzz_lammps_atom_dump fuzz_lammps_contact_dump fuzz_csv_discs fuzz_cell_tables)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE cellstress::io)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,${CELLSTRESS_FUZZ_SANITIZERS}

@@ -1,10 +1,15 @@
-// Fuzzes read_lammps_atom_dump: any input must either parse or throw
-// InputError, and what parses must be a valid packing.
+// Fuzzes read_lammps_atom_dump (with the wall contacts of a fix "w"
+// dumped as f_w[1..8] when the input has them): any input must either
+// parse or throw InputError, and what parses must be a valid packing:
+// centres in the box (in the parallelogram when it is tilted, in [0, l]
+// along a bounded direction), walls on bounded faces, wall contacts
+// naming existing discs and walls.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/lammps_dump.hpp"
@@ -14,10 +19,24 @@ using namespace cellstress::io;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   try {
-    const Packing packing = read_lammps_atom_dump(in, "fuzz");
-    if (!(packing.box.lx() > 0 && packing.box.ly() > 0) || !std::isfinite(packing.box.lx()) || !std::isfinite(packing.box.ly())) std::abort();
-    for (const Disc& disc : packing.discs)
-      if (!(disc.x >= 0 && disc.x < packing.box.lx() && disc.y >= 0 && disc.y < packing.box.ly() && disc.r > 0)) std::abort();
+    const bool has_wall_columns = std::string(reinterpret_cast<const char*>(data), size).find("f_w[") != std::string::npos;
+    const Packing packing = read_lammps_atom_dump(in, "fuzz", has_wall_columns ? std::vector<std::string>{"w"}
+                                                                               : std::vector<std::string>{});
+    const cellstress::mechanics::Box& box = packing.box;
+    if (!(box.lx() > 0 && box.ly() > 0) || !std::isfinite(box.lx()) || !std::isfinite(box.ly()) || !std::isfinite(box.xy()))
+      std::abort();
+    for (const Disc& disc : packing.discs) {
+      const cellstress::mechanics::Vector2 f = box.fractional({disc.x, disc.y});
+      const bool x_inside = box.periodic_x() ? f.x >= 0 && f.x < box.lx() : f.x >= 0 && f.x <= box.lx();
+      const bool y_inside = box.periodic_y() ? f.y >= 0 && f.y < box.ly() : f.y >= 0 && f.y <= box.ly();
+      if (!(x_inside && y_inside && disc.r > 0)) std::abort();
+    }
+    for (const Wall& wall : packing.walls) {
+      const bool along_x = wall.face == BoxFace::xlo || wall.face == BoxFace::xhi;
+      if (along_x ? box.periodic_x() : box.periodic_y()) std::abort();
+    }
+    for (const WallContact& contact : packing.wall_contacts)
+      if (contact.disc >= packing.discs.size() || contact.wall >= packing.walls.size()) std::abort();
   } catch (const InputError&) {
   }
   return 0;

@@ -1,7 +1,8 @@
 // Fuzzes read_lammps_contact_dump against fixed packings (atom ids 1..40
 // in an 11.4 x 11.4 box as in data/lammps/discs.atoms; a 4 x 2 box with the
 // ids of data/lammps/tiny.atoms and self.atoms), with the column mappings
-// of the shipped samples.
+// of the shipped samples; the same discs in a tilted box and in one
+// bounded in y.
 // Any input must either parse or throw InputError.
 #include <cstdint>
 #include <cstdlib>
@@ -37,10 +38,21 @@ Packing tiny_box() {
   return packing;
 }
 
+Packing tilted(Packing packing, double xy) {
+  packing.box = cellstress::mechanics::Box(packing.box.lx(), packing.box.ly(), xy, true, true);
+  return packing;
+}
+
+Packing bounded_in_y(Packing packing) {
+  packing.box = cellstress::mechanics::Box(packing.box.lx(), packing.box.ly(), 0, true, false);
+  return packing;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const Packing packings[] = {ids_1_to_40(), tiny_box()};
+  static const Packing packings[] = {ids_1_to_40(), tiny_box(), tilted(ids_1_to_40(), 3.1), tilted(tiny_box(), -1.5),
+                                     bounded_in_y(ids_1_to_40())};
   static const ContactColumns mappings[] = {
       parse_contact_columns(default_contact_columns),
       parse_contact_columns("i=c_pa[1],j=c_pa[2],fx=c_f[1]+c_t[1],fy=c_f[2]+c_t[2],dx=-c_d[1],dy=-c_d[2]"),
@@ -53,7 +65,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       try {
         read_lammps_contact_dump(in, "fuzz", columns, &columns == mappings ? ForceOn::i : ForceOn::j, packing);
         for (const Contact& contact : packing.contacts)
-          if (contact.i >= packing.discs.size() || contact.j >= packing.discs.size()) std::abort();
+          if (contact.i >= packing.discs.size() || contact.j >= packing.discs.size() ||
+              (!packing.box.periodic_y() && contact.image.y != 0))
+            std::abort();
       } catch (const InputError&) {
       }
     }

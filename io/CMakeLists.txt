@@ -8,7 +8,9 @@ add_library(cellstress_io
   src/text_input.cpp
   src/packing_checks.cpp
   src/native_format.cpp
+  src/column_sum.cpp
   src/lammps_dump.cpp
+  src/csv_discs.cpp
   src/read_packing.cpp
   src/csv.cpp
   src/number_text.cpp

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Fuzzes every packing reader and the cell-table readers: builds the libFuzzer targets (CMake preset
-# `fuzz`, clang) and runs each for SECONDS (default 20), seeded with the
+# Fuzzes every packing reader (native, LAMMPS atom and contact dumps, CSV
+# of discs) and the cell-table readers: builds the libFuzzer targets (CMake
+# preset `fuzz`, clang) and runs each for SECONDS (default 20), seeded with the
 # matching files under data/ (and, for the cell tables, the test folders of
 # tests/stats/data) (copied to a temporary corpus; data/ is never
 # written). Exits non-zero if a target crashes, hangs, leaks or allocates
@@ -30,6 +31,7 @@ seed() {  # seed TARGET GREP_PATTERN [FOLDER...]
 seed fuzz_native_packing '^cellstress-packing'
 seed fuzz_lammps_atom_dump '^ITEM: NUMBER OF ATOMS'
 seed fuzz_lammps_contact_dump '^ITEM: NUMBER OF ENTRIES'
+seed fuzz_csv_discs '^(id,|# cellstress )'
 seed fuzz_cell_tables '^(cell,order,|disc,x,|cell_a,cell_b)|"format": "cellstress-cells"' data tests/stats/data
 
 status=0
@@ -52,5 +54,6 @@ run() {  # run TARGET DICTIONARY
 run fuzz_native_packing native.dict
 run fuzz_lammps_atom_dump lammps.dict
 run fuzz_lammps_contact_dump lammps.dict
+run fuzz_csv_discs csv_discs.dict
 run fuzz_cell_tables cell_tables.dict
 exit "$status"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "column_sum.hpp"
 #include "packing_checks.hpp"
 #include "text_input.hpp"
 
@@ -15,37 +16,9 @@ namespace {
 
 using detail::LineReader;
 using detail::quoted;
+using detail::parse_sum;
+using detail::SumTerm;
 using detail::trim;
-
-// ---------------------------------------------------------------------------
-// Column expressions: "NAME", "-NAME", "NAME+NAME-NAME", ...
-
-struct SumTerm {
-  bool negative = false;
-  std::string column;
-};
-
-std::vector<SumTerm> parse_sum(std::string_view expression, const std::string& key) {
-  std::vector<SumTerm> terms;
-  std::string_view rest = trim(expression);
-  if (rest.empty()) throw std::invalid_argument("'" + key + "' has no column");
-  bool negative = false;
-  if (rest.front() == '+' || rest.front() == '-') {
-    negative = rest.front() == '-';
-    rest.remove_prefix(1);
-  }
-  while (true) {
-    std::size_t end = rest.find_first_of("+-");
-    std::string_view name = trim(rest.substr(0, end));
-    if (name.empty() || name.find_first_of(" \t") != std::string_view::npos)
-      throw std::invalid_argument("'" + key + "=" + std::string(trim(expression)) +
-                                  "' is not a signed sum of column names");
-    terms.push_back({negative, std::string(name)});
-    if (end == std::string_view::npos) return terms;
-    negative = rest[end] == '-';
-    rest.remove_prefix(end + 1);
-  }
-}
 
 // A column expression resolved against an ITEM: ENTRIES line.
 struct ResolvedSum {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "cellstress/io/content_hash.hpp"
+#include "cellstress/io/csv_discs.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
 
@@ -21,7 +22,7 @@ std::ifstream open_input(const std::string& path) {
   return in;
 }
 
-enum class Format { native, lammps };
+enum class Format { native, lammps, csv };
 
 void rewind(std::istream& in, const std::string& path) {
   in.clear();
@@ -37,18 +38,58 @@ std::uint64_t hash_and_rewind(std::istream& in, const std::string& path) {
   return hash;
 }
 
+// Whether a header line names the columns of a CSV of discs.
+bool is_csv_of_discs_header(const std::string& line) {
+  if (line.find(',') == std::string::npos) return false;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    std::string name = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t\r") + 1);
+    if (name == "id") return true;
+    if (comma == std::string::npos) return false;
+    start = comma + 1;
+  }
+}
+
 Format recognise(std::istream& in, const std::string& path) {
   std::string first;
   if (!std::getline(in, first)) throw InputError(path, "empty file");
-  rewind(in, path);
   if (first.rfind("\xEF\xBB\xBF", 0) == 0) first.erase(0, 3);
-  const std::size_t start = first.find_first_not_of(" \t");
+  std::size_t start = first.find_first_not_of(" \t");
   if (start != std::string::npos) first.erase(0, start);
-  if (first.rfind("cellstress-packing", 0) == 0) return Format::native;
-  if (first.rfind("ITEM:", 0) == 0) return Format::lammps;
-  throw InputError(path, 1,
-                   "unknown format: the first line is neither 'cellstress-packing VERSION' (native packing) nor a "
-                   "LAMMPS dump's 'ITEM: TIMESTEP'");
+  Format format = Format::native;
+  if (first.rfind("cellstress-packing", 0) == 0) {
+    format = Format::native;
+  } else if (first.rfind("ITEM:", 0) == 0) {
+    format = Format::lammps;
+  } else {
+    // A CSV of discs: its header, after any blank and comment lines.
+    std::string line = first;
+    while ((line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') &&
+           std::getline(in, line)) {
+    }
+    if (!is_csv_of_discs_header(line))
+      throw InputError(path, 1,
+                       "unknown format: the first line is neither 'cellstress-packing VERSION' (native packing) nor a "
+                       "LAMMPS dump's 'ITEM: TIMESTEP', and no CSV header 'id,x,y,r' follows the comments");
+    format = Format::csv;
+  }
+  rewind(in, path);
+  return format;
+}
+
+ContactColumns contact_columns_of(const ReadOptions& options, Format format) {
+  // The LAMMPS default names no column a CSV of contacts has.
+  const std::string spec =
+      format == Format::csv && options.contact_columns == default_contact_columns ? default_csv_contact_columns
+                                                                                  : options.contact_columns;
+  try {
+    return parse_contact_columns(spec);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(options.contacts_path, error.what());
+  }
 }
 
 }  // namespace
@@ -60,24 +101,23 @@ Packing read_packing_file(const std::string& path, const ReadOptions& options) {
   if (format == Format::native) {
     if (!options.contacts_path.empty())
       throw InputError(options.contacts_path,
-                       "a contacts file goes with a LAMMPS atom dump only; the native packing " + path +
+                       "a contacts file goes with a LAMMPS atom dump or a CSV of discs only; the native packing " + path +
                            " carries its own contacts");
     Packing packing = read_native_packing(in, path);
     packing.source_hash = hash;
     return packing;
   }
-  Packing packing = read_lammps_atom_dump(in, path, options.wall_contact_fixes);
+  Packing packing = format == Format::lammps ? read_lammps_atom_dump(in, path, options.wall_contact_fixes)
+                                             : read_csv_discs(in, path);
   packing.source_hash = hash;
   if (!options.contacts_path.empty()) {
-    ContactColumns columns;
-    try {
-      columns = parse_contact_columns(options.contact_columns);
-    } catch (const std::invalid_argument& error) {
-      throw InputError(options.contacts_path, error.what());
-    }
+    const ContactColumns columns = contact_columns_of(options, format);
     std::ifstream contacts = open_input(options.contacts_path);
     packing.contacts_source_hash = hash_and_rewind(contacts, options.contacts_path);
-    read_lammps_contact_dump(contacts, options.contacts_path, columns, options.force_on, packing);
+    if (format == Format::lammps)
+      read_lammps_contact_dump(contacts, options.contacts_path, columns, options.force_on, packing);
+    else
+      read_csv_contacts(contacts, options.contacts_path, columns, options.force_on, packing);
   }
   return packing;
 }

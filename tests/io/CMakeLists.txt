@@ -8,6 +8,7 @@ add_executable(io_tests
   lammps_box_test.cpp
   read_packing_test.cpp
   csv_test.cpp
+  csv_discs_test.cpp
   number_text_test.cpp
   cell_tables_test.cpp
   content_hash_test.cpp

@@ -68,11 +68,11 @@ TEST(ReadPackingFile, UnknownFormatEmptyAndMissingFiles) {
   expect_input_error([] { read_packing_file(data_dir, {}); }, data_dir, 0, "is a directory");
 }
 
-TEST(ReadPackingFile, ContactsFileGoesWithLammpsOnly) {
+TEST(ReadPackingFile, ContactsFileGoesWithLammpsOrCsvOnly) {
   ReadOptions options;
   options.contacts_path = data_dir + "/lammps/discs.contacts";
   expect_input_error([&] { read_packing_file(data_dir + "/samples/three_discs.packing", options); }, options.contacts_path,
-                     0, "goes with a LAMMPS atom dump only");
+                     0, "goes with a LAMMPS atom dump or a CSV of discs only");
 }
 
 TEST(ReadPackingFile, BadContactColumnsNameTheContactsFile) {
