@@ -4,7 +4,8 @@
 // Conventions (see data/FORMATS.md):
 // - The box (mechanics::Box) is spanned by (lx, 0) and (xy, ly) from the
 //   origin; each direction is periodic or bounded.
-// - Disc centres are wrapped into the box.
+// - Disc centres are wrapped into the box along its periodic directions
+//   and lie in [0, l] along its bounded ones.
 // - A contact (i, j, image) joins disc i to the image of disc j displaced by
 //   box.translation(image) = sx (lx, 0) + sy (xy, ly) for image (sx, sy):
 //   its branch vector is
@@ -27,7 +28,7 @@ namespace cellstress::io {
 
 struct Disc {
   std::int64_t id = 0;  // user-visible, unique within a packing
-  double x = 0, y = 0;  // centre, wrapped into the box
+  double x = 0, y = 0;  // centre, in the box
   double r = 0;         // radius, > 0
   double vx = 0, vy = 0, omega = 0;
   long line = 0;  // line of the input file that gave this disc (0: not from a file)
