@@ -191,6 +191,8 @@ class DumpSnapshots {
     header.xlo = bounds[0][0], header.xhi = bounds[0][1];
     header.ylo = bounds[1][0], header.yhi = bounds[1][1];
     header.xy = bounds[0][2];
+    if (!(std::fabs(header.xy) <= detail::max_wrap_box_lengths * (header.xhi - header.xlo)))
+      reader_.fail("tilt xy = " + std::to_string(header.xy) + " is beyond 1e6 box lengths");
     if (header.xy != 0 && !(header.periodic_x() && header.periodic_y()))
       reader_.fail("a tilted box (xy = " + std::to_string(header.xy) + ") must be periodic in x and y");
   }

@@ -297,6 +297,8 @@ std::vector<std::string_view> read_box_details(LineReader& reader, std::string& 
   if (fields[0] == "tilt") {
     if (fields.size() != 2) reader.fail("the tilt line must be 'tilt XY'");
     xy = detail::parse_real(reader, fields[1], "tilt XY");
+    if (!(std::fabs(xy) <= detail::max_wrap_box_lengths * lx))
+      reader.fail("tilt XY: " + quoted(fields[1]) + " is beyond 1e6 box lengths");
     if (xy != 0 && !(periodic[0] && periodic[1])) reader.fail("a tilted box must be periodic in x and y");
     fields = next_section(reader, line, expected);
   }

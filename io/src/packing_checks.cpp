@@ -24,7 +24,9 @@ void wrap_discs_into_box(Packing& packing, const std::string& file) {
   std::size_t moved = 0;
   for (std::size_t k = 0; k < n; ++k) {
     Disc& disc = packing.discs[k];
-    if (!within_wrap_range(disc.x, packing.box.lx()) || !within_wrap_range(disc.y, packing.box.ly()))
+    // Along a in the sheared frame: the coordinate wrapping works on.
+    const double along_a = box.fractional({disc.x, disc.y}).x;
+    if (!within_wrap_range(along_a, box.lx()) || !within_wrap_range(disc.y, box.ly()))
       throw InputError(file, disc.line,
                        "disc " + std::to_string(disc.id) + " lies more than 1e6 box lengths outside the box");
     const mechanics::WrappedPoint wrapped = box.wrap(disc.x, disc.y);

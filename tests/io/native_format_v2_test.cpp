@@ -136,6 +136,7 @@ TEST(NativeFormatV2Errors, BoxLines) {
   expect_error("cellstress-packing 2\nbox 4 3\nboundary periodic\n", 3, "'boundary X Y'");
   expect_error("cellstress-packing 2\nbox 4 3\nboundary periodic walled\n", 3, "'walled' is neither periodic nor bounded");
   expect_error("cellstress-packing 2\nbox 4 3\nboundary periodic bounded\ntilt 1\n", 4, "a tilted box must be periodic");
+  expect_error("cellstress-packing 2\nbox 4 3\ntilt 4e7\n", 3, "tilt XY: '4e7' is beyond 1e6 box lengths");
   expect_error("cellstress-packing 2\nbox 4 3\ntilt 1\nboundary periodic periodic\n", 4,
                "unexpected line starting 'boundary'");
   expect_error("cellstress-packing 2\nbox 4 3\nboundary bounded bounded\nwalls\n", 4, "at least one face");
