@@ -3,9 +3,12 @@ add_executable(io_tests
   output_folder_test.cpp
   progress_test.cpp
   native_format_test.cpp
+  native_format_v2_test.cpp
   lammps_dump_test.cpp
+  lammps_box_test.cpp
   read_packing_test.cpp
   csv_test.cpp
+  csv_discs_test.cpp
   number_text_test.cpp
   cell_tables_test.cpp
   content_hash_test.cpp
