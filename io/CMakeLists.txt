@@ -9,6 +9,7 @@ add_library(cellstress_io
   src/packing_checks.cpp
   src/native_format.cpp
   src/lammps_dump.cpp
+  src/lammps_data.cpp
   src/read_packing.cpp
   src/csv.cpp
   src/number_text.cpp

@@ -1,5 +1,5 @@
 // solver_bench: throughput of the engine on a fixed-rate dense compression,
-// the same run as examples/lammps/in.compress with fix deform (used by
+// the same run as examples/lammps/in.fixed-rate with fix deform (used by
 // bench/solver_vs_lammps.sh).
 //
 //   solver_bench START.packing STEPS ERATE THREADS [iso|aniso]
@@ -20,7 +20,7 @@
 #include <iostream>
 #include <string>
 
-#include "cellstress/io/atomic_file.hpp"
+#include "cellstress/io/lammps_data.hpp"
 #include "cellstress/io/read_packing.hpp"
 #include "cellstress/solver/compression.hpp"
 #include "cellstress/solver/packing_adapter.hpp"
@@ -31,19 +31,7 @@ int main(int argc, char** argv) {
   try {
     if (argc == 4 && std::string(argv[1]) == "--lammps-data") {
       const io::Packing p = io::read_packing_file(argv[2], io::ReadOptions{});
-      io::write_file_atomically(argv[3], [&](std::ostream& out) {
-        out.precision(17);
-        out << "start packing " << argv[2] << "\n\n"
-            << p.discs.size() << " atoms\n1 atom types\n\n"
-            << "0 " << p.lx << " xlo xhi\n0 " << p.ly << " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
-        // density as mass / volume of the sphere of that diameter, so that the
-        // mass is that of the disc: m = pi r^2 (density 1 per area)
-        for (const auto& d : p.discs)
-          out << d.id << " 1 " << 2 * d.r << " " << (M_PI * d.r * d.r) / (4.0 / 3 * M_PI * d.r * d.r * d.r) << " "
-              << d.x << " " << d.y << " 0\n";
-        out << "\nVelocities\n\n";
-        for (const auto& d : p.discs) out << d.id << " " << d.vx << " " << d.vy << " 0 0 0 " << d.omega << "\n";
-      });
+      io::save_lammps_data(p, solver::Params{}.density, std::string("start packing ") + argv[2], argv[3]);
       return 0;
     }
     if (argc < 5) {

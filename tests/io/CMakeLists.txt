@@ -4,6 +4,7 @@ add_executable(io_tests
   progress_test.cpp
   native_format_test.cpp
   lammps_dump_test.cpp
+  lammps_data_test.cpp
   read_packing_test.cpp
   csv_test.cpp
   number_text_test.cpp
