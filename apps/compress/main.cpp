@@ -21,6 +21,7 @@
 #include "cellstress/cli/cli.hpp"
 #include "cellstress/io/atomic_file.hpp"
 #include "cellstress/io/input_error.hpp"
+#include "cellstress/io/lammps_data.hpp"
 #include "cellstress/io/native_format.hpp"
 #include "cellstress/io/progress.hpp"
 #include "cellstress/io/read_packing.hpp"
@@ -135,7 +136,8 @@ std::string polish_status(const solver::CompressionState& state) {
 
 int run(int argc, char** argv) {
   Params p;
-  std::string protocol = "iso", output, params_file, from, checkpoint_path, interval_text = "300s", trace_path;
+  std::string protocol = "iso", output, params_file, from, contacts, checkpoint_path, interval_text = "300s",
+              trace_path, lammps_data;
   long trace_interval = 10000;
   std::string polish = "on", rigidity = "on";
   int threads = 1;
@@ -149,6 +151,14 @@ int run(int argc, char** argv) {
       ("output,o", po::value(&output), "packing file to write (native format)")
       ("params", po::value(&params_file), "file of 'option = value' lines (command line wins)")
       ("from", po::value(&from), "start from this packing (native, or a LAMMPS atom dump with velocities if present) instead of a random one")
+      ("contacts", po::value(&contacts),
+       "with --from a LAMMPS atom dump: its local dump of contacts (the columns of data/lammps/README.md), whose "
+       "tangential forces --polish-only starts from")
+      ("polish-only", "with --from: no dynamics, only the static-equilibrium polish of that packing (its contact "
+       "network; tangential springs start at zero); -o gets it if it converges with S >= Sigma_c")
+      ("write-lammps-data", po::value(&lammps_data),
+       "write the start state (the random start, or --from) as a LAMMPS data file for examples/lammps/ and stop: "
+       "no run, no -o")
       ("strain-rate", po::value(&p.strain_rate)->default_value(p.strain_rate),
        "fixed compression rate (1/time) while loading; 0: adaptive")
       ("max-steps", po::value(&p.max_steps)->default_value(p.max_steps), "stop after this many steps (0: no limit)")
@@ -229,7 +239,16 @@ int run(int argc, char** argv) {
     } catch (const po::error& error) {
       throw cli::UsageError(error.what());
     }
-    if (output.empty()) throw cli::UsageError("no output file: give -o PACKING");
+    const bool polish_only = vm.count("polish-only") > 0;
+    const bool resume = vm.count("resume") > 0;
+    if (output.empty() && lammps_data.empty())
+      throw cli::UsageError("no output file: give -o PACKING (or --write-lammps-data FILE)");
+    if (!lammps_data.empty() && (resume || polish_only || !output.empty()))
+      throw cli::UsageError("--write-lammps-data writes the start state and stops: it takes no -o, --resume or --polish-only");
+    if (!contacts.empty() && !polish_only)
+      throw cli::UsageError("--contacts gives the tangential forces --polish-only starts from: use it with --polish-only");
+    if (polish_only && (from.empty() || resume))
+      throw cli::UsageError("--polish-only polishes a packing given with --from (and no --resume)");
     if (threads < 1) throw cli::UsageError("--threads must be >= 1");
     if (trace_interval < 1) throw cli::UsageError("--trace-interval must be >= 1");
     try {
@@ -245,17 +264,19 @@ int run(int argc, char** argv) {
     if (const std::string shortfall = memory_shortfall(p.n_discs); !shortfall.empty())
       throw cli::UsageError("-N: " + shortfall);
     p.polish = on_off("polish", polish);
+    if (polish_only && !p.polish) throw cli::UsageError("--polish-only with --polish off leaves nothing to do");
     const bool analyse_rigidity = on_off("rigidity", rigidity);
     const CheckpointInterval interval = parse_interval(interval_text);
-    const bool resume = vm.count("resume") > 0;
     if (resume && checkpoint_path.empty()) throw cli::UsageError("--resume needs --checkpoint FILE");
     if (resume) cli::set_input(checkpoint_path);
     else if (!from.empty()) cli::set_input(from);
-    check_writable("-o", output);
+    if (!lammps_data.empty()) check_writable("--write-lammps-data", lammps_data);
+    else check_writable("-o", output);
     if (!checkpoint_path.empty()) check_writable("--checkpoint", checkpoint_path);
     omp_set_num_threads(threads);
 
     std::optional<solver::Compression> run;
+    std::vector<double> start_springs;  // --polish-only: from the listed tangential forces
     std::string start = "random";
     if (resume) {
       run.emplace(solver::load_checkpoint(checkpoint_path));
@@ -272,7 +293,9 @@ int run(int argc, char** argv) {
       start = "checkpoint";
       std::cerr << "resuming " << checkpoint_path << " at step " << run->state().step << "\n";
     } else if (!from.empty()) {
-      const io::Packing packing = io::read_packing_file(from, io::ReadOptions{});
+      io::ReadOptions read_options;
+      read_options.contacts_path = contacts;
+      const io::Packing packing = io::read_packing_file(from, read_options);
       if (const std::string shortfall = memory_shortfall(static_cast<long>(packing.discs.size())); !shortfall.empty())
         throw io::InputError(from, shortfall);
       try {
@@ -281,10 +304,33 @@ int run(int argc, char** argv) {
         throw io::InputError(from, error.what());
       }
       start = from;
+      if (polish_only) {
+        std::size_t matched = 0;
+        start_springs = solver::springs_from_contact_forces(run->engine(), packing, &matched);
+        std::cerr << "compress: " << (packing.has_forces ? std::to_string(matched) + " contacts start from the "
+                                                           "tangential forces listed in " +
+                                                           (contacts.empty() ? from : contacts)
+                                                     : std::string("no contact forces listed: every tangential "
+                                                                   "spring starts at zero"))
+                  << "\n";
+      }
     } else {
       run.emplace(p);
     }
     const Params& params = run->params();
+    if (!lammps_data.empty()) {
+      const io::Packing start_state = solver::to_packing(*run, solver::RunRecord{});
+      io::save_lammps_data(start_state, params.density,
+                           "cellstress start state: compress " + std::string(cellstress::version) + ", " +
+                               solver::to_string(params.protocol) + ", N " + std::to_string(params.n_discs) +
+                               ", seed " + std::to_string(params.seed) + ", from " + start + ", kn " +
+                               fmt("%.17g", params.kn),
+                           lammps_data);
+      std::cerr << "compress: wrote the start state, " << params.n_discs << " discs in a box "
+                << fmt("%.6g", run->engine().lx()) << " x " << fmt("%.6g", run->engine().ly()) << " (phi "
+                << fmt("%.5f", run->phi()) << "), to " << lammps_data << "\n";
+      return cli::exit_success;
+    }
     std::cerr << "compress: " << solver::to_string(params.protocol) << " mu " << params.mu << ", N "
               << params.n_discs << ", dt " << fmt("%.4g", run->dt()) << " (" << params.dt_fraction
               << " of the stiffest contact time " << fmt("%.4g", run->dt() / params.dt_fraction)
@@ -323,7 +369,19 @@ int run(int argc, char** argv) {
             "; " + output + " was not written");
       }
     };
-    while (advance()) {
+    if (polish_only) {
+      const solver::PolishReport report = run->polish_only(std::move(start_springs));
+      if (!run->done())
+        throw std::runtime_error(
+            from + ": " +
+            (report.converged ? "the polished state's driven stress is " +
+                                    fmt("%.4g", run->driven_stress() / params.sigma_c()) + " Sigma_c, below Sigma_c"
+                              : "the static-equilibrium polish did not converge (" + report.message +
+                                    "; net force / mean contact force " + fmt("%.2e", report.before.force) +
+                                    " -> " + fmt("%.2e", report.after.force) + ")") +
+            "; " + output + " was not written");
+    }
+    while (!polish_only && advance()) {
       const long step = run->state().step;
       // The trace first: a checkpoint never gets ahead of the trace's rows.
       if (trace) trace->record(*run);

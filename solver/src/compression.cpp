@@ -43,6 +43,13 @@ double mean_mass(const Params& p) {
   return p.density * M_PI * r2;
 }
 
+PolishOptions polish_options(const Params& p) {
+  PolishOptions options;
+  options.tolerance = p.polish_tolerance;
+  options.max_iterations = p.polish_max_iterations;
+  return options;
+}
+
 }  // namespace
 
 EngineSettings engine_settings(const Params& p) {
@@ -206,9 +213,7 @@ long Compression::confirm_steps() const {
 
 bool Compression::try_polish(bool at_rest) {
   Engine before = engine_;
-  PolishOptions options;
-  options.tolerance = params_.polish_tolerance;
-  options.max_iterations = params_.polish_max_iterations;
+  PolishOptions options = polish_options(params_);
   // A series of windows at rest after a failed polish: a packing settling
   // towards an equilibrium has a static residual that falls from window to
   // window (about 2x per window at iso mu 0.5, N = 5,000, where the polish
@@ -239,6 +244,15 @@ bool Compression::try_polish(bool at_rest) {
     state_.windows_at_rest = series && !grew ? state_.windows_at_rest + 1 : 1;
   }
   return false;
+}
+
+PolishReport Compression::polish_only(std::vector<double> springs) {
+  if (!springs.empty()) engine_.set_springs(std::move(springs));
+  const PolishReport report = polish_equilibrium(engine_, polish_options(params_));
+  ++state_.polish_attempts;
+  state_.last_polish = report;
+  if (report.converged && driven_stress() >= params_.sigma_c()) state_.stop_reason = StopReason::stable;
+  return report;
 }
 
 void Compression::check_stop() {

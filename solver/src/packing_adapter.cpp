@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -176,6 +177,49 @@ StartDiscs start_from_packing(const io::Packing& packing) {
     }
   }
   return start;
+}
+
+std::vector<double> springs_from_contact_forces(const Engine& engine, const io::Packing& packing,
+                                                std::size_t* matched) {
+  std::vector<double> springs(engine.pair_count(), 0.0);
+  if (matched) *matched = 0;
+  if (!packing.has_forces || !(engine.settings().law.kt > 0)) return springs;
+  // The listed contacts by their discs' ids, with the force on the first
+  // disc and the branch vector from it.
+  struct Listed {
+    std::int64_t id_i, id_j;
+    mechanics::Vector2 branch, force;
+  };
+  std::multimap<std::pair<std::int64_t, std::int64_t>, Listed> listed;
+  for (const io::Contact& c : packing.contacts) {
+    const io::Disc &a = packing.discs[c.i], &b = packing.discs[c.j];
+    const Listed entry{a.id, b.id, {b.x + c.image.x * packing.lx - a.x, b.y + c.image.y * packing.ly - a.y},
+                       {c.fx, c.fy}};
+    listed.emplace(std::minmax(a.id, b.id), entry);
+  }
+  constexpr double same_branch = 1e-6;
+  const std::vector<PairView> pairs = engine.pairs();
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const PairView& pair = pairs[p];
+    if (!pair.contact()) continue;
+    const std::int64_t id_i = engine.id()[pair.i], id_j = engine.id()[pair.j];
+    const mechanics::Vector2 d = engine.branch(pair);
+    const auto [first, last] = listed.equal_range(std::minmax(id_i, id_j));
+    for (auto it = first; it != last; ++it) {
+      const Listed& c = it->second;
+      // The same contact seen from i (branch d) or from j (branch -d, the force on j).
+      double sign = 0;
+      if (c.id_i == id_i && std::hypot(c.branch.x - d.x, c.branch.y - d.y) < same_branch) sign = 1;
+      else if (c.id_i == id_j && std::hypot(c.branch.x + d.x, c.branch.y + d.y) < same_branch) sign = -1;
+      if (sign == 0) continue;
+      const mechanics::PairGeometry g =
+          mechanics::pair_geometry(d.x, d.y, engine.r()[pair.i], engine.r()[pair.j]);
+      springs[p] = -sign * (c.force.x * g.tx + c.force.y * g.ty) / engine.settings().law.kt;
+      if (matched) ++*matched;
+      break;
+    }
+  }
+  return springs;
 }
 
 }  // namespace cellstress::solver

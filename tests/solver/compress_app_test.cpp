@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -154,6 +156,68 @@ TEST(CompressApp, StartsFromAPackingFile) {
   EXPECT_EQ(packing.discs.size(), 50u);
   EXPECT_EQ(*cellstress::io::find_metadata(packing, "start"), start);
   EXPECT_NE(compress("--from " + dir + "missing.packing -o " + out), 0);
+}
+
+TEST(CompressApp, WritesTheStartStateAsALammpsDataFileAndStops) {
+  const std::string start = dir + "data-start.packing", data = dir + "start.data";
+  ASSERT_EQ(compress("--protocol iso --mu 0.5 -N 30 --seed 4 --max-steps 300 -o " + start), 0);
+  ASSERT_EQ(compress("--from " + start + " --write-lammps-data " + data), 0);
+  std::ifstream in(start);
+  const auto packing = cellstress::io::read_native_packing(in, start);
+  // Every disc of the packing, its radius, position and velocity to the last bit.
+  std::istringstream lines(slurp(data));
+  std::string line;
+  while (std::getline(lines, line) && line != "Atoms # sphere") {
+  }
+  std::getline(lines, line);
+  for (const auto& d : packing.discs) {
+    long id = 0, type = 0;
+    double diameter = 0, density = 0, x = 0, y = 0, z = 1;
+    ASSERT_TRUE(lines >> id >> type >> diameter >> density >> x >> y >> z);
+    EXPECT_EQ(id, d.id);
+    EXPECT_EQ(diameter, 2 * d.r);
+    EXPECT_DOUBLE_EQ(density * 4.0 / 3 * M_PI * d.r * d.r * d.r, M_PI * d.r * d.r);  // the disc's mass
+    EXPECT_EQ(x, d.x);
+    EXPECT_EQ(y, d.y);
+    EXPECT_EQ(z, 0);
+  }
+  while (std::getline(lines, line) && line != "Velocities") {
+  }
+  std::getline(lines, line);
+  for (const auto& d : packing.discs) {
+    long id = 0;
+    double vx = 0, vy = 0, vz = 1, wx = 1, wy = 1, wz = 0;
+    ASSERT_TRUE(lines >> id >> vx >> vy >> vz >> wx >> wy >> wz);
+    EXPECT_EQ(id, d.id);
+    EXPECT_EQ(vx, d.vx);
+    EXPECT_EQ(vy, d.vy);
+    EXPECT_EQ(wz, d.omega);
+  }
+  const std::string random = dir + "random.data";
+  ASSERT_EQ(compress("-N 20 --seed 1 --write-lammps-data " + random), 0);
+  EXPECT_NE(slurp(random).find("20 atoms"), std::string::npos);
+  EXPECT_EQ(compress("-N 20 --write-lammps-data " + random + " -o " + start), 2);  // no run: no -o
+}
+
+TEST(CompressApp, PolishOnlyGivesTheStaticEquilibriumWithoutDynamics) {
+  const std::string rest = dir + "unpolished.packing", out = dir + "polish-only.packing";
+  // At rest above Sigma_c, unpolished: what a LAMMPS run leaves.
+  ASSERT_EQ(compress("--mu 0.5 -N 100 --seed 2 --drag 0.01 --polish off -o " + rest), 0);
+  ASSERT_EQ(compress("--mu 0.5 --from " + rest + " --polish-only -o " + out), 0);
+  std::ifstream in(out);
+  const auto packing = cellstress::io::read_native_packing(in, out);
+  auto meta = [&](const char* key) {
+    const std::string* value = cellstress::io::find_metadata(packing, key);
+    EXPECT_NE(value, nullptr) << key;
+    return value ? *value : std::string();
+  };
+  EXPECT_EQ(meta("steps"), "0");
+  EXPECT_EQ(meta("stop-reason"), "stable");
+  EXPECT_EQ(meta("polish-converged"), "yes");
+  EXPECT_LT(std::stod(meta("residual-force-after")), std::max(1e-9, std::stod(meta("residual-round-off-floor"))));
+  EXPECT_GT(std::stod(meta("residual-force-before")), 1e-6);  // there was something to polish
+  EXPECT_EQ(compress("--mu 0.5 --polish-only -o " + out), 2);  // nothing to polish
+  EXPECT_EQ(compress("--mu 0.5 --from " + rest + " --polish-only --polish off -o " + out), 2);
 }
 
 TEST(CompressApp, ReadsParametersFromAFileAndNamesItOnError) {

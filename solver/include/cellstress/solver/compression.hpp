@@ -117,6 +117,14 @@ class Compression {
   bool done() const { return state_.stop_reason != StopReason::running; }
   // Raises the step limit of a run stopped by it (for a resumed run).
   void set_max_steps(long max_steps);
+  // One static-equilibrium polish of the current state, without dynamics
+  // (compress --polish-only, for a packing made elsewhere), from the
+  // tangential springs given (pair order of engine().pairs(); empty: as
+  // they are, zero after a start from a packing): when it converges with
+  // S >= Sigma_c the run is done ("stable") and the engine holds the
+  // polished state; otherwise the engine keeps the springs given and the
+  // run is not done. The report is recorded as the last polish.
+  PolishReport polish_only(std::vector<double> springs);
 
   const Params& params() const { return params_; }
   const Engine& engine() const { return engine_; }

@@ -9,6 +9,9 @@
 // number and kinetic/elastic energy ratio reached; the last polish's
 // residuals and sliding contacts; the rigidity analysis when given).
 // start_from_packing: a packing read from a file as a start for compress.
+// springs_from_contact_forces: the tangential spring elongations that give
+// the engine's contacts the tangential forces the packing lists (the
+// history a file does not carry otherwise).
 
 #include <optional>
 #include <string>
@@ -30,6 +33,16 @@ struct RunRecord {
 
 io::Packing to_packing(const Compression& run, const RunRecord& record);
 StartDiscs start_from_packing(const io::Packing& packing);
+// For each pair of the engine (started from `packing`, pair order of
+// Engine::pairs()) in contact: xi = -(f . t) / kt, with f the packing's
+// listed force on the pair's first disc and t the pair's tangent, the
+// static sticking spring of that force; 0 for a pair the packing does not
+// list, or when the packing has no forces. A listed contact is matched by
+// its two discs' ids and its branch vector (to 1e-6 mean radii, so that
+// contacts with one neighbour through different images stay apart).
+// `matched` (optional) gets the number of pairs given a spring.
+std::vector<double> springs_from_contact_forces(const Engine& engine, const io::Packing& packing,
+                                                std::size_t* matched = nullptr);
 
 // Parameters as (key, value) records, values with 17 significant digits;
 // keys are the compress option names.
