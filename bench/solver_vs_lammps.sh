@@ -13,7 +13,7 @@
 # per disc at N = 10,000), or the packing START (N is then its size; for
 # example a jammed packing of compress, 1.3 contacts per disc); then STEPS
 # steps of iso compression at true strain rate 1e-3 per time unit, kn 1e7,
-# compress's default timestep and damping (examples/lammps/in.compress).
+# compress's default timestep and damping (examples/lammps/in.fixed-rate).
 set -euo pipefail
 # OpenMP threads wait at barriers as libgomp does by default (spin briefly,
 # then sleep) unless OMP_WAIT_POLICY is set. On a machine whose cores are
@@ -46,7 +46,7 @@ repeats=${REPEATS:-3}
 median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
 solver_rate() { "$build/bin/solver_bench" "$work/start.packing" "$steps" "$erate" "$1" | tee "$work/solver.$BASHPID" | awk '{ print $2 }'; }
 lammps_rate() {
-  (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in "$here/examples/lammps/in.compress" \
+  (cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in "$here/examples/lammps/in.fixed-rate" \
     -var data start.data -var erate "$erate" -var steps "$steps" -log lammps.log > /dev/null)
   awk '/^Loop time of/ { print $9 * $12 / $4 }' "$work/lammps.log"
 }
