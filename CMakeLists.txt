@@ -114,6 +114,11 @@ if(CELLSTRESS_TESTS)
   add_subdirectory(tests/determinism)
 endif()
 
+# The study's protocol on LAMMPS with MPI, end to end (label lammps).
+if(CELLSTRESS_TESTS)
+  add_subdirectory(tests/lammps)
+endif()
+
 # python: the cellstress Python module on the libraries above; its tests (pytest) run under ctest.
 if(CELLSTRESS_PYTHON_FOUND)
   add_subdirectory(python)

@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pandas python3-matplotlib
   clang libclang-rt-14-dev
+  lammps openmpi-bin
 )
 
 need=()
