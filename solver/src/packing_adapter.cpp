@@ -198,8 +198,8 @@ std::vector<double> springs_from_contact_forces(const Engine& engine, const io::
   std::multimap<std::pair<std::int64_t, std::int64_t>, Listed> listed;
   for (const io::Contact& c : packing.contacts) {
     const io::Disc &a = packing.discs[c.i], &b = packing.discs[c.j];
-    const Listed entry{a.id, b.id, {b.x + c.image.x * packing.lx - a.x, b.y + c.image.y * packing.ly - a.y},
-                       {c.fx, c.fy}};
+    const mechanics::Vector2 shift = packing.box.translation(c.image);
+    const Listed entry{a.id, b.id, {b.x + shift.x - a.x, b.y + shift.y - a.y}, {c.fx, c.fy}};
     listed.emplace(std::minmax(a.id, b.id), entry);
   }
   constexpr double same_branch = 1e-6;

@@ -14,8 +14,7 @@ namespace {
 
 Packing two_discs() {
   Packing p;
-  p.lx = 4;
-  p.ly = 2.5;
+  p.box = cellstress::mechanics::Box(4, 2.5);
   p.discs.push_back(Disc{7, 1.0, 0.5, 0.75, 0.1, -0.2, 3.0});
   p.discs.push_back(Disc{9, 3.0, 2.0, 1.5});
   return p;
@@ -44,6 +43,12 @@ TEST(LammpsData, RefusesWhatTheFormatCannotCarry) {
   EXPECT_THROW(write_lammps_data(Packing{}, 1.0, "empty", out), std::invalid_argument);
   EXPECT_THROW(write_lammps_data(two_discs(), 0.0, "no mass", out), std::invalid_argument);
   EXPECT_THROW(write_lammps_data(two_discs(), 1.0, "two\nlines", out), std::invalid_argument);
+  Packing tilted = two_discs();
+  tilted.box = cellstress::mechanics::Box(4, 2.5, 0.5, true, true);
+  EXPECT_THROW(write_lammps_data(tilted, 1.0, "tilted", out), std::invalid_argument);
+  Packing bounded = two_discs();
+  bounded.box = cellstress::mechanics::Box(4, 2.5, 0, true, false);
+  EXPECT_THROW(write_lammps_data(bounded, 1.0, "bounded", out), std::invalid_argument);
   Packing flat = two_discs();
   flat.discs[1].r = 0;
   EXPECT_THROW(write_lammps_data(flat, 1.0, "flat", out), std::invalid_argument);

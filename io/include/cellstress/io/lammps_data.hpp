@@ -21,9 +21,10 @@
 
 namespace cellstress::io {
 
-// Throws std::invalid_argument for a packing the format cannot carry
-// (no discs, a disc without a positive radius, a title with a line break,
-// an area density that is not positive).
+// Throws std::invalid_argument for a packing the format cannot carry here
+// (no discs, a box that is tilted, bounded or has walls, a disc without a
+// positive radius, a title with a line break, an area density that is not
+// positive).
 void write_lammps_data(const Packing& packing, double area_density, const std::string& title, std::ostream& out);
 
 // write_lammps_data into `path`, atomically (see write_file_atomically).
