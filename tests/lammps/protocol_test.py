@@ -28,11 +28,14 @@ the fraction of cells of order n, in REFERENCE below; per seed:
          4     3.1621  0.1735 0.2079 0.1891 0.1546 0.1191 0.0784
          5     3.1432  0.1620 0.2004 0.1951 0.1631 0.1194 0.0853
 
-(compress 55-130 s each on one thread, loaded machine.) The LAMMPS run of
-iso seed 1 on one rank stopped stable at step 212,610 (compress: 225,913)
-with z-bar 3.1475, Q3-Q8 0.1544 0.2041 0.2052 0.1771 0.1123 0.0626. A value
-passes within 3 standard deviations of compress's mean (and at least 0.01
-for Q(n): five seeds estimate a spread only roughly).
+(compress 55-130 s each on one thread, loaded machine.) This test with
+--ranks 1 (the machine was too loaded for two ranks to finish): iso seed 1
+stopped stable at step 212,610 (compress: 225,913), z-bar 3.1475, Q3-Q8
+0.1544 0.2041 0.2052 0.1771 0.1123 0.0626; aniso seed 1 at step 235,070,
+z-bar 3.1460, Q3-Q8 0.1681 0.2099 0.1863 0.1499 0.1242 0.0771; both
+polished in 2 iterations. A value passes within 3 standard deviations of
+compress's mean (and at least 0.01 for Q(n): five seeds estimate a spread
+only roughly).
 """
 
 import argparse
