@@ -33,7 +33,11 @@ the fraction of cells of order n, in REFERENCE below; per seed:
 stopped stable at step 212,610 (compress: 225,913), z-bar 3.1475, Q3-Q8
 0.1544 0.2041 0.2052 0.1771 0.1123 0.0626; aniso seed 1 at step 235,070,
 z-bar 3.1460, Q3-Q8 0.1681 0.2099 0.1863 0.1499 0.1242 0.0771; both
-polished in 2 iterations. A value passes within 3 standard deviations of
+polished in 2 iterations. As registered (mpirun -np 2), iso: stable at
+step 348,840, z-bar 3.1681, Q3-Q8 0.1752 0.2117 0.1773 0.1606 0.1324
+0.0667, polished in 2 iterations; 1,270 s wall at load 8-10 (two ranks
+meet about six times a step and wait for each other on a loaded machine).
+A value passes within 3 standard deviations of
 compress's mean (and at least 0.01 for Q(n): five seeds estimate a spread
 only roughly).
 """
