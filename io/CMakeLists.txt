@@ -11,6 +11,7 @@ add_library(cellstress_io
   src/column_sum.cpp
   src/lammps_dump.cpp
   src/csv_discs.cpp
+  src/lammps_data.cpp
   src/read_packing.cpp
   src/csv.cpp
   src/number_text.cpp

@@ -6,6 +6,7 @@ add_executable(io_tests
   native_format_v2_test.cpp
   lammps_dump_test.cpp
   lammps_box_test.cpp
+  lammps_data_test.cpp
   read_packing_test.cpp
   csv_test.cpp
   csv_discs_test.cpp
