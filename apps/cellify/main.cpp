@@ -31,8 +31,13 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
   const geometry::Measures& m = d.measures;
   const geometry::Invariants& inv = m.invariants;
   std::printf("cellify %s: %s\n", cellstress::version, p.source.c_str());
-  std::printf("  box %.6g x %.6g, %zu discs: %zu in the backbone, %zu rattlers\n", p.box.lx(), p.box.ly(), p.discs.size(),
-              d.backbone.n_discs, p.discs.size() - d.backbone.n_discs);
+  std::printf("  box %.6g x %.6g", p.box.lx(), p.box.ly());
+  if (p.box.tilted()) std::printf(" tilted by xy %.6g", p.box.xy());
+  if (!p.box.periodic_x() || !p.box.periodic_y())
+    std::printf(" (%s in x, %s in y)", p.box.periodic_x() ? "periodic" : "bounded",
+                p.box.periodic_y() ? "periodic" : "bounded");
+  std::printf(", %zu discs: %zu in the backbone, %zu rattlers\n", p.discs.size(), d.backbone.n_discs,
+              p.discs.size() - d.backbone.n_discs);
   std::printf("  %zu contacts (%s), %zu in the backbone; z = %.4f +- %.4f over backbone discs\n",
               d.network.edges.size(), d.network.from_overlaps ? "from overlaps" : "listed", d.backbone.edges.size(),
               m.z_mean, m.z_std);

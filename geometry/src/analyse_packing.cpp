@@ -14,15 +14,22 @@ namespace {
 
 // What the later stages rely on, checked again for packings made in memory.
 void check_packing(const io::Packing& p) {
-  if (!(p.box.lx() > 0 && p.box.ly() > 0 && std::isfinite(p.box.lx()) && std::isfinite(p.box.ly())))
+  const mechanics::Box& box = p.box;
+  if (!(box.lx() > 0 && box.ly() > 0 && std::isfinite(box.lx()) && std::isfinite(box.ly()) && std::isfinite(box.xy())))
     throw io::InputError(p.source, "the box lengths must be positive and finite");
   if (p.discs.empty()) throw io::InputError(p.source, "the packing has no discs");
+  // In the box: fractional coordinates in [0, l) along a periodic direction
+  // (where wrapping puts them), in [0, l] along a bounded one.
+  const auto inside = [](double f, double length, bool periodic) {
+    return f >= 0 && (periodic ? f < length : f <= length);
+  };
   for (const io::Disc& d : p.discs) {
     if (!(d.r > 0 && std::isfinite(d.r)))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " has a radius that is not positive");
-    if (!(d.x >= 0 && d.x < p.box.lx() && d.y >= 0 && d.y < p.box.ly()))
+    const mechanics::Vector2 f = box.fractional({d.x, d.y});
+    if (!(inside(f.x, box.lx(), box.periodic_x()) && inside(f.y, box.ly(), box.periodic_y())))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " lies outside the box");
-    if (!(d.r < std::min(p.box.lx(), p.box.ly())))
+    if (!(d.r < std::min(box.width_x(), box.width_y())))
       throw io::InputError(p.source, d.line,
                            "disc " + std::to_string(d.id) +
                                " has a radius not smaller than the box: a disc may overlap its first periodic images, "

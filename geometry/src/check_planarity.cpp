@@ -48,10 +48,23 @@ class PlanarityCheck {
     const double x0 = p_.discs[e.i].x, y0 = p_.discs[e.i].y;
     const double xmin = std::min(x0, x0 + e.branch.x()), xmax = std::max(x0, x0 + e.branch.x());
     const double ymin = std::min(y0, y0 + e.branch.y()), ymax = std::max(y0, y0 + e.branch.y());
-    // Every image whose bounding box meets the closed box [0, lx] x [0, ly]:
-    // each point of the torus lies in the box, so every crossing shows there.
-    const int ox_lo = static_cast<int>(std::ceil(-xmax / p_.box.lx())), ox_hi = static_cast<int>(std::floor((p_.box.lx() - xmin) / p_.box.lx()));
-    const int oy_lo = static_cast<int>(std::ceil(-ymax / p_.box.ly())), oy_hi = static_cast<int>(std::floor((p_.box.ly() - ymin) / p_.box.ly()));
+    // Every image whose copy may meet the closed box: in fractional
+    // coordinates (Box::fractional, linear) the box is [0, lx] x [0, ly]
+    // and an image moves a point by whole lx and ly, so the images are those
+    // whose fractional bounding box meets it. Each point of the torus lies in
+    // the box, so every crossing shows there. A bounded direction has image 0 only.
+    const mechanics::Vector2 f0 = box_.fractional({x0, y0});
+    const mechanics::Vector2 f1 = box_.fractional({x0 + e.branch.x(), y0 + e.branch.y()});
+    const double lx = box_.lx(), ly = box_.ly();
+    int ox_lo = 0, ox_hi = 0, oy_lo = 0, oy_hi = 0;
+    if (box_.periodic_x()) {
+      ox_lo = static_cast<int>(std::ceil(-std::max(f0.x, f1.x) / lx));
+      ox_hi = static_cast<int>(std::floor((lx - std::min(f0.x, f1.x)) / lx));
+    }
+    if (box_.periodic_y()) {
+      oy_lo = static_cast<int>(std::ceil(-std::max(f0.y, f1.y) / ly));
+      oy_hi = static_cast<int>(std::floor((ly - std::min(f0.y, f1.y)) / ly));
+    }
     for (int ox = ox_lo; ox <= ox_hi; ++ox)
       for (int oy = oy_lo; oy <= oy_hi; ++oy) {
         const mechanics::Image image{ox, oy};

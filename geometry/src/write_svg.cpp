@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "cellstress/io/atomic_file.hpp"
 
@@ -37,19 +40,43 @@ std::string h_colour(double h) {
   return text;
 }
 
-// The image shifts (in box lengths) at which a shape with this bounding box
-// shows inside the box.
+// The translations at which a shape with this bounding box may show inside
+// the box: the images whose fractional bounding box (Box::fractional of the
+// corners) meets [0, lx] x [0, ly]; image 0 only along a bounded direction.
 std::vector<Eigen::Vector2d> images_in_box(const io::Packing& p, Eigen::Vector2d lo, Eigen::Vector2d hi) {
-  std::vector<Eigen::Vector2d> shifts;
-  const int x0 = static_cast<int>(std::ceil(-hi.x() / p.box.lx())), x1 = static_cast<int>(std::floor((p.box.lx() - lo.x()) / p.box.lx()));
-  const int y0 = static_cast<int>(std::ceil(-hi.y() / p.box.ly())), y1 = static_cast<int>(std::floor((p.box.ly() - lo.y()) / p.box.ly()));
   const mechanics::Box& box = p.box;
+  double f_lo[2] = {INFINITY, INFINITY}, f_hi[2] = {-INFINITY, -INFINITY};
+  for (const double x : {lo.x(), hi.x()})
+    for (const double y : {lo.y(), hi.y()}) {
+      const mechanics::Vector2 f = box.fractional({x, y});
+      f_lo[0] = std::min(f_lo[0], f.x);
+      f_hi[0] = std::max(f_hi[0], f.x);
+      f_lo[1] = std::min(f_lo[1], f.y);
+      f_hi[1] = std::max(f_hi[1], f.y);
+    }
+  const auto range = [](double f_min, double f_max, double length, bool periodic, int& first, int& last) {
+    first = periodic ? static_cast<int>(std::ceil(-f_max / length)) : 0;
+    last = periodic ? static_cast<int>(std::floor((length - f_min) / length)) : 0;
+  };
+  int x0, x1, y0, y1;
+  range(f_lo[0], f_hi[0], box.lx(), box.periodic_x(), x0, x1);
+  range(f_lo[1], f_hi[1], box.ly(), box.periodic_y(), y0, y1);
+  std::vector<Eigen::Vector2d> shifts;
   for (int ix = x0; ix <= x1; ++ix)
     for (int iy = y0; iy <= y1; ++iy) {
       const mechanics::Vector2 t = box.translation(mechanics::Image{ix, iy});
       shifts.emplace_back(t.x, t.y);
     }
   return shifts;
+}
+
+// The box outline as SVG points: the parallelogram spanned by the box vectors.
+std::string box_points(const mechanics::Box& box) {
+  std::ostringstream points;
+  points.precision(6);
+  const mechanics::Vector2 a = box.translation({1, 0}), b = box.translation({0, 1}), ab = box.translation({1, 1});
+  points << "0,0 " << a.x << ',' << a.y << ' ' << ab.x << ',' << ab.y << ' ' << b.x << ',' << b.y;
+  return points.str();
 }
 
 void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposition& d, SvgFill fill) {
@@ -59,22 +86,24 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
   const double stroke = 0.06 * mean_r;
   const mechanics::Box& box = p.box;
   // The legend keeps a readable size however many discs the box holds.
-  const double unit = std::max(mean_r, 0.025 * std::max(p.box.lx(), p.box.ly()));
+  // The parallelogram spans [x_left, x_left + extent_x] x [0, ly].
+  const double x_left = std::min(0.0, box.xy()), extent_x = box.lx() + std::abs(box.xy());
+  const double unit = std::max(mean_r, 0.025 * std::max(extent_x, box.ly()));
   const double margin = 2 * unit, size = 1.5 * unit, font = 1.2 * unit;
   const std::size_t legend_entries = fill == SvgFill::order ? order_colours.size() : 6;
   const double legend_width = 10 * unit;
   const double legend_height = 2 * margin + 4 * font + 1.4 * size * static_cast<double>(legend_entries);
-  const double width = p.box.lx() + 2 * margin + legend_width, height = std::max(p.box.ly() + 2 * margin, legend_height);
+  const double width = extent_x + 2 * margin + legend_width, height = std::max(box.ly() + 2 * margin, legend_height);
+  const std::string outline = box_points(box);
   out.precision(6);
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << width << ' ' << height << "\" width=\""
       << std::min(2000.0, 800 * width / height) << "\" height=\"" << std::min(2000.0 * height / width, 800.0)
       << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<defs><clipPath id=\"box\"><rect x=\"0\" y=\"0\" width=\"" << p.box.lx() << "\" height=\"" << p.box.ly()
-      << "\"/></clipPath></defs>\n"
+      << "<defs><clipPath id=\"box\"><polygon points=\"" << outline << "\"/></clipPath></defs>\n"
       // y points up in the packing, down in SVG.
-      << "<g transform=\"translate(" << margin << ' ' << margin + p.box.ly() << ") scale(1 -1)\">\n"
+      << "<g transform=\"translate(" << margin - x_left << ' ' << margin + box.ly() << ") scale(1 -1)\">\n"
       << "<g clip-path=\"url(#box)\">\n";
 
   out << "<g stroke=\"none\" fill-opacity=\"0.75\">\n";
@@ -126,11 +155,11 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
           << "\" y2=\"" << b.y() + shift.y() << '"' << colour << "/>\n";
   }
   out << "</g>\n</g>\n";
-  out << "<rect x=\"0\" y=\"0\" width=\"" << p.box.lx() << "\" height=\"" << p.box.ly() << "\" fill=\"none\" stroke=\"black\" stroke-width=\""
-      << stroke << "\"/>\n</g>\n";
+  out << "<polygon points=\"" << outline << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << stroke
+      << "\"/>\n</g>\n";
 
   // Legend, in unflipped coordinates.
-  const double x0 = margin * 1.5 + p.box.lx();
+  const double x0 = margin * 1.5 + extent_x;
   double y = margin + font;
   out << "<g font-family=\"sans-serif\" font-size=\"" << font << "\">\n";
   out << "<text x=\"" << x0 << "\" y=\"" << y << "\">" << (fill == SvgFill::order ? "cell order n" : "stress ratio h")

@@ -81,6 +81,55 @@ io::Packing jittered_packing(int nx, int ny, double jitter, double r_min, double
   return p;
 }
 
+namespace {
+
+void add_wrapped_disc(io::Packing& p, double x, double y, double r) {
+  io::Disc d;
+  d.id = static_cast<std::int64_t>(p.discs.size());
+  const mechanics::WrappedPoint at = p.box.wrap(x, y);
+  d.x = at.position.x;
+  d.y = at.position.y;
+  d.r = r;
+  p.discs.push_back(d);
+}
+
+}  // namespace
+
+io::Packing tilted_hexagonal_lattice(int nx, int ny, double a, double r) {
+  io::Packing p = unit_stiffness_packing();
+  const double row = a * std::sqrt(3.0) / 2, xy = ny * a / 2;
+  p.box = mechanics::Box(nx * a, ny * row, xy, true, true);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) add_wrapped_disc(p, i * a + j * (xy / ny), j * row, r);
+  return p;
+}
+
+io::Packing tilted_jittered_packing(int nx, int ny, double xy, double jitter, double r_min, double r_max,
+                                    std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> offset(-jitter, jitter), radius(r_min, r_max);
+  io::Packing p = unit_stiffness_packing();
+  const double row = std::sqrt(3.0) / 2;
+  p.box = mechanics::Box(nx, ny * row, xy, true, true);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double dx = offset(rng), dy = offset(rng);
+      add_wrapped_disc(p, i + j * (xy / ny) + dx, j * row + dy, radius(rng));
+    }
+  return p;
+}
+
+io::Packing in_box(const io::Packing& packing, const mechanics::Box& box) {
+  io::Packing p = packing;
+  p.box = box;
+  for (io::Disc& d : p.discs) {
+    const mechanics::WrappedPoint at = box.wrap(d.x, d.y);
+    d.x = at.position.x;
+    d.y = at.position.y;
+  }
+  return p;
+}
+
 io::Packing remove_discs(const io::Packing& packing, std::vector<std::size_t> indices) {
   std::sort(indices.begin(), indices.end());
   io::Packing p = packing;

@@ -31,6 +31,20 @@ io::Packing square_triangle_tiling(int nx, int periods, double a, double r);
 // cells of many orders, and rattlers.
 io::Packing jittered_packing(int nx, int ny, double jitter, double r_min, double r_max, std::uint64_t seed);
 
+// Tilted boxes (box vectors (lx, 0) and (xy, ly)). Row j of nx sites lies
+// at height j * sqrt(3)/2 * a, moved along x by j * xy / ny, so that row ny
+// is row 0 moved by the box vector (xy, ly): with xy = ny a / 2 the sites
+// are the triangular lattice of spacing a.
+io::Packing tilted_hexagonal_lattice(int nx, int ny, double a, double r);
+// The sites of spacing 1 with any tilt xy (close to ny/2 keeps neighbouring
+// rows staggered), jittered and with random radii as jittered_packing.
+io::Packing tilted_jittered_packing(int nx, int ny, double xy, double jitter, double r_min, double r_max,
+                                    std::uint64_t seed);
+
+// The same discs (the same points of the plane) in another box, wrapped
+// into it by Box::wrap.
+io::Packing in_box(const io::Packing& packing, const mechanics::Box& box);
+
 // The packing without the discs at the given indices (ids kept).
 io::Packing remove_discs(const io::Packing& packing, std::vector<std::size_t> indices);
 

@@ -5,7 +5,8 @@
 //
 // Inputs: packing (positions, box), the contact edges and the indices of the
 // edges to check.
-// Every segment is placed at each periodic image that meets the box;
+// Every segment is placed at each periodic image that may meet the box
+// (chosen from fractional coordinates, so a tilted box is no special case);
 // candidate pairs (overlapping bounding boxes) come from a uniform grid, in
 // linear time, and are decided with exact predicates
 // (Exact_predicates_inexact_constructions_kernel). Two segments may
