@@ -14,6 +14,7 @@ add_library(cellstress_geometry
   src/measure_cells.cpp
   src/tensor_measures.cpp
   src/trace_faces.cpp
+  src/walls.cpp
   src/write_cell_tables.cpp
   src/write_svg.cpp
 )

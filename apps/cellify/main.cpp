@@ -1,11 +1,13 @@
 // cellify FILE [options] -o OUTDIR: cuts a packing into cells and writes
 // cells.csv, discs.csv, cell_neighbours.csv and summary.json
 // (docs/cell-tables.md), replacing the folder as a whole. Exit codes: cellstress/cli/cli.hpp.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include <boost/program_options.hpp>
@@ -41,12 +43,24 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
   std::printf("  %zu contacts (%s), %zu in the backbone; z = %.4f +- %.4f over backbone discs\n",
               d.network.edges.size(), d.network.from_overlaps ? "from overlaps" : "listed", d.backbone.edges.size(),
               m.z_mean, m.z_std);
+  if (!p.walls.empty())
+    std::printf("  %zu walls, %zu wall contacts in the backbone (forces %s)\n", p.walls.size(),
+                d.graph.first_segment - d.graph.first_wall_edge,
+                d.walls.forces == geometry::WallForces::listed    ? "listed"
+                : d.walls.forces == geometry::WallForces::overlap ? "from overlaps"
+                                                                  : "from each disc's balance");
   std::printf("  %zu cells, orders:", m.cells.size());
   for (const auto& [order, count] : m.order_histogram) std::printf(" %zu:%zu", order, count);
+  if (!p.box.fully_periodic())
+    std::printf("\n  %zu interior, %zu wall and %zu open cells; %zu discs on the outline (no area)",
+                m.cells.size() - m.n_wall_cells - m.n_open_cells, m.n_wall_cells, m.n_open_cells, m.n_outline_discs);
   std::printf("\n  invariants: Euler V-E+F = %ld, sum n = %zu vs 2E = %zu, area sum residual %.2e,\n"
               "              stress sum residual %.2e, max torque residual %.2e, max net force / mean force %.2e\n",
               inv.euler, inv.sum_order, inv.twice_edges, inv.area_sum_residual, inv.stress_sum_residual,
               inv.max_torque_residual, inv.max_net_force_ratio);
+  if (!p.box.fully_periodic() || !d.body.empty())
+    std::printf("              Euler expected %ld, virial sum residual %.2e (region area %.6g)\n", inv.euler_expected,
+                inv.virial_sum_residual, inv.region_area);
   std::printf("  system stress (backbone): xx %.6g xy %.6g yy %.6g\n", m.system_stress_backbone(0, 0),
               0.5 * (m.system_stress_backbone(0, 1) + m.system_stress_backbone(1, 0)), m.system_stress_backbone(1, 1));
   if (d.options.cell_shape == geometry::CellShape::conic)
@@ -60,7 +74,8 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
 int run(int argc, char** argv) {
   std::string input, folder, contacts, contact_columns = io::default_contact_columns, force_on = "i";
   std::string contact_law = "linear", cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
-  double kn = 0, gap_tolerance = 0;
+  std::string gravity;
+  double kn = 0, gap_tolerance = 0, density = 0;
   int rattler_threshold = 2;
   po::options_description visible(
       "cellify FILE [options] -o OUTDIR\n"
@@ -78,7 +93,11 @@ int run(int argc, char** argv) {
       ("contact-law", po::value(&contact_law),
        "linear|hertz: the force of an overlap delta, KN delta or KN delta sqrt(delta R), R = ri rj/(ri + rj) "
        "(LAMMPS's gran/hertz/history at rest; default linear)")
-      ("rattler-threshold", po::value(&rattler_threshold), "discs with fewer contacts are rattlers (default 2)")
+      ("gravity", po::value(&gravity),
+       "gx,gy: a uniform field; each disc carries the body force m g (its mass, or --density times pi r^2)")
+      ("density", po::value(&density), "mass per area of discs whose mass the packing does not give (with --gravity)")
+      ("rattler-threshold", po::value(&rattler_threshold),
+       "discs with fewer contacts (a wall contact counts) are rattlers (default 2)")
       ("cell-stress", po::value(&cell_stress), "discs|boundary (default discs)")
       ("disc-weighting", po::value(&disc_weighting),
        "distinct|occurrence: a disc met twice around a cell counts once or twice (default distinct)")
@@ -118,6 +137,19 @@ int run(int argc, char** argv) {
   if (vm.count("gap-tolerance")) {
     if (!(gap_tolerance >= 0)) throw UsageError("--gap-tolerance must be >= 0");
     options.gap_tolerance = gap_tolerance;
+  }
+  if (vm.count("gravity")) {
+    mechanics::Vector2 g;
+    char comma = 0, rest = 0;
+    std::istringstream text(gravity);
+    if (!(text >> g.x >> comma >> g.y) || comma != ',' || text >> rest || !std::isfinite(g.x) || !std::isfinite(g.y))
+      throw UsageError("--gravity must be gx,gy (two numbers), not '" + gravity + "'");
+    options.gravity = g;
+  }
+  if (vm.count("density")) {
+    if (!(density > 0) || !std::isfinite(density)) throw UsageError("--density must be positive");
+    if (!vm.count("gravity")) throw UsageError("--density gives masses for --gravity, which is not given");
+    options.density = density;
   }
   if (rattler_threshold < 0) throw UsageError("--rattler-threshold must be >= 0");
   options.rattler_threshold = rattler_threshold;

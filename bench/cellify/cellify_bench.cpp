@@ -154,13 +154,17 @@ int main(int argc, char** argv) {
       t["rattlers"] = seconds_of([&] {
         d.backbone = mechanics::find_backbone(p.discs.size(), geometry::disc_pairs(d.network.edges), options.rattler_threshold);
       }, cpu);
-      t["planarity"] = seconds_of([&] { geometry::check_planarity(p, d.network.edges, d.backbone.edges); }, cpu);
-      t["faces"] = seconds_of([&] {
-        d.embedding = geometry::build_embedding(p.discs.size(), d.network.edges, d.backbone.edges);
-        d.faces = geometry::trace_faces(d.embedding, d.network.edges);
+      t["planarity"] = seconds_of([&] {
+        d.graph = geometry::plane_graph(p, d.network, d.backbone, {}, d.walls);
+        geometry::check_planarity(p, d.graph.edges, d.graph.embedded);
       }, cpu);
-      t["measures"] = seconds_of(
-          [&] { d.measures = geometry::measure_cells(p, d.network, d.backbone, d.embedding, d.faces, options); }, cpu);
+      t["faces"] = seconds_of([&] {
+        d.embedding = geometry::build_embedding(p.discs.size(), d.graph.edges, d.graph.embedded);
+        d.faces = geometry::trace_faces(d.embedding, d.graph.edges);
+      }, cpu);
+      t["measures"] = seconds_of([&] {
+        d.measures = geometry::measure_cells(p, d.network, d.graph, d.backbone, d.embedding, d.faces, d.body, options);
+      }, cpu);
       t["write"] = seconds_of([&] { geometry::write_cell_tables(p, d, (dir / "out").string()); }, cpu);
       cpus.push_back(cpu_seconds() - cpu_start);
       double total = 0;

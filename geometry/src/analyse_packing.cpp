@@ -104,6 +104,8 @@ void check_force_balance(const io::Packing& p, CellDecomposition& out) {
     what << "; likely causes: a wrong force mapping (fx and fy swapped, a sign, a missing tangential part) or the "
             "force given on the other disc"
          << (lammps ? " (--contact-columns, --force-on i|j)" : "");
+  if (!p.box.fully_periodic() && out.body.empty())
+    what << "; a bounded packing at rest under gravity balances only with its weight: give it (--gravity gx,gy)";
   what << ". For a packing out of equilibrium on purpose (a snapshot of a flowing system) give --accept-unbalanced";
   throw io::InputError(contacts_file(p), what.str());
 }
@@ -134,7 +136,14 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
                         " listed contacts left out because their normal force is not repulsive");
   progress.update(1, "contacts");
 
-  out.backbone = mechanics::find_backbone(packing.discs.size(), disc_pairs(net.edges), options.rattler_threshold);
+  out.body = body_forces(packing, options);
+  out.walls = find_wall_contacts(packing, net, out.body, options);
+  if (out.walls.n_nonrepulsive_dropped > 0)
+    out.notes.push_back(std::to_string(out.walls.n_nonrepulsive_dropped) +
+                        " wall contacts left out because their normal force is not repulsive");
+  BackboneWithWalls backbone = find_backbone_with_walls(packing, net, out.walls, options.rattler_threshold);
+  out.backbone = std::move(backbone.backbone);
+  const std::vector<std::size_t> backbone_wall_edges = std::move(backbone.wall_edges);
   if (out.backbone.n_discs == 0) {
     std::string why = "no load-bearing backbone: all " + std::to_string(packing.discs.size()) +
                       " discs are rattlers (fewer than " + std::to_string(options.rattler_threshold) +
@@ -147,20 +156,25 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   }
   progress.update(2, "rattlers");
 
-  check_planarity(packing, net.edges, out.backbone.edges);
+  out.graph = plane_graph(packing, net, out.backbone, backbone_wall_edges, out.walls);
+  check_planarity(packing, out.graph.edges, out.graph.embedded, out.graph.wall_vertices);
   progress.update(3, "planarity");
 
-  out.embedding = build_embedding(packing.discs.size(), net.edges, out.backbone.edges);
-  out.faces = trace_faces(out.embedding, net.edges);
+  out.embedding = build_embedding(packing.discs.size() + out.graph.wall_vertices.size(), out.graph.edges,
+                                  out.graph.embedded);
+  out.faces = trace_faces(out.embedding, out.graph.edges);
   progress.update(4, "faces");
 
-  out.measures = measure_cells(packing, net, out.backbone, out.embedding, out.faces, options);
+  out.measures = measure_cells(packing, net, out.graph, out.backbone, out.embedding, out.faces, out.body, options);
   check_force_balance(packing, out);
   const Invariants& inv = out.measures.invariants;
-  if (inv.n_noncontractible_faces > 0)
+  if (packing.box.fully_periodic() && inv.n_noncontractible_faces > 0)
     out.notes.push_back(std::to_string(inv.n_noncontractible_faces) +
                         " faces are not topological discs (the backbone does not wrap the torus simply); "
                         "Euler's V - E + F = 0 does not hold");
+  if (!packing.box.fully_periodic() && inv.euler != inv.euler_expected)
+    out.notes.push_back("Euler's V - E + F is " + std::to_string(inv.euler) + ", not " +
+                        std::to_string(inv.euler_expected));
   progress.finish("areas and stresses");
   return out;
 }
@@ -168,7 +182,7 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
 std::vector<std::size_t> boundary_discs(const CellDecomposition& d, std::size_t cell) {
   std::vector<std::size_t> discs;
   for (std::size_t w = d.faces.face_start[cell]; w < d.faces.face_start[cell + 1]; ++w)
-    discs.push_back(d.embedding.source[d.faces.walk[w]]);
+    if (const std::size_t v = d.embedding.source[d.faces.walk[w]]; !d.graph.is_wall_vertex(v)) discs.push_back(v);
   return discs;
 }
 

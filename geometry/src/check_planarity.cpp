@@ -41,11 +41,14 @@ struct SegmentCopy {
 
 class PlanarityCheck {
  public:
-  PlanarityCheck(const io::Packing& p, const std::vector<ContactEdge>& edges) : p_(p), box_(p.box), edges_(edges) {}
+  PlanarityCheck(const io::Packing& p, const std::vector<ContactEdge>& edges,
+                 const std::vector<Eigen::Vector2d>& wall_vertices)
+      : p_(p), box_(p.box), edges_(edges), wall_vertices_(wall_vertices) {}
 
   void add_copies(std::size_t k) {
     const ContactEdge& e = edges_[k];
-    const double x0 = p_.discs[e.i].x, y0 = p_.discs[e.i].y;
+    const Eigen::Vector2d from = position(e.i);
+    const double x0 = from.x(), y0 = from.y();
     const double xmin = std::min(x0, x0 + e.branch.x()), xmax = std::max(x0, x0 + e.branch.x());
     const double ymin = std::min(y0, y0 + e.branch.y()), ymax = std::max(y0, y0 + e.branch.y());
     // Every image whose copy may meet the closed box: in fractional
@@ -160,10 +163,16 @@ class PlanarityCheck {
     const ContactEdge& e = edges_[c.edge];
     return {e.j, c.image + e.image};
   }
+  // A disc's centre, or a wall vertex (walls.hpp): vertices from the number of discs on.
+  Eigen::Vector2d position(std::size_t vertex) const {
+    if (vertex >= p_.discs.size()) return wall_vertices_[vertex - p_.discs.size()];
+    return {p_.discs[vertex].x, p_.discs[vertex].y};
+  }
   Kernel::Segment_2 segment(const SegmentCopy& c) const {
     const ContactEdge& e = edges_[c.edge];
     const mechanics::Vector2 t = box_.translation(c.image);
-    const Kernel::Point_2 a(p_.discs[e.i].x + t.x, p_.discs[e.i].y + t.y);
+    const Eigen::Vector2d from = position(e.i);
+    const Kernel::Point_2 a(from.x() + t.x, from.y() + t.y);
     return {a, Kernel::Point_2(a.x() + e.branch.x(), a.y() + e.branch.y())};
   }
   // Direction in which copy c leaves its end v.
@@ -186,9 +195,11 @@ class PlanarityCheck {
     if (CGAL::do_intersect(segment(a), segment(b))) fail(a, b, "cross");
   }
 
+  std::string name(std::size_t vertex) const {
+    return vertex < p_.discs.size() ? std::to_string(p_.discs[vertex].id) : std::string("wall");
+  }
   std::string name(const ContactEdge& e) const {
-    return std::to_string(p_.discs[e.i].id) + "-" + std::to_string(p_.discs[e.j].id) +
-           (e.line > 0 ? " (line " + std::to_string(e.line) + ")" : "");
+    return name(e.i) + "-" + name(e.j) + (e.line > 0 ? " (line " + std::to_string(e.line) + ")" : "");
   }
 
   [[noreturn]] void fail(const SegmentCopy& a, const SegmentCopy& b, const std::string& what) const {
@@ -204,6 +215,7 @@ class PlanarityCheck {
   const io::Packing& p_;
   const mechanics::Box box_;
   const std::vector<ContactEdge>& edges_;
+  const std::vector<Eigen::Vector2d>& wall_vertices_;
   std::vector<Box> boxes_;
   std::vector<SegmentCopy> copies_;
   double extent_ = 0;  // largest side of any bounding box
@@ -212,8 +224,8 @@ class PlanarityCheck {
 }  // namespace
 
 void check_planarity(const io::Packing& packing, const std::vector<ContactEdge>& edges,
-                     const std::vector<std::size_t>& edge_ids) {
-  PlanarityCheck check(packing, edges);
+                     const std::vector<std::size_t>& edge_ids, const std::vector<Eigen::Vector2d>& wall_vertices) {
+  PlanarityCheck check(packing, edges, wall_vertices);
   check.reserve(edge_ids.size());
   for (std::size_t k : edge_ids) check.add_copies(k);
   check.run();

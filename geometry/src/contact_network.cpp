@@ -181,12 +181,16 @@ ContactNetwork build_contact_network(const io::Packing& packing, const Options& 
     net.kn = kn;
     return net;
   }
+  return listed_contacts(packing, gap_tolerance(packing, options));
+}
+
+double gap_tolerance(const io::Packing& packing, const Options& options) {
   double mean_radius = 0;
   for (const io::Disc& d : packing.discs) mean_radius += d.r;
   if (!packing.discs.empty()) mean_radius /= static_cast<double>(packing.discs.size());
   const double tolerance = options.gap_tolerance ? *options.gap_tolerance : 1e-3 * mean_radius;
   if (!(tolerance >= 0)) throw std::invalid_argument("the gap tolerance must be >= 0");
-  return listed_contacts(packing, tolerance);
+  return tolerance;
 }
 
 }  // namespace cellstress::geometry

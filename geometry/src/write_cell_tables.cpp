@@ -48,10 +48,14 @@ void fill_cells(const io::Packing& p, const CellDecomposition& d, std::size_t fi
     row.h_discs = discs.h;
     row.theta_s_boundary = boundary.theta;
     row.h_boundary = boundary.h;
+    // The discs of the walk; its wall vertices have no id.
     const std::size_t walk_begin = d.faces.face_start[c];
     row.discs.resize(d.faces.face_start[c + 1] - walk_begin);
+    std::size_t n_discs = 0;
     for (std::size_t k = 0; k < row.discs.size(); ++k)
-      row.discs[k] = p.discs[d.embedding.source[d.faces.walk[walk_begin + k]]].id;
+      if (const std::size_t v = d.embedding.source[d.faces.walk[walk_begin + k]]; !d.graph.is_wall_vertex(v))
+        row.discs[n_discs++] = p.discs[v].id;
+    row.discs.resize(n_discs);
   }
 }
 
@@ -89,6 +93,16 @@ const char* cell_shape_name(CellShape shape) {
     case CellShape::centres: return "centres";
     case CellShape::contacts: return "contacts";
     case CellShape::conic: return "conic";
+  }
+  return "";
+}
+
+const char* wall_forces_name(WallForces forces) {
+  switch (forces) {
+    case WallForces::none: return "none";
+    case WallForces::listed: return "listed";
+    case WallForces::overlap: return "overlap";
+    case WallForces::balance: return "balance";
   }
   return "";
 }
@@ -152,6 +166,19 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   s.system_stress_backbone = stress_components(m.system_stress_backbone);
   s.lx = p.box.lx();
   s.ly = p.box.ly();
+  s.xy = p.box.xy();
+  s.periodic_x = p.box.periodic_x();
+  s.periodic_y = p.box.periodic_y();
+  s.euler_expected = inv.euler_expected;
+  s.region_area = inv.region_area;
+  s.virial_sum_residual = inv.virial_sum_residual;
+  if (!p.walls.empty()) s.wall_forces = wall_forces_name(d.walls.forces);
+  s.n_wall_contacts = d.graph.first_segment - d.graph.first_wall_edge;
+  if (!p.body_forces.empty() || d.options.gravity)
+    s.body_forces = p.body_forces.empty() ? "gravity" : d.options.gravity ? "listed+gravity" : "listed";
+  s.n_open_cells = m.n_open_cells;
+  s.n_wall_cells = m.n_wall_cells;
+  s.n_outline_discs = m.n_outline_discs;
   s.cell_shape = cell_shape_name(d.options.cell_shape);
   s.cell_stress = d.options.cell_stress == CellStress::discs ? "discs" : "boundary";
   s.disc_weighting = d.options.disc_weighting == DiscWeighting::distinct ? "distinct" : "per_occurrence";
@@ -162,7 +189,7 @@ io::CellSummary cell_summary(const io::Packing& p, const CellDecomposition& d) {
   }
   else s.gap_tolerance = d.network.gap_tolerance;
   s.n_small_gaps = d.network.n_small_gaps;
-  s.n_nonrepulsive_dropped = d.network.n_nonrepulsive_dropped;
+  s.n_nonrepulsive_dropped = d.network.n_nonrepulsive_dropped + d.walls.n_nonrepulsive_dropped;
   s.rattler_threshold = d.options.rattler_threshold;
   for (const auto& [order, count] : m.order_histogram) s.order_histogram[static_cast<std::int64_t>(order)] = count;
   s.n_noncontractible_faces = inv.n_noncontractible_faces;

@@ -118,7 +118,9 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
     for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w) {
       const std::size_t g = d.embedding.source[d.faces.walk[w]];
       const mechanics::Vector2 t = box.translation(d.faces.source_image[d.faces.walk[w]]);
-      const Eigen::Vector2d v = Eigen::Vector2d(p.discs[g].x + t.x, p.discs[g].y + t.y) + to_box;
+      const Eigen::Vector2d at = d.graph.is_wall_vertex(g) ? d.graph.wall_vertices[g - d.graph.n_discs]
+                                                          : Eigen::Vector2d(p.discs[g].x, p.discs[g].y);
+      const Eigen::Vector2d v = at + Eigen::Vector2d(t.x, t.y) + to_box;
       polygon.push_back(v);
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
@@ -153,6 +155,15 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
     for (const Eigen::Vector2d& shift : images_in_box(p, a.cwiseMin(b), a.cwiseMax(b)))
       out << "<line x1=\"" << a.x() + shift.x() << "\" y1=\"" << a.y() + shift.y() << "\" x2=\"" << b.x() + shift.x()
           << "\" y2=\"" << b.y() + shift.y() << '"' << colour << "/>\n";
+  }
+  // Wall contacts and the wall segments between them.
+  for (std::size_t k = d.graph.first_wall_edge; k < d.graph.edges.size(); ++k) {
+    const ContactEdge& e = d.graph.edges[k];
+    const Eigen::Vector2d a = d.graph.is_wall_vertex(e.i) ? d.graph.wall_vertices[e.i - d.graph.n_discs]
+                                                          : Eigen::Vector2d(p.discs[e.i].x, p.discs[e.i].y);
+    const Eigen::Vector2d b = a + e.branch;
+    out << "<line x1=\"" << a.x() << "\" y1=\"" << a.y() << "\" x2=\"" << b.x() << "\" y2=\"" << b.y() << '"'
+        << (d.graph.is_segment(k) ? " stroke=\"#1f5fbf\"" : "") << "/>\n";
   }
   out << "</g>\n</g>\n";
   out << "<polygon points=\"" << outline << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << stroke

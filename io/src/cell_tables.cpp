@@ -335,6 +335,18 @@ Json summary_json(const CellSummary& s) {
   j["system_stress_backbone"] = stress_json(s.system_stress_backbone);
   j["lx"] = s.lx;
   j["ly"] = s.ly;
+  j["xy"] = s.xy;
+  j["periodic_x"] = s.periodic_x;
+  j["periodic_y"] = s.periodic_y;
+  j["euler_expected"] = s.euler_expected;
+  j["region_area"] = s.region_area;
+  j["virial_sum_residual"] = s.virial_sum_residual;
+  if (s.wall_forces) j["wall_forces"] = *s.wall_forces;
+  j["n_wall_contacts"] = s.n_wall_contacts;
+  if (s.body_forces) j["body_forces"] = *s.body_forces;
+  j["n_open_cells"] = s.n_open_cells;
+  j["n_wall_cells"] = s.n_wall_cells;
+  j["n_outline_discs"] = s.n_outline_discs;
   j["cell_shape"] = s.cell_shape;
   j["cell_stress"] = s.cell_stress;
   j["disc_weighting"] = s.disc_weighting;
@@ -546,6 +558,12 @@ class SummaryKeys {
   void integer(const std::string& key, Integer& to) const {
     if (const Json* v = find(key)) to = as_integer<Integer>(*v, key);
   }
+  void flag(const std::string& key, bool& to) const {
+    if (const Json* v = find(key)) {
+      if (!v->is_boolean()) throw InputError(source_, "key '" + key + "': not true or false");
+      to = v->get<bool>();
+    }
+  }
   void text(const std::string& key, std::string& to) const {
     if (const Json* v = find(key)) to = as_text(*v, key);
   }
@@ -730,6 +748,18 @@ CellSummary parse_cell_summary(const std::string& text, const std::string& sourc
   keys.stress("system_stress_backbone", s.system_stress_backbone);
   keys.number("lx", s.lx);
   keys.number("ly", s.ly);
+  keys.number("xy", s.xy);
+  keys.flag("periodic_x", s.periodic_x);
+  keys.flag("periodic_y", s.periodic_y);
+  keys.integer("euler_expected", s.euler_expected);
+  keys.number("region_area", s.region_area);
+  keys.number("virial_sum_residual", s.virial_sum_residual);
+  if (const Json* v = keys.find("wall_forces")) s.wall_forces = keys.as_text(*v, "wall_forces");
+  keys.integer("n_wall_contacts", s.n_wall_contacts);
+  if (const Json* v = keys.find("body_forces")) s.body_forces = keys.as_text(*v, "body_forces");
+  keys.integer("n_open_cells", s.n_open_cells);
+  keys.integer("n_wall_cells", s.n_wall_cells);
+  keys.integer("n_outline_discs", s.n_outline_discs);
   keys.text("cell_shape", s.cell_shape);
   keys.text("cell_stress", s.cell_stress);
   keys.text("disc_weighting", s.disc_weighting);

@@ -133,6 +133,19 @@ TEST(CellifyApp, OptionsReachTheSummary) {
   EXPECT_EQ(summary["rattler_threshold"], 3);
   EXPECT_EQ(summary["contacts_from"], "listed");
   EXPECT_FALSE(summary.contains("n_cells_conic_fallback"));
+  EXPECT_FALSE(summary.contains("body_forces"));
+  EXPECT_FALSE(summary.contains("wall_forces"));
+  EXPECT_EQ(summary["xy"], 0.0);
+  EXPECT_EQ(summary["periodic_x"], true);
+  EXPECT_EQ(summary["euler_expected"], 0);
+  fs::remove_all(out);
+  // Gravity with masses from a density: recorded. On the torus nothing
+  // holds the weight, so the overlaps' forces do not balance it.
+  ASSERT_EQ(run_cellify(handmade + "/hexagonal.packing -o " + out.string() + " --gravity 0,-0.001 --density 2"), 0);
+  std::ifstream with_gravity(out / "summary.json");
+  const nlohmann::json gravity_summary = nlohmann::json::parse(with_gravity);
+  EXPECT_EQ(gravity_summary["body_forces"], "gravity");
+  EXPECT_GT(gravity_summary["max_net_force_ratio"].get<double>(), 0.01);
   fs::remove_all(out);
 }
 
@@ -204,6 +217,10 @@ TEST(CellifyApp, BadUsageExitsTwo) {
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --cell-stress both" + out), 2);
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --kn -1" + out), 2);
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --no-such-option" + out), 2);
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --gravity 1" + out), 2);
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --gravity 0,-1,2" + out), 2);
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --density 1" + out), 2);  // no --gravity
+  EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing --gravity 0,-1" + out), 2);  // no masses, no --density
   EXPECT_EQ(run_cellify("-o /tmp/x"), 2);  // no FILE
 }
 

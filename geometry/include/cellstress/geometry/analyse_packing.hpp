@@ -3,8 +3,9 @@
 //
 // Input: a packing and the options.
 // Output: the contact network, backbone, embedding, faces and all measures.
-// Stages: build_contact_network, mechanics::find_backbone, check_planarity,
-// build_embedding + trace_faces, measure_cells.
+// Stages: build_contact_network, body_forces and find_wall_contacts,
+// find_backbone_with_walls, plane_graph, check_planarity, build_embedding +
+// trace_faces, measure_cells.
 // Throws io::InputError for bad input (a bad listed contact, crossing
 // contacts, an empty backbone, listed forces that do not balance), naming
 // the file and, where one applies, the line.
@@ -25,6 +26,7 @@
 #include "cellstress/geometry/embedding.hpp"
 #include "cellstress/geometry/measure_cells.hpp"
 #include "cellstress/geometry/options.hpp"
+#include "cellstress/geometry/walls.hpp"
 #include "cellstress/io/packing.hpp"
 #include "cellstress/mechanics/backbone.hpp"
 
@@ -42,7 +44,10 @@ enum class ForceBalance {
 struct CellDecomposition {
   Options options;
   ContactNetwork network;
-  mechanics::Backbone backbone;
+  std::vector<Eigen::Vector2d> body;  // body force per disc (walls.hpp), empty: none
+  WallContacts walls;
+  mechanics::Backbone backbone;       // wall contacts count in z
+  PlaneGraph graph;                   // what is embedded: contacts, and walls as vertices and edges
   Embedding embedding;
   Faces faces;
   Measures measures;
@@ -52,7 +57,8 @@ struct CellDecomposition {
 
 CellDecomposition analyse_packing(const io::Packing& packing, const Options& options);
 
-// The indices of the discs on cell's boundary walk, in walk order.
+// The indices of the discs on cell's boundary walk, in walk order (wall
+// vertices left out).
 std::vector<std::size_t> boundary_discs(const CellDecomposition& decomposition, std::size_t cell);
 
 }  // namespace cellstress::geometry

@@ -3,8 +3,8 @@
 // straight segments along the branch vectors, is a plane graph
 // (METHOD.md section 3).
 //
-// Inputs: packing (positions, box), the contact edges and the indices of the
-// edges to check.
+// Inputs: packing (positions, box), the edges and the indices of the edges
+// to check (the backbone contacts, and a bounded packing's wall edges).
 // Every segment is placed at each periodic image that may meet the box
 // (chosen from fractional coordinates, so a tilted box is no special case);
 // candidate pairs (overlapping bounding boxes) come from a uniform grid, in
@@ -17,12 +17,16 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "cellstress/geometry/contact_network.hpp"
 #include "cellstress/io/packing.hpp"
 
 namespace cellstress::geometry {
 
+// wall_vertices: the positions of the vertices numbered from the number of
+// discs on (PlaneGraph::wall_vertices), for a bounded packing's wall edges.
 void check_planarity(const io::Packing& packing, const std::vector<ContactEdge>& edges,
-                     const std::vector<std::size_t>& edge_ids);
+                     const std::vector<std::size_t>& edge_ids, const std::vector<Eigen::Vector2d>& wall_vertices = {});
 
 }  // namespace cellstress::geometry

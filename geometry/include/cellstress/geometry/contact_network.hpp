@@ -57,6 +57,10 @@ struct ContactNetwork {
 
 ContactNetwork build_contact_network(const io::Packing& packing, const Options& options);
 
+// The largest gap accepted in a listed contact (disc or wall): the option,
+// else 1e-3 times the mean radius.
+double gap_tolerance(const io::Packing& packing, const Options& options);
+
 // The discs of every edge, in edge order: the contacts find_backbone takes.
 std::vector<mechanics::DiscPair> disc_pairs(const std::vector<ContactEdge>& edges);
 

@@ -2,17 +2,25 @@
 // measure_cells: every per-cell and per-disc quantity of METHOD.md sections
 // 3-5 and the invariants that check them.
 //
-// Inputs: the packing, its contact network, backbone, embedding and faces,
-// and the options (cell stress and shape choices).
+// Inputs: the packing, its contact network, the plane graph (walls.hpp: the
+// contacts and, in a bounded packing, the walls' vertices and edges), the
+// backbone, the embedding and faces of the plane graph, the body force on
+// each disc (empty: none) and the options (cell stress and shape choices).
 // Outputs (Measures):
-// - per cell (face): order, simple and contractible flags, centre (mean of
-//   the boundary contact points, wrapped into the box), area V^c of the
-//   polygon through the unwrapped disc centres, both shape fits, both cell
-//   stresses; chosen_measures() gives the ones Options choose, with dtheta
-//   and tau/p;
-// - per disc: z, rattler flag, area A^g (signed polygon of its contact points
-//   and the centres of the cells between them), A^g sigma^g = -sum l (x) f,
-//   torque residual;
+// - per cell (face): kind (interior, wall, open), order (every edge of the
+//   walk, wall segments included), simple and contractible flags, centre
+//   (mean of the contact points of the walk's disc-disc and disc-wall edges,
+//   wrapped into the box), area V^c of the polygon through the unwrapped
+//   vertices (disc centres, touching points, corners), both shape fits, both
+//   cell stresses; chosen_measures() gives the ones Options choose, with
+//   dtheta and tau/p. An open face of a packing with a bounded direction has
+//   no area, shape or stress (NaN); on the torus a face that is not a
+//   topological disc is measured as its walk gives it, and flagged;
+// - per disc: z (wall contacts counted), rattler and outline flags, area A^g
+//   (signed polygon of its contact points and the centres of the cells
+//   between them; NaN for a disc on an open face), A^g sigma^g = -sum l (x) f
+//   over its contacts with discs and walls, torque residual, net force with
+//   the body force;
 // - system stresses over all and over backbone contacts, z statistics, the
 //   order histogram and the invariants.
 // Cells and discs are measured in parallel (OpenMP); every sum runs in a
@@ -32,11 +40,19 @@
 #include "cellstress/geometry/embedding.hpp"
 #include "cellstress/geometry/options.hpp"
 #include "cellstress/geometry/tensor_measures.hpp"
+#include "cellstress/geometry/walls.hpp"
 #include "cellstress/io/packing.hpp"
 #include "cellstress/mechanics/backbone.hpp"
 #include "cellstress/mechanics/box.hpp"
 
 namespace cellstress::geometry {
+
+// What closes a cell (METHOD.md section 8).
+enum class CellKind {
+  interior,  // disc-disc contacts only, a topological disc
+  wall,      // a topological disc whose walk meets a wall
+  open,      // not a topological disc: the outer face, or a face that does not close
+};
 
 // Cell c is face c of Faces; its boundary walk (discs and images) is there.
 struct CellMeasures {
@@ -51,6 +67,7 @@ struct CellMeasures {
   std::uint32_t order = 0;         // number of boundary edges
   bool simple = true;              // no disc met twice
   bool contractible = true;        // a topological disc: net image offset zero and area > 0
+  CellKind kind = CellKind::interior;
   bool conic_fitted = false;
 };
 
@@ -71,7 +88,8 @@ ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options,
 struct DiscMeasures {
   int z = 0;             // mechanics::Backbone::z
   bool rattler = true;
-  double area = 0;       // A^g; 0 for rattlers
+  bool outline = false;  // on an open face of a packing with a bounded direction: no enclosed area
+  double area = 0;       // A^g; 0 for rattlers, NaN on the outline
   Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();  // -sum l (x) f = A^g sigma^g; 0 for rattlers
   double torque_residual = NAN;  // |sum l x f| / sum |l||f|; NaN for rattlers or no force
   double net_force = NAN;        // |sum f|
@@ -82,11 +100,21 @@ struct DiscMeasures {
 };
 
 struct Invariants {
-  long euler = 0;                    // V - E + F of the backbone
+  long euler = 0;                    // V - E + F of the plane graph (wall vertices and segments counted)
+  long euler_expected = 0;           // 0 on the torus; 1 + C = 2 on the plane or a cylinder
   std::size_t sum_order = 0;         // sum over cells of n
   std::size_t twice_edges = 0;       // 2E
-  double area_sum_residual = 0;      // |sum A^g - lx ly| / (lx ly)
-  double stress_sum_residual = 0;    // |sum A^g sigma^g - lx ly Sigma_bb| / |lx ly Sigma_bb| (Frobenius)
+  // The region the disc areas tile: lx ly on the torus; otherwise the area
+  // the open faces' outline walks bound.
+  double region_area = 0;
+  // |sum A^g (+ outline discs' shares + wall cells' triangles) - region| / region
+  double area_sum_residual = 0;
+  // |sum A^g sigma^g - M| / |M| (Frobenius), M = -sum d (x) f over backbone
+  // contacts, with wall contacts (d to the touching point): an identity.
+  double stress_sum_residual = 0;
+  // |sum A^g sigma^g - V| / |sum A^g sigma^g|, V the virial of the boundary
+  // and body forces (METHOD.md 8, measure_cells.cpp): 0 when balanced.
+  double virial_sum_residual = 0;
   double max_torque_residual = 0;    // max over backbone discs of DiscMeasures::torque_residual
   double max_net_force_ratio = 0;    // max |net force| on a backbone disc / mean backbone |f|
   std::size_t n_noncontractible_faces = 0;
@@ -98,14 +126,17 @@ struct Measures {
   Eigen::Matrix2d system_stress = Eigen::Matrix2d::Zero();           // all contacts
   Eigen::Matrix2d system_stress_backbone = Eigen::Matrix2d::Zero();  // backbone contacts
   double z_mean = NAN, z_std = NAN;  // over backbone discs (population standard deviation)
-  std::map<std::size_t, std::size_t> order_histogram;
+  std::map<std::size_t, std::size_t> order_histogram;  // measured cells (open faces of a bounded packing left out)
   std::size_t n_nonsimple_cells = 0;
+  std::size_t n_open_cells = 0, n_wall_cells = 0;
+  std::size_t n_outline_discs = 0;
   std::size_t n_cells_p_nonpositive = 0;  // chosen cell stress with p <= 0 (h is NaN)
   std::size_t n_cells_conic_fallback = 0; // cell_shape conic: cells given the centres ellipse
   Invariants invariants;
 };
 
-Measures measure_cells(const io::Packing& packing, const ContactNetwork& network, const mechanics::Backbone& backbone,
-                       const Embedding& embedding, const Faces& faces, const Options& options);
+Measures measure_cells(const io::Packing& packing, const ContactNetwork& network, const PlaneGraph& graph,
+                       const mechanics::Backbone& backbone, const Embedding& embedding, const Faces& faces,
+                       const std::vector<Eigen::Vector2d>& body, const Options& options);
 
 }  // namespace cellstress::geometry

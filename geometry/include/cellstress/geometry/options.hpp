@@ -3,6 +3,7 @@
 
 #include <optional>
 
+#include "cellstress/mechanics/box.hpp"
 #include "cellstress/mechanics/overlap_force.hpp"
 
 namespace cellstress::geometry {
@@ -38,7 +39,13 @@ struct Options {
   // A listed contact whose gap |d| - (ri + rj) exceeds this is an error;
   // smaller gaps are accepted and counted. Unset: 1e-3 * mean radius.
   std::optional<double> gap_tolerance;
-  // Discs with fewer contacts are removed repeatedly (self-contact counts 2).
+  // A uniform field g on every disc (METHOD.md 8): the body force m g at its
+  // centre, m the disc's mass or, where the packing gives none, density *
+  // pi r^2 (required then). Added to the packing's own body forces.
+  std::optional<mechanics::Vector2> gravity;
+  std::optional<double> density;
+  // Discs with fewer contacts are removed repeatedly (self-contact counts 2;
+  // a wall contact counts 1).
   int rattler_threshold = 2;
   CellStress cell_stress = CellStress::discs;
   DiscWeighting disc_weighting = DiscWeighting::distinct;

@@ -131,6 +131,19 @@ struct CellSummary {
   std::string force_balance;  // "balanced", "accepted_unbalanced" (listed forces), "not_checked" (overlaps)
   StressComponents system_stress, system_stress_backbone;
   double lx = NAN, ly = NAN;
+  // The box (METHOD.md 8): tilt xy (a length) and which directions are periodic.
+  double xy = 0;
+  bool periodic_x = true, periodic_y = true;
+  // Euler's V - E + F as it must be (0 on the torus, 2 on the plane or a
+  // cylinder); the region the disc areas tile (lx ly on the torus); the
+  // virial sum rule's residual (0 for a balanced packing).
+  std::int64_t euler_expected = 0;
+  double region_area = NAN, virial_sum_residual = NAN;
+  // Where the wall forces came from (listed, overlap, balance; absent without
+  // walls), and the body forces (listed, gravity, listed+gravity; absent
+  // without any).
+  std::optional<std::string> wall_forces, body_forces;
+  std::size_t n_wall_contacts = 0, n_open_cells = 0, n_wall_cells = 0, n_outline_discs = 0;
   std::string cell_shape = "centres", cell_stress = "discs";
   std::string disc_weighting, contacts_from;
   std::optional<double> kn, gap_tolerance;  // kn with contacts from overlaps, gap_tolerance otherwise

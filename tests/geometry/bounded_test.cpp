@@ -1,0 +1,412 @@
+// Bounded packings (METHOD.md section 8): free outlines, walls, gravity,
+// a box periodic in one direction, Hertzian overlaps. Every expected value
+// is derived by hand in the comment above its test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <tuple>
+#include <string>
+#include <vector>
+
+#include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/io/input_error.hpp"
+#include "lattices.hpp"
+
+namespace cellstress::geometry {
+namespace {
+
+constexpr double kTight = 1e-12;
+
+io::Packing bounded_box(double lx, double ly, bool periodic_x, bool periodic_y) {
+  io::Packing p;
+  p.box = mechanics::Box(lx, ly, 0, periodic_x, periodic_y);
+  p.metadata.emplace_back("kn", "1");
+  return p;
+}
+
+void add_disc(io::Packing& p, double x, double y, double r, double mass = 0) {
+  io::Disc d;
+  d.id = static_cast<std::int64_t>(p.discs.size());
+  d.x = x;
+  d.y = y;
+  d.r = r;
+  d.mass = mass;
+  d.line = 100 + static_cast<long>(p.discs.size());
+  p.discs.push_back(d);
+}
+
+void add_wall(io::Packing& p, io::BoxFace face) {
+  io::Wall w;
+  w.face = face;
+  p.walls.push_back(w);
+}
+
+void expect_isotropic(const Eigen::Matrix2d& s, double value, double tolerance) {
+  EXPECT_NEAR(s(0, 0), value, tolerance);
+  EXPECT_NEAR(s(1, 1), value, tolerance);
+  EXPECT_NEAR(s(0, 1), 0, tolerance);
+  EXPECT_NEAR(s(1, 0), 0, tolerance);
+}
+
+void expect_plane_invariants(const CellDecomposition& d) {
+  const Invariants& inv = d.measures.invariants;
+  EXPECT_EQ(inv.euler_expected, 2);
+  EXPECT_EQ(inv.euler, 2);
+  EXPECT_EQ(inv.sum_order, inv.twice_edges);
+  EXPECT_LT(inv.area_sum_residual, 1e-12);
+  EXPECT_LT(inv.stress_sum_residual, 1e-12);
+}
+
+// The listed contacts of a packing, as a file would give them: the forces
+// the overlaps give (kn = 1), and the wall contacts with theirs when asked.
+io::Packing with_listed_forces(const io::Packing& positions, bool wall_forces) {
+  io::Packing p = positions;
+  const CellDecomposition d = analyse_packing(positions, Options{});
+  for (const ContactEdge& e : d.network.edges) {
+    io::Contact c;
+    c.i = e.i;
+    c.j = e.j;
+    c.image = e.image;
+    c.fx = e.force.x();
+    c.fy = e.force.y();
+    c.line = 10 + static_cast<long>(p.contacts.size());
+    p.contacts.push_back(c);
+  }
+  p.has_forces = true;
+  if (wall_forces) {
+    for (const WallContactEdge& w : d.walls.contacts) p.wall_contacts.push_back({w.disc, w.wall, w.force.x(), w.force.y(), 0});
+    p.has_wall_forces = true;
+  }
+  return p;
+}
+
+// A hexagonal patch of 19 discs (two rings around a centre), spacing a,
+// radius r, overlaps 2r - a (kn = 1), in a bounded box without walls.
+// Faces: 24 equilateral triangles of area sqrt(3)/4 a^2 (6 n^2 for n = 2
+// rings) and the outer face, of order 12 (the outer ring). V = 19, F = 25,
+// so E = 42 and V - E + F = 2 = 1 + C; the orders add up to 24 * 3 + 12 =
+// 84 = 2E. The 12 discs of the outer ring lie on the outer face (no area);
+// the 7 others see the perfect lattice: area sqrt(3)/2 a^2, stress
+// sqrt(3) fn / a. The 6 triangles around the centre have only those discs;
+// the 18 others have an outline disc and no disc-weighted stress. Every
+// triangle's boundary stress is 2 sqrt(3) fn / a (its three contacts,
+// sum n (x) n = 3/2 I, over its area). The region the disc areas tile is the
+// 24 triangles, 6 sqrt(3) a^2.
+TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
+  const double a = 0.99, r = 0.5, fn = 2 * r - a;
+  io::Packing p = bounded_box(10, 10, false, false);
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j)
+      if (std::abs(i + j) <= 2) add_disc(p, 5 + (i + 0.5 * j) * a, 5 + j * std::sqrt(3.0) / 2 * a, r);
+  ASSERT_EQ(p.discs.size(), 19u);
+  const CellDecomposition d = analyse_packing(p, Options{});
+  expect_plane_invariants(d);
+  const Measures& m = d.measures;
+  EXPECT_EQ(d.backbone.n_discs, 19u);
+  EXPECT_EQ(d.network.edges.size(), 42u);
+  ASSERT_EQ(m.cells.size(), 25u);
+  EXPECT_EQ(m.n_open_cells, 1u);
+  EXPECT_EQ(m.n_wall_cells, 0u);
+  EXPECT_EQ(m.order_histogram, (std::map<std::size_t, std::size_t>{{3, 24}}));
+  EXPECT_EQ(m.n_outline_discs, 12u);
+  EXPECT_NEAR(m.invariants.region_area, 6 * std::sqrt(3.0) * a * a, kTight);
+  std::size_t with_disc_stress = 0;
+  for (const CellMeasures& cell : m.cells) {
+    if (cell.kind == CellKind::open) {
+      EXPECT_EQ(cell.order, 12u);
+      EXPECT_TRUE(std::isnan(cell.area));
+      EXPECT_TRUE(std::isnan(cell.stress_discs.xx));
+      EXPECT_TRUE(std::isnan(cell.stress_boundary.xx));
+      EXPECT_TRUE(std::isnan(cell.shape_centres.aspect));
+      continue;
+    }
+    EXPECT_EQ(cell.kind, CellKind::interior);
+    EXPECT_EQ(cell.order, 3u);
+    EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
+    expect_isotropic(principal_stress(cell.stress_boundary).tensor, 2 * std::sqrt(3.0) * fn / a, kTight);
+    if (!std::isnan(cell.stress_discs.xx)) {
+      ++with_disc_stress;
+      expect_isotropic(principal_stress(cell.stress_discs).tensor, std::sqrt(3.0) * fn / a, kTight);
+    }
+  }
+  EXPECT_EQ(with_disc_stress, 6u);
+  for (std::size_t g = 0; g < p.discs.size(); ++g) {
+    const DiscMeasures& disc = m.discs[g];
+    const double distance = std::hypot(p.discs[g].x - 5, p.discs[g].y - 5);
+    const bool outer_ring = distance > 1.5 * a;
+    EXPECT_EQ(disc.outline, outer_ring) << "disc " << g;
+    EXPECT_EQ(disc.z, outer_ring ? (distance > 1.9 * a ? 3 : 4) : 6);
+    if (outer_ring) {
+      EXPECT_TRUE(std::isnan(disc.area));
+      EXPECT_TRUE(std::isnan(disc.stress()(0, 0)));
+    } else {
+      EXPECT_NEAR(disc.area, std::sqrt(3.0) / 2 * a * a, kTight);
+      expect_isotropic(disc.stress(), std::sqrt(3.0) * fn / a, kTight);
+    }
+  }
+}
+
+// A square lattice of nx x ny discs, spacing a along x (periodic) and y,
+// radius r, between walls at y = 0 and y = ly, each row touching its wall
+// with the overlap of the disc contacts, fn = 2r - a (kn = 1), so that every
+// disc balances. Rows at y0 + k a, y0 = r - fn.
+// Plane graph: V = nx ny + 2 nx (a touching point per wall disc), E = nx ny
+// (along x) + nx (ny - 1) (along y) + 2 nx (wall contacts) + 2 nx (wall
+// segments, closing through the image along x), F = nx (ny - 1) squares
+// + 2 nx wall cells + 2 open faces: V - E + F = 2.
+// A wall cell is the rectangle of two wall discs and their touching points,
+// a x r, order 4. Its centre is the mean of its disc contact (x + a/2, y0)
+// and its touching points (x, y0 - r), (x + a, y0 - r): 2r/3 below the
+// discs' centres. A wall disc's area: the upper half a^2/2 as in the
+// lattice, the lower half the pentagon of its horizontal contacts, the two
+// wall cell centres and its touching point, a (r + 2r/3)/2: A_w = a^2/2 +
+// 5 a r/6. The triangle between a wall segment and its cell centre (base a,
+// height r/3) belongs to no disc: 2 (5 a r/12) + a r/6 = a r, the wall
+// cell. A wall disc's moment: a fn along x, (a/2) fn + r fn along y (its
+// arm to the wall is r): its stress diag(a fn, (a/2 + r) fn) / A_w, which
+// is the wall cell's disc stress too. The wall cell's boundary stress: its
+// disc contact a fn along x, its two wall contacts r fn each along y, over
+// a r. The region: lx (ly + 2 fn), between the two walls' touching points.
+// The same with the forces listed, with and without the wall forces (then
+// from each wall disc's balance).
+class SquareLatticeBetweenWalls : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
+  const int nx = 4, ny = 3;
+  const double a = 0.99, r = 0.5, fn = 2 * r - a, y0 = r - fn;
+  const double lx = nx * a, ly = 2 * y0 + (ny - 1) * a;
+  io::Packing positions = bounded_box(lx, ly, true, false);
+  for (int k = 0; k < ny; ++k)
+    for (int i = 0; i < nx; ++i) add_disc(positions, i * a, y0 + k * a, r);
+  add_wall(positions, io::BoxFace::ylo);
+  add_wall(positions, io::BoxFace::yhi);
+  const std::string source = GetParam();
+  const io::Packing p = source == "overlap" ? positions : with_listed_forces(positions, source == "listed");
+  const CellDecomposition d = analyse_packing(p, Options{});
+  EXPECT_EQ(d.walls.forces, source == "overlap"   ? WallForces::overlap
+                            : source == "listed" ? WallForces::listed
+                                                 : WallForces::balance);
+  expect_plane_invariants(d);
+  const Measures& m = d.measures;
+  EXPECT_EQ(d.backbone.n_discs, static_cast<std::size_t>(nx * ny));
+  EXPECT_EQ(d.graph.wall_vertices.size(), static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(d.graph.embedded.size(), static_cast<std::size_t>(2 * nx * ny + 3 * nx));
+  ASSERT_EQ(m.cells.size(), static_cast<std::size_t>(nx * ny + nx + 2));
+  EXPECT_EQ(m.n_open_cells, 2u);
+  EXPECT_EQ(m.n_wall_cells, static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(m.n_outline_discs, 0u);
+  EXPECT_NEAR(m.invariants.region_area, lx * (ly + 2 * fn), 1e-12 * lx * ly);
+  EXPECT_LT(m.invariants.virial_sum_residual, 1e-12);
+  EXPECT_LT(m.invariants.max_net_force_ratio, 1e-12);
+  for (const WallContactEdge& w : d.walls.contacts) EXPECT_NEAR(w.force.norm(), fn, 1e-14);
+
+  const double wall_area = a * a / 2 + 5 * a * r / 6;
+  const Eigen::Matrix2d wall_moment = Eigen::Vector2d(a * fn, (a / 2 + r) * fn).asDiagonal();
+  for (std::size_t g = 0; g < p.discs.size(); ++g) {
+    const DiscMeasures& disc = m.discs[g];
+    const bool at_wall = g < static_cast<std::size_t>(nx) || g >= static_cast<std::size_t>(nx * (ny - 1));
+    EXPECT_EQ(disc.z, 4);
+    EXPECT_FALSE(disc.outline);
+    EXPECT_NEAR(disc.area, at_wall ? wall_area : a * a, kTight) << "disc " << g;
+    const Eigen::Matrix2d expected = at_wall ? wall_moment : Eigen::Matrix2d(a * fn * Eigen::Matrix2d::Identity());
+    EXPECT_LT((disc.moment - expected).norm(), kTight);
+  }
+  for (const CellMeasures& cell : m.cells) {
+    if (cell.kind == CellKind::open) {
+      EXPECT_TRUE(std::isnan(cell.area));
+      continue;
+    }
+    EXPECT_EQ(cell.order, 4u);
+    const Eigen::Matrix2d discs = principal_stress(cell.stress_discs).tensor;
+    const Eigen::Matrix2d boundary = principal_stress(cell.stress_boundary).tensor;
+    if (cell.kind == CellKind::wall) {
+      EXPECT_NEAR(cell.area, a * r, kTight);
+      EXPECT_LT((discs - wall_moment / wall_area).norm(), kTight);
+      EXPECT_NEAR(boundary(0, 0), fn / r, kTight);
+      EXPECT_NEAR(boundary(1, 1), 2 * fn / a, kTight);
+      EXPECT_NEAR(boundary(0, 1), 0, kTight);
+      // Centred between its discs, 2r/3 below their centres.
+      const double below = cell.centre.y() < ly / 2 ? y0 - cell.centre.y() : cell.centre.y() - (ly - y0);
+      EXPECT_NEAR(below, 2 * r / 3, kTight);
+    } else {
+      EXPECT_EQ(cell.kind, CellKind::interior);
+      EXPECT_NEAR(cell.area, a * a, kTight);
+      // Two wall discs and two of the middle row.
+      const Eigen::Matrix2d expected =
+          (2 * wall_moment + 2 * a * fn * Eigen::Matrix2d::Identity()) / (2 * wall_area + 2 * a * a);
+      EXPECT_LT((discs - expected).norm(), kTight);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BoundedPacking, SquareLatticeBetweenWalls, ::testing::Values("overlap", "listed", "balance"));
+
+// Three discs of mass 1 and radius r stacked on a floor under gravity
+// (0, -1), touching (no overlap), their contacts listed: the top pair
+// carries 1, the lower pair 2, and the floor's force that closes the bottom
+// disc's balance is 3 (up), at the touching point (x, 0). The moments
+// -sum l (x) f along yy: the top disc r * 1, the middle r * 1 + r * 2, the
+// bottom r * 2 + r * 3; 4.5 in all for r = 0.5, nothing else. The sum rule:
+// -c (x) f_wall - sum_g x^g (x) b^g has yy 0 + (r + 3r + 5r) = 4.5 and xy
+// -3 x + 3 x = 0. The top disc has one contact: rattler threshold 1. Every
+// disc is on the outer face (the graph is a tree).
+TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
+  const double r = 0.5, x = 3;
+  io::Packing p = bounded_box(6, 6, false, false);
+  for (int k = 0; k < 3; ++k) add_disc(p, x, r + 2 * k * r, r, 1.0);
+  add_wall(p, io::BoxFace::ylo);
+  for (const auto& [i, j, f] : {std::tuple{1, 0, 2.0}, std::tuple{2, 1, 1.0}}) {
+    io::Contact c;
+    c.i = static_cast<std::size_t>(i);
+    c.j = static_cast<std::size_t>(j);
+    c.fy = f;  // on the upper disc, from the one below
+    c.line = 20 + i;
+    p.contacts.push_back(c);
+  }
+  p.has_forces = true;
+  Options options;
+  options.rattler_threshold = 1;
+  options.gravity = mechanics::Vector2{0, -1};
+
+  const auto check = [&](const CellDecomposition& d) {
+    ASSERT_EQ(d.walls.forces, WallForces::balance);
+    ASSERT_EQ(d.walls.contacts.size(), 1u);
+    EXPECT_EQ(d.walls.contacts[0].disc, 0u);
+    EXPECT_NEAR(d.walls.contacts[0].force.x(), 0, kTight);
+    EXPECT_NEAR(d.walls.contacts[0].force.y(), 3, kTight);
+    EXPECT_NEAR(d.walls.contacts[0].point.y(), 0, kTight);
+    EXPECT_EQ(d.force_balance, ForceBalance::balanced);
+    const Measures& m = d.measures;
+    EXPECT_EQ(m.invariants.euler, 2);
+    EXPECT_EQ(m.invariants.sum_order, 6u);
+    EXPECT_EQ(m.n_open_cells, 1u);
+    EXPECT_EQ(m.n_outline_discs, 3u);
+    EXPECT_LT(m.invariants.max_net_force_ratio, kTight);
+    EXPECT_LT(m.invariants.virial_sum_residual, kTight);
+    Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+    for (const DiscMeasures& disc : m.discs) sum += disc.moment;
+    EXPECT_NEAR(sum(1, 1), 4.5, kTight);
+    EXPECT_NEAR(sum(0, 1), 0, kTight);
+    EXPECT_NEAR(sum(0, 0), 0, kTight);
+    EXPECT_NEAR(m.discs[0].moment(1, 1), 2.5, kTight);
+    EXPECT_EQ(m.discs[0].z, 2);
+    EXPECT_EQ(m.discs[2].z, 1);
+  };
+  check(analyse_packing(p, options));
+
+  // The masses from a density, or the weights as listed body forces: the same.
+  io::Packing without_masses = p;
+  for (io::Disc& disc : without_masses.discs) disc.mass = 0;
+  EXPECT_THROW(analyse_packing(without_masses, options), io::InputError);
+  Options with_density = options;
+  with_density.density = 1 / (M_PI * r * r);
+  check(analyse_packing(without_masses, with_density));
+  io::Packing listed = p;
+  listed.body_forces.assign(3, mechanics::Vector2{0, -1});
+  Options no_gravity = options;
+  no_gravity.gravity.reset();
+  check(analyse_packing(listed, no_gravity));
+
+  // Without its weight the column does not balance: the wall force closes
+  // the bottom disc, the others are refused with a hint.
+  try {
+    analyse_packing(p, no_gravity);
+    FAIL() << "an unbalanced column accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--gravity"), std::string::npos) << e.what();
+  }
+}
+
+// A shear cell: periodic in x, walls at y = 0 and y = ly, random discs
+// from overlaps. The plane invariants hold, both walls carry cells, the
+// two open faces lie beyond the walls, and no interior cell meets a wall.
+TEST(BoundedPacking, ShearCellPeriodicInXWalledInY) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const io::Packing jittered = testing::jittered_packing(20, 16, 0.06, 0.47, 0.57, seed);
+    io::Packing p = bounded_box(jittered.box.lx(), jittered.box.ly() - std::sqrt(3.0) / 2 + 0.9, true, false);
+    p.discs = jittered.discs;
+    // Rows 0 to 15, the discs of row 0 wrapped to the top brought back, 0.45 above the floor.
+    for (io::Disc& disc : p.discs) disc.y += (disc.y > jittered.box.ly() - 0.5 ? -jittered.box.ly() : 0) + 0.45;
+    add_wall(p, io::BoxFace::ylo);
+    add_wall(p, io::BoxFace::yhi);
+    const CellDecomposition d = analyse_packing(p, Options{});
+    expect_plane_invariants(d);
+    const Measures& m = d.measures;
+    EXPECT_EQ(m.n_open_cells, 2u);
+    EXPECT_GT(m.n_wall_cells, 10u);
+    EXPECT_EQ(m.n_outline_discs, 0u);
+    EXPECT_EQ(d.walls.forces, WallForces::overlap);
+    for (std::size_t c = 0; c < m.cells.size(); ++c) {
+      bool at_wall = false;
+      for (std::size_t w = d.faces.face_start[c]; w < d.faces.face_start[c + 1]; ++w)
+        at_wall |= d.graph.is_wall_vertex(d.embedding.source[d.faces.walk[w]]);
+      EXPECT_EQ(m.cells[c].kind == CellKind::wall, at_wall && m.cells[c].kind != CellKind::open);
+      if (m.cells[c].kind != CellKind::open) {
+        EXPECT_GT(m.cells[c].area, 0);
+      }
+    }
+  }
+}
+
+// Hertz (METHOD.md 8): fn = kn delta sqrt(delta R), R = ri rj / (ri + rj)
+// between discs and R = r against a wall. A disc of radius 0.5 on the floor
+// at height 0.49 (delta 0.01) under a disc of radius 0.3 at 0.79 above it
+// (delta 0.01, R = 0.15/0.8), and a disc of radius 0.4 beside the upper one
+// at 0.69 (delta 0.01, R = 0.12/0.7).
+TEST(BoundedPacking, HertzForcesOfTwoAndThreeDiscsByHand) {
+  const double kn = 1e3, delta = 0.01;
+  io::Packing p = bounded_box(6, 6, false, false);
+  add_disc(p, 2, 0.49, 0.5);
+  add_disc(p, 2, 0.49 + 0.79, 0.3);
+  add_wall(p, io::BoxFace::ylo);
+  Options options;
+  options.kn = kn;
+  options.contacts_from_overlaps = true;
+  options.contact_law = mechanics::OverlapLaw::hertz;
+  options.rattler_threshold = 1;
+  {
+    const CellDecomposition d = analyse_packing(p, options);
+    ASSERT_EQ(d.network.edges.size(), 1u);
+    EXPECT_NEAR(d.network.edges[0].force.norm(), kn * delta * std::sqrt(delta * 0.15 / 0.8), 1e-12);
+    ASSERT_EQ(d.walls.contacts.size(), 1u);
+    EXPECT_NEAR(d.walls.contacts[0].force.y(), kn * delta * std::sqrt(delta * 0.5), 1e-12);
+    EXPECT_NEAR(d.walls.contacts[0].force.x(), 0, 1e-15);
+  }
+  add_disc(p, 2 + 0.69, 0.49 + 0.79, 0.4);
+  const CellDecomposition d = analyse_packing(p, options);
+  ASSERT_EQ(d.network.edges.size(), 2u);
+  for (const ContactEdge& e : d.network.edges) {
+    const double big_r = p.discs[e.i].r * p.discs[e.j].r / (p.discs[e.i].r + p.discs[e.j].r);
+    EXPECT_NEAR(e.force.norm(), kn * delta * std::sqrt(delta * big_r), 1e-12);
+    EXPECT_LT(e.force.dot(e.branch), 0);
+  }
+  EXPECT_EQ(d.backbone.n_discs, 3u);
+  EXPECT_EQ(d.measures.invariants.euler, 2);
+}
+
+// Bad input: a wall on a periodic side, a listed wall contact on a disc
+// away from its wall.
+TEST(BoundedPacking, BadWallsAreRefused) {
+  io::Packing p = bounded_box(4, 4, true, false);
+  add_disc(p, 1, 0.49, 0.5);
+  add_disc(p, 1.99, 0.49, 0.5);
+  add_wall(p, io::BoxFace::xlo);
+  EXPECT_THROW(analyse_packing(p, Options{}), io::InputError);
+  p.walls.clear();
+  add_wall(p, io::BoxFace::ylo);
+  add_disc(p, 3, 2, 0.5);
+  io::Packing listed = with_listed_forces(p, true);
+  listed.wall_contacts.push_back({2, 0, 0, 1, 7});
+  try {
+    analyse_packing(listed, Options{});
+    FAIL() << "a wall contact far from its wall accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_NE(std::string(e.what()).find("beyond the gap tolerance"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cellstress::geometry
