@@ -95,6 +95,8 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
   // On the torus every face is measured (a face that is not a topological
   // disc is flagged, as it always was); on the plane an open face is not.
   const bool plane = !box.fully_periodic();
+  // An open face (only on the plane: testing that first spares the torus a read).
+  const auto unmeasured = [&](std::size_t f) { return plane && out.cells[f].kind == CellKind::open; };
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);
@@ -131,7 +133,9 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       // counterclockwise. The walk around the outside of a backbone closes
       // too, but clockwise (or with zero area).
       cell.contractible = faces.net_image[f] == mechanics::Image{} && cell.area > 0;
-      cell.kind = !cell.contractible ? CellKind::open : at_wall ? CellKind::wall : CellKind::interior;
+      cell.kind = !plane || (cell.contractible && !at_wall) ? CellKind::interior
+                  : cell.contractible                          ? CellKind::wall
+                                                               : CellKind::open;
       if (contacts_polygon.empty()) {
         walk_centre[f] = Eigen::Vector2d::Constant(NAN);
         cell.centre = walk_centre[f];
@@ -143,7 +147,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
         cell.centre = {centre.position.x, centre.position.y};
         cell.walk_frame = centre.image;
       }
-      if (plane && cell.kind == CellKind::open) {
+      if (cell.kind == CellKind::open) {
         // The region it bounds on the other side: the area under (or, in a
         // box periodic in y, beside) its walk, which closes or runs once
         // along the periodic direction.
@@ -161,7 +165,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
         cell.area = NAN;
         continue;
       }
-      if (plane && cell.kind == CellKind::wall)
+      if (cell.kind == CellKind::wall)
         for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
           const std::size_t h = faces.walk[w];
           if (!graph.is_segment(em.edge_ids[h / 2])) continue;
@@ -178,7 +182,6 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       cell.stress_boundary = symmetric_part(boundary_moment / cell.area);
     }
   }
-  const auto unmeasured = [&](std::size_t f) { return plane && out.cells[f].kind == CellKind::open; };
 
   // Disc areas and stresses.
   out.discs.resize(p.discs.size());

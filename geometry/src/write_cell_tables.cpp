@@ -22,6 +22,7 @@ void fill_cells(const io::Packing& p, const CellDecomposition& d, std::size_t fi
     io::CellRow& row = rows[c - first];
     row.cell = static_cast<std::int64_t>(c);
     row.order = static_cast<std::int64_t>(cell.order);
+    row.kind = cell.kind;
     row.cx = cell.centre.x();
     row.cy = cell.centre.y();
     row.area = cell.area;
@@ -72,6 +73,7 @@ void fill_discs(const io::Packing& p, const CellDecomposition& d, std::size_t fi
     row.r = disc.r;
     row.z = m.z;
     row.rattler = m.rattler;
+    row.outline = m.outline;
     row.area = m.area;
     row.sxx = stress(0, 0);
     row.sxy = stress(0, 1);

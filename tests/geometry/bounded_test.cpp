@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cellstress/geometry/analyse_packing.hpp"
+#include "cellstress/geometry/write_cell_tables.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "lattices.hpp"
 
@@ -131,6 +132,29 @@ TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
     }
   }
   EXPECT_EQ(with_disc_stress, 6u);
+  // The tables: the outer face's row lists the outer ring, whose discs are flagged.
+  const io::CellTablesSource tables = cell_tables_source(p, d);
+  std::vector<io::CellRow> rows(tables.n_cells);
+  tables.cells(0, tables.n_cells, rows);
+  std::size_t open_rows = 0;
+  for (const io::CellRow& row : rows)
+    if (row.kind == io::CellKind::open) {
+      ++open_rows;
+      EXPECT_EQ(row.discs.size(), 12u);
+      EXPECT_TRUE(std::isnan(row.area));
+      EXPECT_TRUE(std::isnan(row.h));
+    }
+  EXPECT_EQ(open_rows, 1u);
+  std::vector<io::DiscRow> disc_rows(tables.n_discs);
+  tables.discs(0, tables.n_discs, disc_rows);
+  std::size_t outline_rows = 0;
+  for (const io::DiscRow& row : disc_rows) outline_rows += row.outline;
+  EXPECT_EQ(outline_rows, 12u);
+  EXPECT_EQ(tables.summary.n_open_cells, 1u);
+  EXPECT_EQ(tables.summary.n_outline_discs, 12u);
+  EXPECT_EQ(tables.summary.euler_expected, 2);
+  EXPECT_FALSE(tables.summary.periodic_x);
+  EXPECT_FALSE(tables.summary.wall_forces.has_value());
   for (std::size_t g = 0; g < p.discs.size(); ++g) {
     const DiscMeasures& disc = m.discs[g];
     const double distance = std::hypot(p.discs[g].x - 5, p.discs[g].y - 5);
@@ -200,6 +224,18 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
   EXPECT_LT(m.invariants.virial_sum_residual, 1e-12);
   EXPECT_LT(m.invariants.max_net_force_ratio, 1e-12);
   for (const WallContactEdge& w : d.walls.contacts) EXPECT_NEAR(w.force.norm(), fn, 1e-14);
+  // A wall cell's row lists its two discs (its touching points have no id).
+  const io::CellTablesSource tables = cell_tables_source(p, d);
+  std::vector<io::CellRow> rows(tables.n_cells);
+  tables.cells(0, tables.n_cells, rows);
+  for (const io::CellRow& row : rows)
+    if (row.kind == io::CellKind::wall) {
+      EXPECT_EQ(row.order, 4);
+      EXPECT_EQ(row.discs.size(), 2u);
+    }
+  EXPECT_EQ(tables.summary.n_wall_cells, static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(tables.summary.n_wall_contacts, static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(*tables.summary.wall_forces, source);
 
   const double wall_area = a * a / 2 + 5 * a * r / 6;
   const Eigen::Matrix2d wall_moment = Eigen::Vector2d(a * fn, (a / 2 + r) * fn).asDiagonal();

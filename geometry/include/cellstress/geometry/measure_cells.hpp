@@ -13,9 +13,9 @@
 //   wrapped into the box), area V^c of the polygon through the unwrapped
 //   vertices (disc centres, touching points, corners), both shape fits, both
 //   cell stresses; chosen_measures() gives the ones Options choose, with
-//   dtheta and tau/p. An open face of a packing with a bounded direction has
-//   no area, shape or stress (NaN); on the torus a face that is not a
-//   topological disc is measured as its walk gives it, and flagged;
+//   dtheta and tau/p. An open face has no area, shape or stress (NaN); on
+//   the torus a face that is not a topological disc is measured as its walk
+//   gives it, and flagged (contractible false);
 // - per disc: z (wall contacts counted), rattler and outline flags, area A^g
 //   (signed polygon of its contact points and the centres of the cells
 //   between them; NaN for a disc on an open face), A^g sigma^g = -sum l (x) f
@@ -41,18 +41,20 @@
 #include "cellstress/geometry/options.hpp"
 #include "cellstress/geometry/tensor_measures.hpp"
 #include "cellstress/geometry/walls.hpp"
+#include "cellstress/io/cell_tables.hpp"
 #include "cellstress/io/packing.hpp"
 #include "cellstress/mechanics/backbone.hpp"
 #include "cellstress/mechanics/box.hpp"
 
 namespace cellstress::geometry {
 
-// What closes a cell (METHOD.md section 8).
-enum class CellKind {
-  interior,  // disc-disc contacts only, a topological disc
-  wall,      // a topological disc whose walk meets a wall
-  open,      // not a topological disc: the outer face, or a face that does not close
-};
+// What closes a cell (METHOD.md section 8), as cells.csv writes it. In a
+// packing with a bounded direction: open where the face is not a
+// topological disc (the outer face, a face beyond a wall or a free outline
+// of a cylinder), wall where its walk meets a wall vertex, interior
+// otherwise. On the torus every face is interior (`contractible` flags those
+// that are not topological discs).
+using CellKind = io::CellKind;
 
 // Cell c is face c of Faces; its boundary walk (discs and images) is there.
 struct CellMeasures {
@@ -88,7 +90,7 @@ ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options,
 struct DiscMeasures {
   int z = 0;             // mechanics::Backbone::z
   bool rattler = true;
-  bool outline = false;  // on an open face of a packing with a bounded direction: no enclosed area
+  bool outline = false;  // on an open face: no enclosed area
   double area = 0;       // A^g; 0 for rattlers, NaN on the outline
   Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();  // -sum l (x) f = A^g sigma^g; 0 for rattlers
   double torque_residual = NAN;  // |sum l x f| / sum |l||f|; NaN for rattlers or no force
