@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <tuple>
 #include <string>
@@ -11,6 +14,7 @@
 
 #include "cellstress/geometry/analyse_packing.hpp"
 #include "cellstress/geometry/write_cell_tables.hpp"
+#include "cellstress/geometry/write_svg.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "lattices.hpp"
 
@@ -236,6 +240,14 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
   EXPECT_EQ(tables.summary.n_wall_cells, static_cast<std::size_t>(2 * nx));
   EXPECT_EQ(tables.summary.n_wall_contacts, static_cast<std::size_t>(2 * nx));
   EXPECT_EQ(*tables.summary.wall_forces, source);
+  // The picture draws the wall cells and the wall segments.
+  const std::string svg = (std::filesystem::temp_directory_path() / ("bounded_" + source + ".svg")).string();
+  write_svg(p, d, svg, SvgFill::order);
+  std::ifstream in(svg);
+  const std::string picture((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(picture.find("stroke=\"#1f5fbf\""), std::string::npos);
+  EXPECT_NE(picture.find("</svg>"), std::string::npos);
+  std::filesystem::remove(svg);
 
   const double wall_area = a * a / 2 + 5 * a * r / 6;
   const Eigen::Matrix2d wall_moment = Eigen::Vector2d(a * fn, (a / 2 + r) * fn).asDiagonal();
