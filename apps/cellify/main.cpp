@@ -74,17 +74,21 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
 int run(int argc, char** argv) {
   std::string input, folder, contacts, contact_columns = io::default_contact_columns, force_on = "i";
   std::string contact_law = "linear", cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
-  std::string gravity;
+  std::string gravity, wall_fixes;
   double kn = 0, gap_tolerance = 0, density = 0;
   int rattler_threshold = 2;
   po::options_description visible(
       "cellify FILE [options] -o OUTDIR\n"
-      "Cuts a packing (native file or LAMMPS atom dump) into cells; writes cells.csv, discs.csv,\n"
+      "Cuts a packing (native file, LAMMPS atom dump or CSV of discs) into cells; writes cells.csv, discs.csv,\n"
       "cell_neighbours.csv and summary.json into OUTDIR.\nOptions");
   visible.add_options()
       ("help,h", "this help")
       ("output,o", po::value(&folder), "output folder (created if missing)")
-      ("contacts", po::value(&contacts), "LAMMPS local dump of contacts, for a LAMMPS atom dump FILE")
+      ("contacts", po::value(&contacts),
+       "contacts of FILE: a LAMMPS local dump for a LAMMPS atom dump, a CSV of contacts for a CSV of discs")
+      ("wall-fixes", po::value(&wall_fixes),
+       "ID[,ID]: the fix wall/gran ids whose per-atom contacts (the fix's contacts keyword, f_ID[1..8]) the "
+       "LAMMPS atom dump holds: their wall forces are used instead of closing each disc's balance")
       ("contact-columns", po::value(&contact_columns),
        "i=COL,j=COL,fx=COL,fy=COL[,dx=COL,dy=COL]; a value may be a signed sum of columns")
       ("force-on", po::value(&force_on), "i|j: the atom the listed force acts on (default i)")
@@ -169,6 +173,12 @@ int run(int argc, char** argv) {
   read_options.contacts_path = contacts;
   read_options.contact_columns = contact_columns;
   read_options.force_on = pick<io::ForceOn>("force-on", force_on, {{"i", io::ForceOn::i}, {"j", io::ForceOn::j}});
+  for (std::size_t start = 0; start < wall_fixes.size();) {
+    const std::size_t comma = std::min(wall_fixes.find(',', start), wall_fixes.size());
+    if (comma == start) throw UsageError("--wall-fixes must be ID[,ID...], not '" + wall_fixes + "'");
+    read_options.wall_contact_fixes.push_back(wall_fixes.substr(start, comma - start));
+    start = comma + 1;
+  }
 
   const io::Packing packing = io::read_packing_file(input, read_options);
   const geometry::CellDecomposition decomposition = geometry::analyse_packing(packing, options);

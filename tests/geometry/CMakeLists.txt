@@ -12,6 +12,7 @@ add_executable(geometry_tests
   embedding_test.cpp
   tilted_box_test.cpp
   bounded_test.cpp
+  lammps_bounded_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE cellstress::geometry nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX GTest::gtest_main)
 target_compile_definitions(geometry_tests PRIVATE
