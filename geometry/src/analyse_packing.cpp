@@ -157,7 +157,7 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   progress.update(2, "rattlers");
 
   out.graph = plane_graph(packing, net, out.backbone, backbone_wall_edges, out.walls);
-  check_planarity(packing, out.graph.edges, out.graph.embedded, out.graph.wall_vertices);
+  check_planarity(packing, out.graph.edges, out.graph.edges_to_check(), out.graph.wall_vertices);
   progress.update(3, "planarity");
 
   out.embedding = build_embedding(packing.discs.size() + out.graph.wall_vertices.size(), out.graph.edges,

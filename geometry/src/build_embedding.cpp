@@ -1,6 +1,7 @@
 // The rotation system of the backbone: exact direction comparisons.
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "cellstress/geometry/embedding.hpp"
 #include "direction_order.hpp"
@@ -16,6 +17,9 @@ Embedding build_embedding(std::size_t n_discs, const std::vector<ContactEdge>& e
   em.source.resize(n_half);
   for (std::size_t k = 0; k < edge_ids.size(); ++k) {
     const ContactEdge& e = edges[edge_ids[k]];
+    if (e.i >= n_discs || e.j >= n_discs)
+      throw std::invalid_argument("build_embedding: an edge names vertex " + std::to_string(std::max(e.i, e.j)) +
+                                  " of " + std::to_string(n_discs));
     em.source[2 * k] = e.i;
     em.source[2 * k + 1] = e.j;
   }

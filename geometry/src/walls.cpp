@@ -10,6 +10,14 @@
 #include "cellstress/mechanics/overlap_force.hpp"
 
 namespace cellstress::geometry {
+
+std::vector<std::size_t> PlaneGraph::edges_to_check() const {
+  std::vector<std::size_t> out;
+  out.reserve(embedded.size());
+  for (const std::size_t edge : embedded)
+    if (!is_segment(edge)) out.push_back(edge);
+  return out;
+}
 namespace {
 
 const char* face_name(io::BoxFace face) {

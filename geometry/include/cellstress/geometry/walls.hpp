@@ -94,6 +94,14 @@ struct PlaneGraph {
   bool is_wall_vertex(std::size_t v) const { return v >= n_discs; }
   bool is_segment(std::size_t edge) const { return edge >= first_segment; }
   bool is_wall_edge(std::size_t edge) const { return edge >= first_wall_edge && edge < first_segment; }
+  // The embedded edges that the planarity check must test: all but the wall
+  // segments. A wall segment lies on the box's boundary and every other edge
+  // inside the box (disc centres are inside, the box is convex), meeting the
+  // boundary only at a touching point, which is a vertex of the wall's
+  // chain; consecutive vertices along one wall never overlap. Leaving them
+  // out matters: one long segment (a wall few discs touch) would widen the
+  // check's grid cells to its length and make the check quadratic.
+  std::vector<std::size_t> edges_to_check() const;
 };
 
 // wall_edges: BackboneWithWalls::wall_edges (indices into walls.contacts).
