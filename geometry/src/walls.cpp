@@ -58,7 +58,7 @@ WallContactEdge touching(const io::Packing& p, std::size_t disc, std::size_t wal
   c.disc = disc;
   c.wall = wall;
   c.point = centre(d) - d.r * inward_normal(face);
-  c.overlap = d.r - distance_from_wall(p.box, face, centre(d));
+  c.overlap = d.r - io::distance_inside(p.box, face, d.x, d.y);
   return c;
 }
 
@@ -192,16 +192,6 @@ Eigen::Vector2d inward_normal(io::BoxFace face) {
     case io::BoxFace::yhi: return {0, -1};
   }
   return {0, 0};
-}
-
-double distance_from_wall(const mechanics::Box& box, io::BoxFace face, const Eigen::Vector2d& point) {
-  switch (face) {
-    case io::BoxFace::xlo: return point.x();
-    case io::BoxFace::xhi: return box.lx() - point.x();
-    case io::BoxFace::ylo: return point.y();
-    case io::BoxFace::yhi: return box.ly() - point.y();
-  }
-  return 0;
 }
 
 WallContacts find_wall_contacts(const io::Packing& p, const ContactNetwork& net,

@@ -296,7 +296,7 @@ void attach_wall_contacts(const std::vector<WallContactRow>& rows, Packing& pack
   for (const WallContactRow& row : rows) {
     std::optional<std::size_t> wall;
     for (std::size_t w = 0; w < packing.walls.size(); ++w)
-      if (detail::distance_to_face(packing.box, packing.walls[w].face, row.px, row.py) <= tolerance) wall = w;
+      if (std::fabs(distance_inside(packing.box, packing.walls[w].face, row.px, row.py)) <= tolerance) wall = w;
     if (!wall)
       throw InputError(file, row.line,
                        "wall contact of atom " + std::to_string(packing.discs[row.disc].id) + " (fix " + *row.fix +

@@ -74,16 +74,6 @@ const char* face_name(BoxFace face) {
   return "?";
 }
 
-double distance_to_face(const mechanics::Box& box, BoxFace face, double x, double y) {
-  switch (face) {
-    case BoxFace::xlo: return std::fabs(x);
-    case BoxFace::xhi: return std::fabs(box.lx() - x);
-    case BoxFace::ylo: return std::fabs(y);
-    case BoxFace::yhi: return std::fabs(box.ly() - y);
-  }
-  return 0;
-}
-
 void check_discs_inside_bounded_box(const Packing& packing, const std::string& file) {
   const mechanics::Box& box = packing.box;
   auto has_wall = [&](BoxFace face) {
@@ -128,7 +118,7 @@ void check_walls(const Packing& packing, const std::string& file) {
   for (const WallContact& contact : packing.wall_contacts) {
     const Disc& disc = packing.discs[contact.disc];
     const BoxFace face = packing.walls[contact.wall].face;
-    const double distance = distance_to_face(box, face, disc.x, disc.y);
+    const double distance = std::fabs(distance_inside(box, face, disc.x, disc.y));
     if (!(distance <= disc.r * (1 + 1e-9))) {
       std::ostringstream what;
       what.precision(17);

@@ -37,10 +37,6 @@ void check_disc_sizes(const Packing& packing, const std::string& file);
 // it lies outside the box. Call before wrap_discs_into_box.
 void check_discs_inside_bounded_box(const Packing& packing, const std::string& file);
 
-// The distance from a point to the line of a face of the box (bounded
-// directions only: the face is the line x = 0, x = lx, y = 0 or y = ly).
-double distance_to_face(const mechanics::Box& box, BoxFace face, double x, double y);
-
 // Refuses a wall on a face of a periodic direction (at the wall's line), a
 // face given two walls, and a wall contact whose disc does not touch its
 // wall (centre farther than r from the wall's line, up to a relative 1e-9),

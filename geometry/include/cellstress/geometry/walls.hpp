@@ -66,10 +66,9 @@ struct WallContacts {
   std::size_t n_nonrepulsive_dropped = 0;  // listed or balancing wall forces that pull, left out
 };
 
-// The inward unit normal of a wall on `face`, and a point's distance from
-// the wall's line (positive inside the box).
+// The inward unit normal of a wall on `face` (its distance from a point:
+// io::distance_inside).
 Eigen::Vector2d inward_normal(io::BoxFace face);
-double distance_from_wall(const mechanics::Box& box, io::BoxFace face, const Eigen::Vector2d& point);
 
 WallContacts find_wall_contacts(const io::Packing& packing, const ContactNetwork& network,
                                 const std::vector<Eigen::Vector2d>& body, const Options& options);

@@ -91,6 +91,11 @@ struct Packing {
   std::vector<std::string> notes;
 };
 
+// The signed distance of the point (x, y) from the line of `face` (x = 0,
+// x = lx, y = 0 or y = ly), positive on the box's side: a wall's distance
+// to a disc centre, for the readers' checks and for geometry's wall contacts.
+double distance_inside(const mechanics::Box& box, BoxFace face, double x, double y);
+
 // The metadata value for key, or nullptr.
 const std::string* find_metadata(const Packing& packing, const std::string& key);
 
