@@ -190,6 +190,7 @@ Packing read_csv_discs(std::istream& in, const std::string& name) {
     packing.discs.push_back(disc);
   }
 
+  detail::check_radii_resolved(packing, name);
   std::array<double, 4> bounds{};  // xlo, xhi, ylo, yhi
   if (directives.box) {
     bounds = *directives.box;

@@ -388,6 +388,7 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
   add_walls_on_fixed_faces(header, packing);
   detail::check_discs_inside_bounded_box(packing, file);
   detail::wrap_discs_into_box(packing, file);
+  detail::check_radii_resolved(packing, file);
   detail::check_disc_sizes(packing, file);
   if (!wall_fixes.empty()) attach_wall_contacts(wall_rows, packing, file);
   detail::check_walls(packing, file);

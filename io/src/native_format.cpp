@@ -386,6 +386,7 @@ Packing read_native_packing(std::istream& in, const std::string& name) {
   detail::check_discs_inside_bounded_box(packing, name);
   detail::check_contact_images(packing, name);
   detail::wrap_discs_into_box(packing, name);
+  detail::check_radii_resolved(packing, name);
   detail::check_disc_sizes(packing, name);
   return packing;
 }

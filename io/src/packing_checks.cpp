@@ -64,6 +64,17 @@ void check_disc_sizes(const Packing& packing, const std::string& file) {
     }
 }
 
+void check_radii_resolved(const Packing& packing, const std::string& file) {
+  for (const Disc& disc : packing.discs)
+    if (!(disc.x - disc.r < disc.x && disc.x < disc.x + disc.r && disc.y - disc.r < disc.y && disc.y < disc.y + disc.r)) {
+      std::ostringstream what;
+      what.precision(17);
+      what << "disc " << disc.id << " has radius " << disc.r << ", below the precision of its coordinates (" << disc.x
+           << ", " << disc.y << ")";
+      throw InputError(file, disc.line, what.str());
+    }
+}
+
 const char* face_name(BoxFace face) {
   switch (face) {
     case BoxFace::xlo: return "xlo";

@@ -31,6 +31,13 @@ void wrap_discs_into_box(Packing& packing, const std::string& file);
 // first images (self-contacts).
 void check_disc_sizes(const Packing& packing, const std::string& file);
 
+// Refuses (InputError at the disc's line) a disc whose radius is lost in
+// the rounding of its coordinates (x + r == x or y + r == y): its overlaps,
+// its cell and the box a CSV of discs takes from its extent would all be
+// rounding noise. The CSV reader calls it before it takes the box from the
+// discs' extent, the others once the discs are wrapped into their box.
+void check_radii_resolved(const Packing& packing, const std::string& file);
+
 // Along each bounded direction, refuses (InputError at the disc's line) a
 // centre outside [0, l]: beyond a face with a wall the disc crosses the
 // wall (it overlaps it by more than its radius), beyond a face without one

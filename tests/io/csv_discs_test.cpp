@@ -165,6 +165,10 @@ TEST(CsvDiscsErrors, Rows) {
   expect_disc_error("id,x,y,r,mass\n1,1,1,1,-1\n", 2, "mass must be > 0");
   expect_disc_error("id,x,y,r\n1,1,1,1\n1,3,1,1\n", 3, "duplicate disc id 1 (first at line 2)");
   expect_disc_error("id,x,y,r\n", 0, "no discs, and no '# cellstress box' line");
+  // A radius lost in the rounding of its coordinates would leave a box of
+  // width 0 (found by fuzz_csv_discs).
+  expect_disc_error("id,x,y,r\n1,0.5,8.9e42,0.6\n", 2, "disc 1 has radius 0.59999999999999998, below the precision");
+  expect_disc_error("id,x,y,r\n1,1,1,1\n2,1e17,1,1\n", 3, "below the precision of its coordinates");
 }
 
 TEST(CsvDiscsErrors, ADiscOutsideTheGivenBoxOrCrossingAWall) {
