@@ -20,16 +20,6 @@ std::vector<std::size_t> PlaneGraph::edges_to_check() const {
 }
 namespace {
 
-const char* face_name(io::BoxFace face) {
-  switch (face) {
-    case io::BoxFace::xlo: return "xlo";
-    case io::BoxFace::xhi: return "xhi";
-    case io::BoxFace::ylo: return "ylo";
-    case io::BoxFace::yhi: return "yhi";
-  }
-  return "";
-}
-
 bool along_x(io::BoxFace face) { return face == io::BoxFace::ylo || face == io::BoxFace::yhi; }
 
 void check_walls(const io::Packing& p) {
@@ -38,12 +28,12 @@ void check_walls(const io::Packing& p) {
     const bool periodic = along_x(wall.face) ? p.box.periodic_y() : p.box.periodic_x();
     if (periodic)
       throw io::InputError(p.source, wall.line,
-                           std::string("a wall on the box face ") + face_name(wall.face) +
+                           std::string("a wall on the box face ") + io::face_name(wall.face) +
                                ", but the box is periodic across it");
     for (std::size_t v = 0; v < w; ++v)
       if (p.walls[v].face == wall.face)
         throw io::InputError(p.source, wall.line,
-                             std::string("a second wall on the box face ") + face_name(wall.face));
+                             std::string("a second wall on the box face ") + io::face_name(wall.face));
   }
 }
 
@@ -77,7 +67,7 @@ WallContacts listed_wall_contacts(const io::Packing& p, double tolerance) {
     if (-c.overlap > tolerance) {
       std::ostringstream what;
       what.precision(6);
-      what << "wall contact of disc " << disc_name(p, k.disc) << " with the wall on " << face_name(p.walls[k.wall].face)
+      what << "wall contact of disc " << disc_name(p, k.disc) << " with the wall on " << io::face_name(p.walls[k.wall].face)
            << ", but the disc is " << -c.overlap << " away from it, beyond the gap tolerance " << tolerance;
       throw io::InputError(file, k.line, what.str());
     }
@@ -97,7 +87,7 @@ WallContacts listed_wall_contacts(const io::Packing& p, double tolerance) {
       const WallContactEdge& second = out.contacts[std::max(order[a], order[a - 1])];
       throw io::InputError(file, second.line,
                            "wall contact of disc " + disc_name(p, second.disc) + " with the wall on " +
-                               face_name(p.walls[second.wall].face) + " is listed twice");
+                               io::face_name(p.walls[second.wall].face) + " is listed twice");
     }
   return out;
 }

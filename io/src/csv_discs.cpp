@@ -38,14 +38,6 @@ struct Directives {
 
 constexpr std::string_view directive_word = "cellstress";
 
-std::optional<BoxFace> face_named(std::string_view name) {
-  if (name == "xlo") return BoxFace::xlo;
-  if (name == "xhi") return BoxFace::xhi;
-  if (name == "ylo") return BoxFace::ylo;
-  if (name == "yhi") return BoxFace::yhi;
-  return std::nullopt;
-}
-
 // A comment line's text after '#': a directive when it starts with
 // "cellstress", otherwise nothing.
 void read_directive(const LineReader& reader, std::string_view comment, Directives& directives) {

@@ -3,7 +3,7 @@
 namespace cellstress::io {
 
 InputError::InputError(const std::string& file, long line, const std::string& message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
+    : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message),
       file_(file),
       line_(line),
       message_(message) {}

@@ -199,10 +199,7 @@ void read_contacts(LineReader& reader, std::string& line, const std::vector<std:
 }
 
 BoxFace parse_face(const LineReader& reader, std::string_view token, const std::string& what) {
-  const std::pair<const char*, BoxFace> faces[] = {
-      {"xlo", BoxFace::xlo}, {"xhi", BoxFace::xhi}, {"ylo", BoxFace::ylo}, {"yhi", BoxFace::yhi}};
-  for (const auto& [name, face] : faces)
-    if (token == name) return face;
+  if (const auto face = face_named(token)) return *face;
   reader.fail(what + ": " + quoted(token) + " is not a face (xlo, xhi, ylo or yhi)");
 }
 
@@ -228,14 +225,14 @@ void read_wall_contacts(LineReader& reader, std::string& line, const std::vector
     std::size_t wall = 0;
     while (wall < packing.walls.size() && packing.walls[wall].face != face) ++wall;
     if (wall == packing.walls.size())
-      reader.fail("wall contact of disc " + std::to_string(id) + " with face " + detail::face_name(face) +
+      reader.fail("wall contact of disc " + std::to_string(id) + " with face " + face_name(face) +
                   ", which has no wall (see the 'walls' line)");
     contact.wall = wall;
     contact.fx = detail::parse_real(reader, fields[at[w_fx]], "wall contact fx");
     contact.fy = detail::parse_real(reader, fields[at[w_fy]], "wall contact fy");
     auto [earlier, inserted] = line_of_contact.emplace(contact.disc * 4 + wall, contact.line);
     if (!inserted)
-      reader.fail("wall contact of disc " + std::to_string(id) + " with the wall at " + detail::face_name(face) +
+      reader.fail("wall contact of disc " + std::to_string(id) + " with the wall at " + face_name(face) +
                   " is listed twice (first at line " + std::to_string(earlier->second) + ")");
     packing.wall_contacts.push_back(contact);
   }
@@ -497,7 +494,7 @@ void write_native_packing(const Packing& packing, std::ostream& out) {
     }
     if (!packing.walls.empty()) {
       out << "walls";
-      for (const Wall& wall : packing.walls) out << ' ' << detail::face_name(wall.face);
+      for (const Wall& wall : packing.walls) out << ' ' << face_name(wall.face);
       out << '\n';
     }
   }
@@ -528,7 +525,7 @@ void write_native_packing(const Packing& packing, std::ostream& out) {
   if (packing.has_wall_forces || !packing.wall_contacts.empty()) {
     out << "wall-contacts " << packing.wall_contacts.size() << " id face fx fy\n";
     for (const WallContact& c : packing.wall_contacts) {
-      out << packing.discs[c.disc].id << ' ' << detail::face_name(packing.walls[c.wall].face) << ' ';
+      out << packing.discs[c.disc].id << ' ' << face_name(packing.walls[c.wall].face) << ' ';
       row.real(c.fx).real(c.fy).end_row();
     }
   }

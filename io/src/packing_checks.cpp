@@ -7,6 +7,7 @@
 #include <tuple>
 #include <vector>
 
+#include "cellstress/io/check_packing.hpp"
 #include "cellstress/io/input_error.hpp"
 
 namespace cellstress::io::detail {
@@ -73,16 +74,6 @@ void check_radii_resolved(const Packing& packing, const std::string& file) {
            << ", " << disc.y << ")";
       throw InputError(file, disc.line, what.str());
     }
-}
-
-const char* face_name(BoxFace face) {
-  switch (face) {
-    case BoxFace::xlo: return "xlo";
-    case BoxFace::xhi: return "xhi";
-    case BoxFace::ylo: return "ylo";
-    case BoxFace::yhi: return "yhi";
-  }
-  return "?";
 }
 
 void check_discs_inside_bounded_box(const Packing& packing, const std::string& file) {
@@ -189,3 +180,24 @@ std::string describe_contact(const Packing& packing, const Contact& contact) {
 }
 
 }  // namespace cellstress::io::detail
+
+namespace cellstress::io {
+
+void check_packing(const Packing& packing, const std::string& name) {
+  if (!packing.body_forces.empty() && packing.body_forces.size() != packing.discs.size())
+    throw InputError(name, std::to_string(packing.body_forces.size()) + " body forces for " +
+                               std::to_string(packing.discs.size()) + " discs: give one per disc, or none");
+  for (const WallContact& contact : packing.wall_contacts)
+    if (contact.disc >= packing.discs.size() || contact.wall >= packing.walls.size())
+      throw InputError(name, contact.line, "a wall contact names a disc or a wall that does not exist");
+  for (const Contact& contact : packing.contacts)
+    if (contact.i >= packing.discs.size() || contact.j >= packing.discs.size())
+      throw InputError(name, contact.line, "a contact names a disc that does not exist");
+  detail::check_walls(packing, name);
+  detail::check_discs_inside_bounded_box(packing, name);
+  detail::check_contact_images(packing, name);
+  detail::check_radii_resolved(packing, name);
+  detail::check_disc_sizes(packing, name);
+}
+
+}  // namespace cellstress::io

@@ -54,9 +54,6 @@ void check_walls(const Packing& packing, const std::string& file);
 // the contact's line.
 void check_contact_images(const Packing& packing, const std::string& file);
 
-// "xlo", "xhi", "ylo", "yhi".
-const char* face_name(BoxFace face);
-
 // The first contact of `contacts` (in list order) that repeats an earlier
 // one, as (earlier index, later index); a contact and its mirror
 // (j, i, -s) are the same contact. Buckets the contacts by disc: linear

@@ -25,36 +25,51 @@ __all__ = ["Packing", "InputError", "read_packing", "cellify", "read_cell_tables
 version = _cellstress.version
 default_contact_columns = _cellstress.default_contact_columns  # cellify's --contact-columns default
 
-Packing.__doc__ = """A periodic packing of discs (the data model of data/FORMATS.md).
+Packing.__doc__ = """A packing of discs (the data model of data/FORMATS.md).
 
 Packing(x, y, r, box, *, ids=None, contacts=None, images=None, forces=None,
-        metadata={}, name="arrays")
+        periodic=(True, True), walls=(), masses=None, body_forces=None,
+        wall_contacts=None, wall_forces=None, metadata={}, name="arrays")
 
 x, y, r: one entry per disc (any array-like of numbers, converted to float64);
-box: (lx, ly), the box [0, lx) x [0, ly), periodic in both directions.
+box: (lx, ly), or (lx, ly, xy) for a tilted box (box vectors (lx, 0) and
+(xy, ly), xy a length as in LAMMPS). periodic: (x, y), which directions are
+periodic; along a bounded one the box is [0, l] and every centre must lie in
+it. walls: faces ("xlo", "xhi", "ylo", "yhi") of bounded directions that
+carry a flat wall. masses: one per disc (for gravity); body_forces: (N, 2),
+a force on each disc's centre. wall_contacts: (K, 2) (disc index, index into
+walls) with wall_forces (K, 2), the wall's force on the disc; without them
+the analysis finds the wall contacts and their forces (docs/geometry.md).
 ids: distinct integer ids (default 0..N-1). contacts: (M, 2) disc indices
 (i, j) into these arrays; images: (M, 2) image shift of j (default (0, 0));
 forces: (M, 2) total force on i from j. Without forces the analysis takes
-contacts from overlaps. Without contacts, centres outside the box are
-wrapped in (a note says how many); with contacts they must lie in the box.
-Raises ValueError for wrong lengths or shapes, non-finite numbers, radii
-<= 0, repeated ids, contacts naming a disc that does not exist or a disc
-with itself at image (0, 0).
+contacts from overlaps. Without contacts, centres outside the box along a
+periodic direction are wrapped in (a note says how many); with contacts
+they must lie in the box.
+Raises ValueError for wrong lengths or shapes, non-finite numbers, radii or
+masses <= 0, repeated ids, contacts naming a disc that does not exist or a
+disc with itself at image (0, 0), an unknown face; InputError (a ValueError)
+for what a packing file's reader refuses: a wall on a periodic face, a
+centre outside a bounded direction, a contact image along it, a wall
+contact on a disc that does not touch its wall.
 
 Attributes (read-only numpy views into the packing, no copies): x, y, r, ids,
-vx, vy, omega, contacts, images, forces; box, has_forces, source, metadata,
-notes. write(path) saves it in the native format.
+vx, vy, omega, masses, contacts, images, forces, body_forces, wall_contacts,
+wall_forces; box (lx, ly), tilt, periodic, walls, has_forces, source,
+metadata, notes. write(path) saves it in the native format.
 """
 
 
-def read_packing(path, *, contacts=None, contact_columns=default_contact_columns, force_on="i"):
-    """Reads a packing file, every format cellify reads: a native packing, or a
-    LAMMPS atom dump (its last snapshot), with its contacts from the local
-    dump `contacts`. contact_columns and force_on are cellify's
-    --contact-columns and --force-on. Raises InputError naming the file and
-    line."""
+def read_packing(path, *, contacts=None, contact_columns=default_contact_columns, force_on="i", wall_fixes=()):
+    """Reads a packing file, every format cellify reads: a native packing, a
+    LAMMPS atom dump (its last snapshot), or a CSV of discs, with its contacts
+    from `contacts` (a LAMMPS local dump or a CSV of contacts).
+    contact_columns, force_on and wall_fixes are cellify's --contact-columns,
+    --force-on and --wall-fixes (the IDs of the `fix wall/gran ... contacts`
+    whose per-atom wall forces the atom dump carries). Raises InputError
+    naming the file and line."""
     return _cellstress.read_packing(str(path), contacts=None if contacts is None else str(contacts),
-                                    contact_columns=contact_columns, force_on=force_on)
+                                    contact_columns=contact_columns, force_on=force_on, wall_fixes=list(wall_fixes))
 
 
 class Table:
@@ -122,7 +137,7 @@ class CellifyResult:
                 f"z = {self.summary['z_mean']:.4f}>")
 
 
-def cellify(packing, *, kn=None, contact_law=None, accept_unbalanced=False, gap_tolerance=None, rattler_threshold=2, cell_stress="discs",
+def cellify(packing, *, kn=None, contact_law=None, gravity=None, density=None, accept_unbalanced=False, gap_tolerance=None, rattler_threshold=2, cell_stress="discs",
             disc_weighting="distinct", cell_shape="centres", output=None, svg=None, svg_fill="order",
             progress=False):
     """Cuts a packing into cells (the program cellify, in memory).
@@ -131,7 +146,8 @@ def cellify(packing, *, kn=None, contact_law=None, accept_unbalanced=False, gap_
     The options are the program's, with dashes as underscores, and the same
     defaults: kn (contacts from overlaps with this stiffness; a packing of
     positions only needs it, or a `kn` metadata record), contact_law
-    ("linear"|"hertz", with kn), accept_unbalanced (listed forces that leave
+    ("linear"|"hertz", with kn), gravity ((gx, gy): each disc carries m g,
+    m its mass or density * pi r^2), accept_unbalanced (listed forces that leave
     discs unbalanced, recorded in the summary), gap_tolerance (default 1e-3
     mean radii), rattler_threshold, cell_stress
     ("discs"|"boundary"), disc_weighting ("distinct"|"occurrence"),
@@ -141,7 +157,9 @@ def cellify(packing, *, kn=None, contact_law=None, accept_unbalanced=False, gap_
     ValueError) for what the program rejects, with its message."""
     if not isinstance(packing, Packing):
         packing = read_packing(packing)
-    tables = _cellstress.cellify(packing, kn=kn, contact_law=contact_law, accept_unbalanced=accept_unbalanced,
+    tables = _cellstress.cellify(packing, kn=kn, contact_law=contact_law,
+                                 gravity=None if gravity is None else tuple(gravity), density=density,
+                                 accept_unbalanced=accept_unbalanced,
                                  gap_tolerance=gap_tolerance, rattler_threshold=rattler_threshold,
                                  cell_stress=cell_stress, disc_weighting=disc_weighting, cell_shape=cell_shape,
                                  output=None if output is None else str(output), svg=None if svg is None else str(svg),

@@ -36,6 +36,7 @@
 #include "cellstress/geometry/write_cell_tables.hpp"
 #include "cellstress/geometry/write_svg.hpp"
 #include "cellstress/io/cell_tables.hpp"
+#include "cellstress/io/check_packing.hpp"
 #include "cellstress/io/input_error.hpp"
 #include "cellstress/io/native_format.hpp"
 #include "cellstress/io/output_folder.hpp"
@@ -111,34 +112,54 @@ Doubles per_disc(const char* name, const Doubles& values, py::ssize_t n) {
   return values;
 }
 
-// `name` as an (m, 2) array.
+// `name` as an (m, 2) array, one row per `row` (contact, disc, ...); m < 0
+// takes any number of rows.
 template <class Array>
-Array per_contact(const char* name, const Array& values, py::ssize_t m) {
-  if (values.ndim() != 2 || values.shape(0) != m || values.shape(1) != 2)
+Array rows_of_two(const char* name, const Array& values, py::ssize_t m, const char* row) {
+  if (values.ndim() != 2 || (m >= 0 && values.shape(0) != m) || values.shape(1) != 2)
     throw py::value_error(std::string("Packing: ") + name + " must be an array of shape (" +
-                          (m >= 0 ? std::to_string(m) : std::string("M")) +
-                          ", 2), one row per contact, got shape " + shape_text(values));
+                          (m >= 0 ? std::to_string(m) : std::string("M")) + ", 2), one row per " + row +
+                          ", got shape " + shape_text(values));
   return values;
 }
 
 // ---------------------------------------------------------------- packings
 
+// The face of a wall from its name, as the native format and the CSV of
+// discs spell it.
+io::BoxFace face_named(const std::string& name) {
+  return pick<io::BoxFace>("walls", name,
+                           {{"xlo", io::BoxFace::xlo}, {"xhi", io::BoxFace::xhi}, {"ylo", io::BoxFace::ylo}, {"yhi", io::BoxFace::yhi}});
+}
+
 io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const Doubles& r_in,
-                                std::pair<double, double> box, const std::optional<Integers>& ids_in,
+                                const std::vector<double>& box, const std::optional<Integers>& ids_in,
                                 const std::optional<Integers>& contacts_in, const std::optional<Integers>& images_in,
-                                const std::optional<Doubles>& forces_in,
+                                const std::optional<Doubles>& forces_in, std::pair<bool, bool> periodic,
+                                const std::vector<std::string>& walls, const std::optional<Doubles>& masses_in,
+                                const std::optional<Doubles>& body_forces_in,
+                                const std::optional<Integers>& wall_contacts_in,
+                                const std::optional<Doubles>& wall_forces_in,
                                 const std::map<std::string, std::string>& metadata, const std::string& name) {
   if (x_in.ndim() != 1) throw py::value_error("Packing: x must be a 1-D array, one entry per disc");
   const py::ssize_t n = x_in.shape(0);
   if (n == 0) throw py::value_error("Packing: no discs (x is empty)");
   const Doubles x = per_disc("x", x_in, n), y = per_disc("y", y_in, n), r = per_disc("r", r_in, n);
-  const auto [lx, ly] = box;
-  if (!(lx > 0 && ly > 0 && std::isfinite(lx) && std::isfinite(ly)))
-    throw py::value_error("Packing: the box lengths must be positive and finite, got (" + std::to_string(lx) + ", " +
-                          std::to_string(ly) + ")");
+  if (box.size() != 2 && box.size() != 3)
+    throw py::value_error("Packing: box must be (lx, ly) or (lx, ly, xy), got " + std::to_string(box.size()) +
+                          " numbers");
+  const double lx = box[0], ly = box[1], xy = box.size() == 3 ? box[2] : 0.0;
+  if (!(lx > 0 && ly > 0 && std::isfinite(lx) && std::isfinite(ly) && std::isfinite(xy)))
+    throw py::value_error("Packing: the box lengths must be positive and finite and the tilt finite, got (" +
+                          std::to_string(lx) + ", " + std::to_string(ly) + ", " + std::to_string(xy) + ")");
   io::Packing p;
   p.source = name;
-  p.box = mechanics::Box(lx, ly);
+  try {
+    p.box = mechanics::Box(lx, ly, xy, periodic.first, periodic.second);
+  } catch (const std::invalid_argument& error) {
+    throw py::value_error(std::string("Packing: ") + error.what());
+  }
+  for (const std::string& face : walls) p.walls.push_back({face_named(face), 0});
   p.discs.resize(static_cast<std::size_t>(n));
   std::unordered_set<std::int64_t> seen_ids;
   if (ids_in) {
@@ -146,6 +167,8 @@ io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const 
       throw py::value_error("Packing: ids must be a 1-D array of one entry per disc (" + std::to_string(n) + ")");
     seen_ids.reserve(static_cast<std::size_t>(n));
   }
+  std::optional<Doubles> masses;
+  if (masses_in) masses = per_disc("masses", *masses_in, n);
   for (py::ssize_t k = 0; k < n; ++k) {
     io::Disc& d = p.discs[static_cast<std::size_t>(k)];
     d.id = ids_in ? ids_in->at(k) : k;
@@ -156,17 +179,31 @@ io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const 
     d.r = r.at(k);
     if (!(d.r > 0))
       throw py::value_error("Packing: r[" + std::to_string(k) + "] = " + std::to_string(d.r) + " is not positive");
+    if (masses) {
+      d.mass = masses->at(k);
+      if (!(d.mass > 0))
+        throw py::value_error("Packing: masses[" + std::to_string(k) + "] = " + std::to_string(d.mass) +
+                              " is not positive");
+    }
+  }
+  if (body_forces_in) {
+    const Doubles body = rows_of_two("body_forces", *body_forces_in, n, "disc");
+    for (py::ssize_t k = 0; k < n; ++k) {
+      if (!(std::isfinite(body.at(k, 0)) && std::isfinite(body.at(k, 1))))
+        throw py::value_error("Packing: body_forces[" + std::to_string(k) + "] is not finite");
+      p.body_forces.push_back({body.at(k, 0), body.at(k, 1)});
+    }
   }
   const bool has_contacts = contacts_in.has_value();
   if (!has_contacts && (images_in || forces_in))
     throw py::value_error("Packing: images and forces describe contacts: give contacts too");
   if (has_contacts) {
     const py::ssize_t m = contacts_in->ndim() == 2 ? contacts_in->shape(0) : -1;
-    const Integers contacts = per_contact("contacts", *contacts_in, m);
+    const Integers contacts = rows_of_two("contacts", *contacts_in, m, "contact");
     std::optional<Integers> images;
-    if (images_in) images = per_contact("images", *images_in, m);
+    if (images_in) images = rows_of_two("images", *images_in, m, "contact");
     std::optional<Doubles> forces;
-    if (forces_in) forces = per_contact("forces", *forces_in, m);
+    if (forces_in) forces = rows_of_two("forces", *forces_in, m, "contact");
     p.contacts.resize(static_cast<std::size_t>(m));
     for (py::ssize_t c = 0; c < m; ++c) {
       io::Contact& k = p.contacts[static_cast<std::size_t>(c)];
@@ -192,23 +229,45 @@ io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const 
     }
     p.has_forces = forces.has_value();
   }
-  // Centres into the box: with contacts, moving a disc would change their
-  // images, so the caller wraps (and shifts the images); without, the one wrap.
-  const mechanics::Box periodic(lx, ly);
+  if (!wall_contacts_in && wall_forces_in) throw py::value_error("Packing: wall_forces need wall_contacts");
+  if (wall_contacts_in) {
+    if (!wall_forces_in)
+      throw py::value_error("Packing: wall_contacts need wall_forces (without both, the analysis finds the wall "
+                            "contacts and their forces itself)");
+    const py::ssize_t m = wall_contacts_in->ndim() == 2 ? wall_contacts_in->shape(0) : -1;
+    const Integers wall_contacts = rows_of_two("wall_contacts", *wall_contacts_in, m, "wall contact");
+    const Doubles wall_forces = rows_of_two("wall_forces", *wall_forces_in, m, "wall contact");
+    for (py::ssize_t c = 0; c < m; ++c) {
+      const std::int64_t disc = wall_contacts.at(c, 0), wall = wall_contacts.at(c, 1);
+      if (disc < 0 || disc >= n || wall < 0 || wall >= static_cast<std::int64_t>(p.walls.size()))
+        throw py::value_error("Packing: wall contact " + std::to_string(c) + " joins disc " + std::to_string(disc) +
+                              " to wall " + std::to_string(wall) + ", but there are " + std::to_string(n) +
+                              " discs and " + std::to_string(p.walls.size()) + " walls");
+      const double fx = wall_forces.at(c, 0), fy = wall_forces.at(c, 1);
+      if (!(std::isfinite(fx) && std::isfinite(fy)))
+        throw py::value_error("Packing: wall_forces[" + std::to_string(c) + "] is not finite");
+      p.wall_contacts.push_back({static_cast<std::size_t>(disc), static_cast<std::size_t>(wall), fx, fy, 0});
+    }
+    p.has_wall_forces = true;
+  }
+  // Centres into the box along its periodic directions: with contacts,
+  // moving a disc would change their images, so the caller wraps (and
+  // shifts the images); without, the one wrap.
   std::size_t wrapped = 0;
   for (std::size_t k = 0; k < p.discs.size(); ++k) {
     io::Disc& d = p.discs[k];
-    if (d.x >= 0 && d.x < lx && d.y >= 0 && d.y < ly) continue;
+    const mechanics::WrappedPoint w = p.box.wrap(d.x, d.y);
+    if (w.image == mechanics::Image{}) continue;
     if (has_contacts)
       throw py::value_error("Packing: disc " + std::to_string(k) + " at (" + std::to_string(d.x) + ", " +
-                            std::to_string(d.y) + ") lies outside the box [0, lx) x [0, ly); with contacts, "
+                            std::to_string(d.y) + ") lies outside the box along a periodic direction; with contacts, "
                             "wrap the centres yourself and shift the contacts' images to match");
-    const mechanics::WrappedPoint w = periodic.wrap(d.x, d.y);
     d.x = w.position.x;
     d.y = w.position.y;
     ++wrapped;
   }
   if (wrapped > 0) p.notes.push_back(std::to_string(wrapped) + " discs wrapped into the box");
+  io::check_packing(p, name);
   for (const auto& [key, value] : metadata) p.metadata.emplace_back(key, value);
   return p;
 }
@@ -243,6 +302,7 @@ std::vector<Row> fill_rows(std::size_t n, const io::RowSource<Row>& source) {
 }
 
 CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, const std::optional<std::string>& contact_law,
+                         const std::optional<std::pair<double, double>>& gravity, std::optional<double> density,
                          bool accept_unbalanced, std::optional<double> gap_tolerance, int rattler_threshold, const std::string& cell_stress, const std::string& disc_weighting,
                          const std::string& cell_shape, const std::optional<std::string>& output,
                          const std::optional<std::string>& svg, const std::string& svg_fill, bool progress) {
@@ -257,6 +317,16 @@ CellTablesHolder cellify(const io::Packing& packing, std::optional<double> kn, c
     if (!kn) throw py::value_error("contact_law needs kn, its stiffness");
     options.contact_law = pick<mechanics::OverlapLaw>(
         "contact_law", *contact_law, {{"linear", mechanics::OverlapLaw::linear}, {"hertz", mechanics::OverlapLaw::hertz}});
+  }
+  if (gravity) {
+    if (!(std::isfinite(gravity->first) && std::isfinite(gravity->second)))
+      throw py::value_error("gravity must be two finite numbers (gx, gy)");
+    options.gravity = mechanics::Vector2{gravity->first, gravity->second};
+  }
+  if (density) {
+    if (!(*density > 0 && std::isfinite(*density))) throw py::value_error("density must be positive");
+    if (!gravity) throw py::value_error("density gives masses for gravity, which is not given");
+    options.density = *density;
   }
   options.accept_unbalanced = accept_unbalanced;
   if (gap_tolerance) {
@@ -787,10 +857,33 @@ PYBIND11_MODULE(_cellstress, m) {
   py::class_<io::Packing>(m, "Packing")
       .def(py::init(&packing_from_arrays), py::arg("x"), py::arg("y"), py::arg("r"), py::arg("box"), py::kw_only(),
            py::arg("ids") = py::none(), py::arg("contacts") = py::none(), py::arg("images") = py::none(),
-           py::arg("forces") = py::none(), py::arg("metadata") = std::map<std::string, std::string>{},
+           py::arg("forces") = py::none(), py::arg("periodic") = std::make_pair(true, true),
+           py::arg("walls") = std::vector<std::string>{}, py::arg("masses") = py::none(),
+           py::arg("body_forces") = py::none(), py::arg("wall_contacts") = py::none(),
+           py::arg("wall_forces") = py::none(), py::arg("metadata") = std::map<std::string, std::string>{},
            py::arg("name") = "arrays")
       .def("__len__", [](const io::Packing& p) { return p.discs.size(); })
       .def_property_readonly("box", [](const io::Packing& p) { return std::make_pair(p.box.lx(), p.box.ly()); })
+      .def_property_readonly("tilt", [](const io::Packing& p) { return p.box.xy(); })
+      .def_property_readonly("periodic", [](const io::Packing& p) { return std::make_pair(p.box.periodic_x(), p.box.periodic_y()); })
+      .def_property_readonly("walls", [](const io::Packing& p) {
+        std::vector<std::string> faces;
+        for (const io::Wall& wall : p.walls) faces.push_back(face_name(wall.face));
+        return faces;
+      })
+      .def_property_readonly("masses", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::mass, self); })
+      .def_property_readonly("body_forces", [](py::object self) {
+        const auto& b = self.cast<const io::Packing&>().body_forces;
+        return pair_view<double>(b, b.empty() ? nullptr : &b.front().x, self);
+      })
+      .def_property_readonly("wall_contacts", [](py::object self) {
+        const auto& c = self.cast<const io::Packing&>().wall_contacts;
+        return pair_view<std::int64_t>(c, c.empty() ? nullptr : &c.front().disc, self);
+      })
+      .def_property_readonly("wall_forces", [](py::object self) {
+        const auto& c = self.cast<const io::Packing&>().wall_contacts;
+        return pair_view<double>(c, c.empty() ? nullptr : &c.front().fx, self);
+      })
       .def_property_readonly("ids", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::id, self); })
       .def_property_readonly("x", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::x, self); })
       .def_property_readonly("y", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::y, self); })
@@ -827,16 +920,18 @@ PYBIND11_MODULE(_cellstress, m) {
   m.def(
       "read_packing",
       [](const std::string& path, const std::optional<std::string>& contacts, const std::string& contact_columns,
-         const std::string& force_on) {
+         const std::string& force_on, const std::vector<std::string>& wall_fixes) {
         io::ReadOptions options;
         options.contacts_path = contacts.value_or("");
+        options.wall_contact_fixes = wall_fixes;
         options.contact_columns = contact_columns;
         options.force_on = pick<io::ForceOn>("force_on", force_on, {{"i", io::ForceOn::i}, {"j", io::ForceOn::j}});
         py::gil_scoped_release release;
         return io::read_packing_file(path, options);
       },
       py::arg("path"), py::kw_only(), py::arg("contacts") = py::none(),
-      py::arg("contact_columns") = io::default_contact_columns, py::arg("force_on") = "i");
+      py::arg("contact_columns") = io::default_contact_columns, py::arg("force_on") = "i",
+      py::arg("wall_fixes") = std::vector<std::string>{});
 
   py::class_<CellTablesHolder>(m, "CellTables")
       .def("cell_columns", &cell_columns)
@@ -852,7 +947,8 @@ PYBIND11_MODULE(_cellstress, m) {
   }, py::arg("folder"));
 
   m.def("cellify", &cellify, py::arg("packing"), py::kw_only(), py::arg("kn") = py::none(),
-        py::arg("contact_law") = py::none(), py::arg("accept_unbalanced") = false, py::arg("gap_tolerance") = py::none(), py::arg("rattler_threshold") = geometry::Options{}.rattler_threshold,
+        py::arg("contact_law") = py::none(), py::arg("gravity") = py::none(), py::arg("density") = py::none(),
+        py::arg("accept_unbalanced") = false, py::arg("gap_tolerance") = py::none(), py::arg("rattler_threshold") = geometry::Options{}.rattler_threshold,
         py::arg("cell_stress") = "discs", py::arg("disc_weighting") = "distinct", py::arg("cell_shape") = "centres",
         py::arg("output") = py::none(), py::arg("svg") = py::none(), py::arg("svg_fill") = "order",
         py::arg("progress") = false);

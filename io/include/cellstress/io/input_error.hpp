@@ -1,6 +1,7 @@
 #pragma once
 // InputError: bad input, located. what() reads "FILE:LINE: MESSAGE" (or
-// "FILE: MESSAGE" when no line applies), so that every program can print it
+// "FILE: MESSAGE" when no line applies: line 0, as for a packing made in
+// memory), so that every program can print it
 // as it is and exit non-zero.
 
 #include <stdexcept>

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -95,6 +96,11 @@ struct Packing {
 // x = lx, y = 0 or y = ly), positive on the box's side: a wall's distance
 // to a disc centre, for the readers' checks and for geometry's wall contacts.
 double distance_inside(const mechanics::Box& box, BoxFace face, double x, double y);
+
+// "xlo", "xhi", "ylo", "yhi": a face's name in every format and message.
+const char* face_name(BoxFace face);
+// The face of that name, or nullopt.
+std::optional<BoxFace> face_named(std::string_view name);
 
 // The metadata value for key, or nullptr.
 const std::string* find_metadata(const Packing& packing, const std::string& key);
