@@ -74,7 +74,7 @@ void print_summary(const io::Packing& p, const geometry::CellDecomposition& d, c
 int run(int argc, char** argv) {
   std::string input, folder, contacts, contact_columns = io::default_contact_columns, force_on = "i";
   std::string contact_law = "linear", cell_stress = "discs", cell_shape = "centres", disc_weighting = "distinct", svg, svg_fill = "order";
-  std::string gravity, wall_fixes;
+  std::string gravity, wall_fixes, fixed_faces = "wall";
   double kn = 0, gap_tolerance = 0, density = 0;
   int rattler_threshold = 2;
   po::options_description visible(
@@ -89,6 +89,9 @@ int run(int argc, char** argv) {
       ("wall-fixes", po::value(&wall_fixes),
        "ID[,ID]: the fix wall/gran ids whose per-atom contacts (the fix's contacts keyword, f_ID[1..8]) the "
        "LAMMPS atom dump holds: their wall forces are used instead of closing each disc's balance")
+      ("fixed-faces", po::value(&fixed_faces),
+       "wall|open: a LAMMPS box face with boundary flag f carries a flat wall (default: where fix wall/gran "
+       "walls sit) or is open (a run with no wall there)")
       ("contact-columns", po::value(&contact_columns),
        "i=COL,j=COL,fx=COL,fy=COL[,dx=COL,dy=COL]; a value may be a signed sum of columns")
       ("force-on", po::value(&force_on), "i|j: the atom the listed force acts on (default i)")
@@ -173,6 +176,8 @@ int run(int argc, char** argv) {
   read_options.contacts_path = contacts;
   read_options.contact_columns = contact_columns;
   read_options.force_on = pick<io::ForceOn>("force-on", force_on, {{"i", io::ForceOn::i}, {"j", io::ForceOn::j}});
+  read_options.fixed_faces =
+      pick<io::FixedFaces>("fixed-faces", fixed_faces, {{"wall", io::FixedFaces::walls}, {"open", io::FixedFaces::open}});
   for (std::size_t start = 0; start < wall_fixes.size();) {
     const std::size_t comma = std::min(wall_fixes.find(',', start), wall_fixes.size());
     if (comma == start) throw UsageError("--wall-fixes must be ID[,ID...], not '" + wall_fixes + "'");

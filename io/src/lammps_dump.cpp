@@ -308,7 +308,7 @@ void attach_wall_contacts(const std::vector<WallContactRow>& rows, Packing& pack
 }
 
 Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, const std::string& file,
-                           const std::vector<std::string>& wall_contact_fixes) {
+                           const std::vector<std::string>& wall_contact_fixes, FixedFaces fixed_faces) {
   const CoordinateColumn x_column = find_coordinate(header, "x", file);
   const CoordinateColumn y_column = find_coordinate(header, "y", file);
   const auto id_column = find_column(header, "id");
@@ -320,6 +320,9 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
   const auto vx_column = find_column(header, "vx"), vy_column = find_column(header, "vy");
   const auto omega_column = find_column(header, "omegaz");
   const auto mass_column = find_column(header, "mass");
+  if (fixed_faces == FixedFaces::open && !wall_contact_fixes.empty())
+    throw InputError(file, "wall contacts of fix " + wall_contact_fixes.front() +
+                               " asked for, but the f faces are read as open: there is no wall for them to touch");
   std::vector<WallFixColumns> wall_fixes;
   for (const std::string& fix : wall_contact_fixes) wall_fixes.push_back(find_wall_fix_columns(header, fix, file));
 
@@ -385,7 +388,7 @@ Packing read_atom_snapshot(DumpSnapshots& dump, const SnapshotHeader& header, co
   } catch (const std::invalid_argument& error) {
     throw InputError(file, header.box_line, error.what());
   }
-  add_walls_on_fixed_faces(header, packing);
+  if (fixed_faces == FixedFaces::walls) add_walls_on_fixed_faces(header, packing);
   detail::check_discs_inside_bounded_box(packing, file);
   detail::wrap_discs_into_box(packing, file);
   detail::check_radii_resolved(packing, file);
@@ -634,13 +637,13 @@ ContactColumns parse_contact_columns(const std::string& spec) {
 }
 
 Packing read_lammps_atom_dump(std::istream& in, const std::string& name,
-                              const std::vector<std::string>& wall_contact_fixes) {
+                              const std::vector<std::string>& wall_contact_fixes, FixedFaces fixed_faces) {
   DumpSnapshots dump(in, name, DumpKind::atoms);
   SnapshotHeader header;
   Packing last;
   std::size_t snapshots = 0;
   while (dump.next_header(header)) {
-    last = read_atom_snapshot(dump, header, name, wall_contact_fixes);
+    last = read_atom_snapshot(dump, header, name, wall_contact_fixes, fixed_faces);
     ++snapshots;
   }
   if (snapshots == 0) throw InputError(name, "empty file: no snapshot (expected 'ITEM: TIMESTEP')");

@@ -107,7 +107,7 @@ Packing read_packing_file(const std::string& path, const ReadOptions& options) {
     packing.source_hash = hash;
     return packing;
   }
-  Packing packing = format == Format::lammps ? read_lammps_atom_dump(in, path, options.wall_contact_fixes)
+  Packing packing = format == Format::lammps ? read_lammps_atom_dump(in, path, options.wall_contact_fixes, options.fixed_faces)
                                              : read_csv_discs(in, path);
   packing.source_hash = hash;
   if (!options.contacts_path.empty()) {

@@ -60,16 +60,19 @@ metadata, notes. write(path) saves it in the native format.
 """
 
 
-def read_packing(path, *, contacts=None, contact_columns=default_contact_columns, force_on="i", wall_fixes=()):
+def read_packing(path, *, contacts=None, contact_columns=default_contact_columns, force_on="i", wall_fixes=(),
+                 fixed_faces="wall"):
     """Reads a packing file, every format cellify reads: a native packing, a
     LAMMPS atom dump (its last snapshot), or a CSV of discs, with its contacts
     from `contacts` (a LAMMPS local dump or a CSV of contacts).
-    contact_columns, force_on and wall_fixes are cellify's --contact-columns,
-    --force-on and --wall-fixes (the IDs of the `fix wall/gran ... contacts`
-    whose per-atom wall forces the atom dump carries). Raises InputError
-    naming the file and line."""
+    contact_columns, force_on, wall_fixes and fixed_faces are cellify's
+    --contact-columns, --force-on, --wall-fixes (the IDs of the `fix
+    wall/gran ... contacts` whose per-atom wall forces the atom dump
+    carries) and --fixed-faces ("wall"|"open": what a LAMMPS face with
+    boundary flag f is). Raises InputError naming the file and line."""
     return _cellstress.read_packing(str(path), contacts=None if contacts is None else str(contacts),
-                                    contact_columns=contact_columns, force_on=force_on, wall_fixes=list(wall_fixes))
+                                    contact_columns=contact_columns, force_on=force_on, wall_fixes=list(wall_fixes),
+                                    fixed_faces=fixed_faces)
 
 
 class Table:

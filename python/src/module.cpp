@@ -920,8 +920,10 @@ PYBIND11_MODULE(_cellstress, m) {
   m.def(
       "read_packing",
       [](const std::string& path, const std::optional<std::string>& contacts, const std::string& contact_columns,
-         const std::string& force_on, const std::vector<std::string>& wall_fixes) {
+         const std::string& force_on, const std::vector<std::string>& wall_fixes, const std::string& fixed_faces) {
         io::ReadOptions options;
+        options.fixed_faces = pick<io::FixedFaces>("fixed_faces", fixed_faces,
+                                                   {{"wall", io::FixedFaces::walls}, {"open", io::FixedFaces::open}});
         options.contacts_path = contacts.value_or("");
         options.wall_contact_fixes = wall_fixes;
         options.contact_columns = contact_columns;
@@ -931,7 +933,7 @@ PYBIND11_MODULE(_cellstress, m) {
       },
       py::arg("path"), py::kw_only(), py::arg("contacts") = py::none(),
       py::arg("contact_columns") = io::default_contact_columns, py::arg("force_on") = "i",
-      py::arg("wall_fixes") = std::vector<std::string>{});
+      py::arg("wall_fixes") = std::vector<std::string>{}, py::arg("fixed_faces") = "wall");
 
   py::class_<CellTablesHolder>(m, "CellTables")
       .def("cell_columns", &cell_columns)

@@ -211,6 +211,29 @@ TEST(CellifyApp, PositionsOnlyWithoutKnExitsTwoNamingTheFileAndTheOption) {
   EXPECT_EQ(run_cellify(atoms + " --contact-law hertz -o " + out.string()), 2);  // a law needs its stiffness
 }
 
+// The pour's f faces read as open: no walls, so nothing holds the pile up
+// against gravity, and the balance check says so.
+TEST(CellifyApp, FixedFacesOpenLeavesTheWallsOut) {
+  const fs::path out = fresh_folder("fixed_open");
+  const std::string pour = lammps + "/pour.atoms --contacts " + lammps + "/pour.contacts --gravity 0,-1 -o " + out.string();
+  std::string errors;
+  EXPECT_EQ(run_cellify(pour + " --fixed-faces open", &errors), 2);
+  EXPECT_NE(errors.find("the listed contact forces do not balance"), std::string::npos) << errors;
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_EQ(run_cellify(pour + " --fixed-faces open --accept-unbalanced"), 0);
+  const nlohmann::json open = read_summary(out);
+  EXPECT_EQ(open["n_wall_cells"], 0);
+  EXPECT_EQ(open["n_wall_contacts"], 0);
+  EXPECT_FALSE(open.contains("wall_forces"));
+  EXPECT_EQ(open["force_balance"], "accepted_unbalanced");
+  fs::remove_all(out);
+  ASSERT_EQ(run_cellify(pour + " --fixed-faces wall"), 0);
+  EXPECT_EQ(read_summary(out)["wall_forces"], "balance");
+  fs::remove_all(out);
+  EXPECT_EQ(run_cellify(pour + " --fixed-faces sideways"), 2);
+  EXPECT_EQ(run_cellify(pour + " --fixed-faces open --wall-fixes xwalls"), 2);
+}
+
 TEST(CellifyApp, BadUsageExitsTwo) {
   const std::string out = " -o " + fresh_folder("usage").string();
   EXPECT_EQ(run_cellify(handmade + "/hexagonal.packing"), 2);  // no -o

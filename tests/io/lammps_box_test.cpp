@@ -66,6 +66,23 @@ TEST(LammpsBox, BoundaryFlagsGiveBoundedDirectionsAndWallsOnFixedFaces) {
   EXPECT_TRUE(p.wall_contacts.empty());
 }
 
+TEST(LammpsBox, FixedFacesReadAsOpenCarryNoWall) {
+  const std::string text = snapshot("ff fm pp", "-5 5\n0 20\n-0.5 0.5\n", "id x y radius", "1 -4 0.5 0.5\n2 3 19 1\n");
+  std::istringstream in(text);
+  const Packing p = read_lammps_atom_dump(in, "a.dump", {}, FixedFaces::open);
+  EXPECT_FALSE(p.box.periodic_x());
+  EXPECT_FALSE(p.box.periodic_y());
+  EXPECT_DOUBLE_EQ(p.box.lx(), 10);
+  EXPECT_TRUE(p.walls.empty());
+  // Beyond an open fixed face a disc lies outside the box.
+  std::istringstream outside(snapshot("ff pp pp", box_10_by_5, "id x y radius", "1 10.5 1 0.5\n"));
+  expect_input_error([&] { read_lammps_atom_dump(outside, "a.dump", {}, FixedFaces::open); }, "a.dump", 10,
+                     "disc 1 lies outside the box: its centre (10.5) is beyond the bounded face xhi");
+  std::istringstream with_fix(text);
+  expect_input_error([&] { read_lammps_atom_dump(with_fix, "a.dump", {"walls"}, FixedFaces::open); }, "a.dump", 0,
+                     "wall contacts of fix walls asked for, but the f faces are read as open");
+}
+
 TEST(LammpsBox, PeriodicInXBoundedInYWrapsOnlyAlongX) {
   const Packing p = read_atoms(snapshot("pp ss pp", box_10_by_5, "id x y radius", "1 12 4.5 0.5\n"));
   EXPECT_TRUE(p.box.periodic_x());

@@ -34,14 +34,20 @@ inline constexpr const char* default_contact_columns = "i=c_pa[1],j=c_pa[2],fx=c
 // names allowed). Throws std::invalid_argument naming what is wrong.
 ContactColumns parse_contact_columns(const std::string& spec);
 
+// What a face with boundary flag f is: LAMMPS's f only fixes the box there
+// (atoms crossing it are lost); the walls of a granular run sit on such
+// faces (`fix wall/gran`), so a wall is the default. `open` reads a run
+// whose f faces carry no wall (a free cluster in a fixed box).
+enum class FixedFaces { walls, open };
+
 // Reads the LAST snapshot of an atom dump (the state at the end of a run;
 // earlier snapshots are checked, then dropped). Columns are matched by
 // name on the ITEM: ATOMS line: id; x from x, xu, xs or xsu (the first
 // present, scaled ones converted, x = xlo + xs lx + ys xy), y likewise;
 // radius, or diameter/2; optional vx vy (velocities), omegaz (spin) and
 // mass. The box keeps its boundary flags: pp periodic, f s m bounded, a
-// wall on every f face (where `fix wall/gran` walls sit), s and m faces
-// open and moved out to the outermost centre if atoms lie beyond them. A
+// wall on every f face (where `fix wall/gran` walls sit; none with
+// FixedFaces::open), s and m faces open and moved out to the outermost centre if atoms lie beyond them. A
 // triclinic box (ITEM: BOX BOUNDS xy xz yz ...) keeps its tilt xy, with
 // xz = yz = 0. The box is shifted to start at the origin and every disc
 // wrapped in along its periodic directions. For each fix ID of
@@ -53,7 +59,8 @@ ContactColumns parse_contact_columns(const std::string& spec);
 // or outside the box along a bounded direction and a wall contact whose
 // disc does not touch its wall.
 Packing read_lammps_atom_dump(std::istream& in, const std::string& name,
-                              const std::vector<std::string>& wall_contact_fixes = {});
+                              const std::vector<std::string>& wall_contact_fixes = {},
+                              FixedFaces fixed_faces = FixedFaces::walls);
 
 // Reads the contacts of `packing` from a local dump. The snapshot used is
 // the last one whose timestep equals the packing's lammps_timestep

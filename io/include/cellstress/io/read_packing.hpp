@@ -17,6 +17,7 @@ struct ReadOptions {
   // Fix ids of `fix ID ... wall/gran ... contacts` whose per-atom wall
   // contacts a LAMMPS atom dump holds (see read_lammps_atom_dump).
   std::vector<std::string> wall_contact_fixes;
+  FixedFaces fixed_faces = FixedFaces::walls;  // LAMMPS f faces: walls or open
 };
 
 // Opens `path` and recognises its format by the first line: native
