@@ -98,8 +98,20 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
 struct Running {
   std::size_t job;
   Clock::time_point start;
+  double earlier_seconds;  // spent by the interrupted runs this one resumes
   std::unique_ptr<JobLock> lock;
+  double seconds() const { return earlier_seconds + std::chrono::duration<double>(Clock::now() - start).count(); }
 };
+
+// A number written by this program, or 0 for an empty or unreadable file.
+double read_seconds(const fs::path& path) {
+  const std::string text = read_text(path);
+  try {
+    return text.empty() ? 0 : std::stod(text);
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
 
 class Scheduler {
  public:
@@ -161,23 +173,25 @@ class Scheduler {
     if (!lock->try_lock()) return false;
     if (read_text(dir / "job.done") == job.key) {
       results_[k].status = JobStatus::skipped;
-      const std::string seconds = read_text(dir / "job.seconds");
-      results_[k].seconds = seconds.empty() ? 0 : std::stod(seconds);
+      results_[k].seconds = read_seconds(dir / "job.seconds");
       say(job.name + ": already done, skipped");
       return true;
     }
     std::vector<std::string> argv = job.argv;
+    double earlier_seconds = 0;
     if (read_text(dir / "job.key") != job.key) {
       for (const auto& entry : fs::directory_iterator(dir))
         if (entry.path().filename() != "job.lock") fs::remove_all(entry.path());
       write_text(dir / "job.key", job.key);
     } else if (!job.checkpoint.empty() && fs::exists(job.checkpoint)) {
       argv.push_back("--resume");
-      say(job.name + ": resuming from its checkpoint");
+      earlier_seconds = read_seconds(dir / "job.elapsed");
+      say(job.name + ": resuming from its checkpoint, after " + io::format_duration(earlier_seconds) + " before");
     }
     const pid_t pid = spawn(argv, dir / "job.log");
     pids_[pid] = k;
-    running_[k] = Running{k, Clock::now(), std::move(lock)};
+    running_[k] = Running{k, Clock::now(), earlier_seconds, std::move(lock)};
+    write_text(dir / "job.elapsed", std::to_string(earlier_seconds));
     say(job.name + ": started");
     return true;
   }
@@ -194,7 +208,7 @@ class Scheduler {
       const std::size_t k = it->second;
       it = pids_.erase(it);
       const Job& job = jobs_[k];
-      const double seconds = std::chrono::duration<double>(Clock::now() - running_[k].start).count();
+      const double seconds = running_[k].seconds();
       // The lock is held until job.done is written, so that no other study
       // process sees the job unfinished and redoes it.
       const auto lock = std::move(running_[k].lock);
@@ -207,6 +221,8 @@ class Scheduler {
         write_text(fs::path(job.dir) / "job.done", job.key);
         say(job.name + ": done in " + io::format_duration(seconds));
       } else {
+        // Its checkpoint, if it left one, carries this time to the resumed run.
+        write_text(fs::path(job.dir) / "job.elapsed", std::to_string(seconds));
         result.status = JobStatus::failed;
         result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         say(job.name + ": FAILED (exit " + std::to_string(result.exit_code) + "), see " + job.dir +
@@ -239,7 +255,7 @@ class Scheduler {
       left += mean;
       auto r = running_.find(k);
       if (r != running_.end())
-        left -= std::min(mean, std::chrono::duration<double>(Clock::now() - r->second.start).count());
+        left -= std::min(mean, r->second.seconds());
     }
     if (lower_bound && left == 0) return "?";
     return (lower_bound ? ">" : "") + io::format_duration(left / parallel_);
@@ -255,9 +271,12 @@ class Scheduler {
               << std::endl;
   }
 
+  // Also records each running job's time so far (job.elapsed), which a
+  // resumed run adds to its own: a killed study loses at most one interval.
   void print_running() {
     for (const auto& [k, run] : running_) {
-      const double seconds = std::chrono::duration<double>(Clock::now() - run.start).count();
+      const double seconds = run.seconds();
+      write_text(fs::path(jobs_[k].dir) / "job.elapsed", std::to_string(seconds));
       progress_ << "[study]   running " << jobs_[k].name << " for " << io::format_duration(seconds) << ": "
                 << last_log_line(fs::path(jobs_[k].dir) / "job.log") << std::endl;
     }

@@ -10,7 +10,11 @@
 //   job.done   the key, written atomically once the job has succeeded: the
 //              job is then skipped by every later run;
 //   job.log    the program's stdout and stderr;
-//   job.seconds  wall time of the successful run.
+//   job.elapsed  wall time of the job so far, rewritten at each progress
+//              interval while it runs;
+//   job.seconds  wall time of the successful run: with a resumed job, the
+//              sum over its runs (job.elapsed of the runs it resumes, plus
+//              its own; a killed run's last interval is not counted).
 // A compress job whose checkpoint exists (same key) is resumed from it.
 
 #include <iosfwd>
@@ -25,7 +29,7 @@ enum class JobStatus { pending, skipped, ran, failed, not_run };
 
 struct JobResult {
   JobStatus status = JobStatus::pending;
-  double seconds = 0;  // wall time of the run that made the result (from job.seconds when skipped)
+  double seconds = 0;  // wall time that made the result, over resumed runs (from job.seconds when skipped)
   int exit_code = 0;
 };
 

@@ -112,6 +112,29 @@ TEST(JobRunner, AJobWithACheckpointOfTheSameKeyIsResumed) {
   EXPECT_EQ(slurp(root / "c" / "args.txt"), "--resume\n");
 }
 
+TEST(JobRunner, AResumedJobsTimeAddsTheTimeOfTheRunsItResumes) {
+  auto root = fresh_dir("resume_time");
+  Job job = shell_job(root, "c", "test -e checkpoint || { sleep 0.6; touch checkpoint; exit 9; }; sleep 0.3", "kc");
+  job.checkpoint = (root / "c" / "checkpoint").string();
+  std::ostringstream log;
+  ASSERT_EQ(run_jobs({job}, 1, log)[0].status, JobStatus::failed);
+  const double first = std::stod(slurp(root / "c" / "job.elapsed"));
+  EXPECT_GE(first, 0.6);
+  const JobResult resumed = run_jobs({job}, 1, log)[0];
+  ASSERT_EQ(resumed.status, JobStatus::ran) << log.str();
+  EXPECT_GE(resumed.seconds, first + 0.3);
+  EXPECT_NEAR(std::stod(slurp(root / "c" / "job.seconds")), resumed.seconds, 1e-5);  // 6 decimals written
+  // Done: skipped with the same time.
+  const JobResult skipped = run_jobs({job}, 1, log)[0];
+  EXPECT_EQ(skipped.status, JobStatus::skipped);
+  EXPECT_NEAR(skipped.seconds, resumed.seconds, 1e-5);
+  // Started afresh (no checkpoint), the earlier time is not counted.
+  fs::remove(root / "c" / "job.done");
+  fs::remove(root / "c" / "checkpoint");
+  ASSERT_EQ(run_jobs({job}, 1, log)[0].status, JobStatus::failed);
+  EXPECT_LT(std::stod(slurp(root / "c" / "job.elapsed")), first + 0.3);
+}
+
 TEST(JobRunner, TwoRunnersSharingAFolderRunEachJobOnce) {
   auto root = fresh_dir("shared");
   std::vector<Job> jobs;
