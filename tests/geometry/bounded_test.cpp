@@ -1,6 +1,8 @@
 // Bounded packings (METHOD.md section 8): free outlines, walls, gravity,
-// a box periodic in one direction, Hertzian overlaps. Every expected value
-// is derived by hand in the comment above its test.
+// a box periodic in one direction, Hertzian overlaps. The hand-made
+// packings are read from data/handmade (answers derived in its README.md
+// and in the comment above each test); the random shear cell and the Hertz
+// cases are built here.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <tuple>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,17 @@
 #include "cellstress/geometry/write_cell_tables.hpp"
 #include "cellstress/geometry/write_svg.hpp"
 #include "cellstress/io/input_error.hpp"
+#include "cellstress/io/read_packing.hpp"
 #include "lattices.hpp"
 
 namespace cellstress::geometry {
 namespace {
 
 constexpr double kTight = 1e-12;
+
+io::Packing read_handmade(const std::string& name) {
+  return io::read_packing_file(std::string(CELLSTRESS_HANDMADE_DIR) + "/" + name + ".packing", io::ReadOptions{});
+}
 
 io::Packing bounded_box(double lx, double ly, bool periodic_x, bool periodic_y) {
   io::Packing p;
@@ -30,13 +36,12 @@ io::Packing bounded_box(double lx, double ly, bool periodic_x, bool periodic_y) 
   return p;
 }
 
-void add_disc(io::Packing& p, double x, double y, double r, double mass = 0) {
+void add_disc(io::Packing& p, double x, double y, double r) {
   io::Disc d;
   d.id = static_cast<std::int64_t>(p.discs.size());
   d.x = x;
   d.y = y;
   d.r = r;
-  d.mass = mass;
   d.line = 100 + static_cast<long>(p.discs.size());
   p.discs.push_back(d);
 }
@@ -63,30 +68,7 @@ void expect_plane_invariants(const CellDecomposition& d) {
   EXPECT_LT(inv.stress_sum_residual, 1e-12);
 }
 
-// The listed contacts of a packing, as a file would give them: the forces
-// the overlaps give (kn = 1), and the wall contacts with theirs when asked.
-io::Packing with_listed_forces(const io::Packing& positions, bool wall_forces) {
-  io::Packing p = positions;
-  const CellDecomposition d = analyse_packing(positions, Options{});
-  for (const ContactEdge& e : d.network.edges) {
-    io::Contact c;
-    c.i = e.i;
-    c.j = e.j;
-    c.image = e.image;
-    c.fx = e.force.x();
-    c.fy = e.force.y();
-    c.line = 10 + static_cast<long>(p.contacts.size());
-    p.contacts.push_back(c);
-  }
-  p.has_forces = true;
-  if (wall_forces) {
-    for (const WallContactEdge& w : d.walls.contacts) p.wall_contacts.push_back({w.disc, w.wall, w.force.x(), w.force.y(), 0});
-    p.has_wall_forces = true;
-  }
-  return p;
-}
-
-// A hexagonal patch of 19 discs (two rings around a centre), spacing a,
+// hexagonal_patch_open: 19 discs (two rings around a centre), spacing a,
 // radius r, overlaps 2r - a (kn = 1), in a bounded box without walls.
 // Faces: 24 equilateral triangles of area sqrt(3)/4 a^2 (6 n^2 for n = 2
 // rings) and the outer face, of order 12 (the outer ring). V = 19, F = 25,
@@ -97,14 +79,16 @@ io::Packing with_listed_forces(const io::Packing& positions, bool wall_forces) {
 // the 18 others have an outline disc and no disc-weighted stress. Every
 // triangle's boundary stress is 2 sqrt(3) fn / a (its three contacts,
 // sum n (x) n = 3/2 I, over its area). The region the disc areas tile is the
-// 24 triangles, 6 sqrt(3) a^2.
+// 24 triangles, 6 sqrt(3) a^2. Nothing holds the outline: a corner disc
+// (z = 3, contacts 60 degrees apart) feels 2 fn outwards, the largest net
+// force (an edge disc, z = 4, feels sqrt(3) fn).
 TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
   const double a = 0.99, r = 0.5, fn = 2 * r - a;
-  io::Packing p = bounded_box(10, 10, false, false);
-  for (int i = -2; i <= 2; ++i)
-    for (int j = -2; j <= 2; ++j)
-      if (std::abs(i + j) <= 2) add_disc(p, 5 + (i + 0.5 * j) * a, 5 + j * std::sqrt(3.0) / 2 * a, r);
+  const io::Packing p = read_handmade("hexagonal_patch_open");
   ASSERT_EQ(p.discs.size(), 19u);
+  EXPECT_FALSE(p.box.periodic_x());
+  EXPECT_FALSE(p.box.periodic_y());
+  EXPECT_TRUE(p.walls.empty());
   const CellDecomposition d = analyse_packing(p, Options{});
   expect_plane_invariants(d);
   const Measures& m = d.measures;
@@ -116,6 +100,7 @@ TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
   EXPECT_EQ(m.order_histogram, (std::map<std::size_t, std::size_t>{{3, 24}}));
   EXPECT_EQ(m.n_outline_discs, 12u);
   EXPECT_NEAR(m.invariants.region_area, 6 * std::sqrt(3.0) * a * a, kTight);
+  EXPECT_NEAR(m.invariants.max_net_force_ratio, 2, 1e-12);
   std::size_t with_disc_stress = 0;
   for (const CellMeasures& cell : m.cells) {
     if (cell.kind == CellKind::open) {
@@ -175,14 +160,16 @@ TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
   }
 }
 
-// A square lattice of nx x ny discs, spacing a along x (periodic) and y,
-// radius r, between walls at y = 0 and y = ly, each row touching its wall
-// with the overlap of the disc contacts, fn = 2r - a (kn = 1), so that every
-// disc balances. Rows at y0 + k a, y0 = r - fn.
+// square_between_walls: a square lattice of nx x ny = 4 x 3 discs, spacing
+// a along x (periodic) and y, radius r, between walls at y = 0 and y = ly,
+// each row touching its wall with the overlap of the disc contacts,
+// fn = 2r - a (kn = 1), so that every disc balances. Rows at y0 + k a,
+// y0 = r - fn.
 // Plane graph: V = nx ny + 2 nx (a touching point per wall disc), E = nx ny
 // (along x) + nx (ny - 1) (along y) + 2 nx (wall contacts) + 2 nx (wall
 // segments, closing through the image along x), F = nx (ny - 1) squares
-// + 2 nx wall cells + 2 open faces: V - E + F = 2.
+// + 2 nx wall cells + 2 open faces: V - E + F = 2. Every measured cell has
+// order 4.
 // A wall cell is the rectangle of two wall discs and their touching points,
 // a x r, order 4. Its centre is the mean of its disc contact (x + a/2, y0)
 // and its touching points (x, y0 - r), (x + a, y0 - r): 2r/3 below the
@@ -196,25 +183,28 @@ TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
 // is the wall cell's disc stress too. The wall cell's boundary stress: its
 // disc contact a fn along x, its two wall contacts r fn each along y, over
 // a r. The region: lx (ly + 2 fn), between the two walls' touching points.
-// The same with the forces listed, with and without the wall forces (then
+// Three files: positions only (forces from the overlaps), every force
+// listed (0.01), and the disc forces listed without the wall forces (then
 // from each wall disc's balance).
 class SquareLatticeBetweenWalls : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
   const int nx = 4, ny = 3;
   const double a = 0.99, r = 0.5, fn = 2 * r - a, y0 = r - fn;
-  const double lx = nx * a, ly = 2 * y0 + (ny - 1) * a;
-  io::Packing positions = bounded_box(lx, ly, true, false);
-  for (int k = 0; k < ny; ++k)
-    for (int i = 0; i < nx; ++i) add_disc(positions, i * a, y0 + k * a, r);
-  add_wall(positions, io::BoxFace::ylo);
-  add_wall(positions, io::BoxFace::yhi);
   const std::string source = GetParam();
-  const io::Packing p = source == "overlap" ? positions : with_listed_forces(positions, source == "listed");
+  const std::map<std::string, std::string> file{{"overlap", "square_between_walls"},
+                                                {"listed", "square_between_walls_loaded"},
+                                                {"balance", "square_between_walls_disc_forces"}};
+  const io::Packing p = read_handmade(file.at(source));
+  ASSERT_EQ(p.discs.size(), static_cast<std::size_t>(nx * ny));
+  const double lx = p.box.lx(), ly = p.box.ly();
+  EXPECT_NEAR(lx, nx * a, kTight);
+  EXPECT_NEAR(ly, 2 * y0 + (ny - 1) * a, kTight);
   const CellDecomposition d = analyse_packing(p, Options{});
   EXPECT_EQ(d.walls.forces, source == "overlap"   ? WallForces::overlap
                             : source == "listed" ? WallForces::listed
                                                  : WallForces::balance);
+  EXPECT_EQ(d.network.from_overlaps, source == "overlap");
   expect_plane_invariants(d);
   const Measures& m = d.measures;
   EXPECT_EQ(d.backbone.n_discs, static_cast<std::size_t>(nx * ny));
@@ -223,6 +213,7 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
   ASSERT_EQ(m.cells.size(), static_cast<std::size_t>(nx * ny + nx + 2));
   EXPECT_EQ(m.n_open_cells, 2u);
   EXPECT_EQ(m.n_wall_cells, static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(m.order_histogram, (std::map<std::size_t, std::size_t>{{4, nx * (ny - 1) + 2 * nx}}));
   EXPECT_EQ(m.n_outline_discs, 0u);
   EXPECT_NEAR(m.invariants.region_area, lx * (ly + 2 * fn), 1e-12 * lx * ly);
   EXPECT_LT(m.invariants.virial_sum_residual, 1e-12);
@@ -290,29 +281,130 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
 
 INSTANTIATE_TEST_SUITE_P(BoundedPacking, SquareLatticeBetweenWalls, ::testing::Values("overlap", "listed", "balance"));
 
-// Three discs of mass 1 and radius r stacked on a floor under gravity
-// (0, -1), touching (no overlap), their contacts listed: the top pair
-// carries 1, the lower pair 2, and the floor's force that closes the bottom
-// disc's balance is 3 (up), at the touching point (x, 0). The moments
-// -sum l (x) f along yy: the top disc r * 1, the middle r * 1 + r * 2, the
-// bottom r * 2 + r * 3; 4.5 in all for r = 0.5, nothing else. The sum rule:
-// -c (x) f_wall - sum_g x^g (x) b^g has yy 0 + (r + 3r + 5r) = 4.5 and xy
-// -3 x + 3 x = 0. The top disc has one contact: rattler threshold 1. Every
-// disc is on the outer face (the graph is a tree).
-TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
-  const double r = 0.5, x = 3;
-  io::Packing p = bounded_box(6, 6, false, false);
-  for (int k = 0; k < 3; ++k) add_disc(p, x, r + 2 * k * r, r, 1.0);
-  add_wall(p, io::BoxFace::ylo);
-  for (const auto& [i, j, f] : {std::tuple{1, 0, 2.0}, std::tuple{2, 1, 1.0}}) {
-    io::Contact c;
-    c.i = static_cast<std::size_t>(i);
-    c.j = static_cast<std::size_t>(j);
-    c.fy = f;  // on the upper disc, from the one below
-    c.line = 20 + i;
-    p.contacts.push_back(c);
+// hexagonal_between_walls, a shear cell: three rows of nx = 4 discs of the
+// triangular lattice (spacing a, radius r, overlaps fn = 2r - a, kn = 1)
+// between a floor and a ceiling, periodic in x, the middle row moved by
+// a/2. Each wall row overlaps its wall by dw = sqrt(3) fn: the wall's force
+// sqrt(3) fn holds the two diagonal contacts (fn each at 60 degrees from
+// the wall), so every disc balances.
+// Plane graph: V = 12 + 8 touching points; E = 12 (along x) + 16
+// (diagonal) + 8 wall contacts + 8 wall segments = 44; F = 16 triangles +
+// 8 wall cells + 2 open faces; V - E + F = 2; orders 16 * 3 + 8 * 4 + 2 *
+// 4 (an open face runs along a wall's 4 segments) = 88 = 2E.
+// The wall cells are those of the square lattice (a x r, centre 2r/3 below
+// the discs). A wall disc: the upper half of the lattice's hexagon,
+// sqrt(3)/4 a^2, and the pentagon below, 5 a r/6: A_w = sqrt(3)/4 a^2 +
+// 5 a r/6; the middle discs the lattice's A_i = sqrt(3)/2 a^2. Moments
+// (sum of arm (x) force, arms a/2 and r): a middle disc's six contacts
+// (3/2) a fn I; a wall disc's two along x a fn xx, two diagonals
+// (a/2) fn diag(1/2, 3/2), its wall r sqrt(3) fn yy: M_w = fn diag(5a/4,
+// 3a/4 + sqrt(3) r). A wall cell's disc stress M_w / A_w, its boundary
+// stress diag(a fn / (a r), 2 r sqrt(3) fn / (a r)). A triangle has area
+// sqrt(3)/4 a^2 and boundary stress 2 sqrt(3) fn / a I; its disc stress is
+// (2 M_w + M_i) / (2 A_w + A_i) for the 8 with two wall discs and
+// (M_w + 2 M_i) / (A_w + 2 A_i) for the 8 with one.
+// The sum rule: sum_g M^g = 4 M_i + 8 M_w = fn diag(16 a, 12 a + 8 sqrt(3)
+// r); on the other side the walls give 4 sqrt(3) fn (ly + 2 dw) = fn (12 a
+// + 8 sqrt(3) r) along yy (ly + 2 dw = 2 r + sqrt(3) a), the 3 contacts
+// along x through the image (lx = 4a) 3 lx fn, the 2 diagonals through it
+// 2 lx fn/2: 16 a fn along xx. The region: lx (ly + 2 dw).
+TEST(BoundedPacking, HexagonalShearCellPeriodicInXWalledInY) {
+  const int nx = 4;
+  const double a = 0.99, r = 0.5, fn = 2 * r - a, dw = std::sqrt(3.0) * fn, y0 = r - dw;
+  const io::Packing p = read_handmade("hexagonal_between_walls");
+  ASSERT_EQ(p.discs.size(), static_cast<std::size_t>(3 * nx));
+  EXPECT_TRUE(p.box.periodic_x());
+  EXPECT_FALSE(p.box.periodic_y());
+  const double lx = p.box.lx(), ly = p.box.ly();
+  EXPECT_NEAR(lx, nx * a, kTight);
+  EXPECT_NEAR(ly, 2 * y0 + std::sqrt(3.0) * a, kTight);
+  const CellDecomposition d = analyse_packing(p, Options{});
+  EXPECT_EQ(d.walls.forces, WallForces::overlap);
+  expect_plane_invariants(d);
+  const Measures& m = d.measures;
+  EXPECT_EQ(d.backbone.n_discs, static_cast<std::size_t>(3 * nx));
+  EXPECT_EQ(d.network.edges.size(), static_cast<std::size_t>(7 * nx));
+  ASSERT_EQ(d.walls.contacts.size(), static_cast<std::size_t>(2 * nx));
+  for (const WallContactEdge& w : d.walls.contacts) {
+    EXPECT_NEAR(w.force.x(), 0, kTight);
+    EXPECT_NEAR(std::abs(w.force.y()), std::sqrt(3.0) * fn, kTight);
   }
-  p.has_forces = true;
+  ASSERT_EQ(m.cells.size(), static_cast<std::size_t>(4 * nx + 2 * nx + 2));
+  EXPECT_EQ(m.n_open_cells, 2u);
+  EXPECT_EQ(m.n_wall_cells, static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(m.order_histogram, (std::map<std::size_t, std::size_t>{{3, 4 * nx}, {4, 2 * nx}}));
+  EXPECT_EQ(m.invariants.sum_order, 88u);
+  EXPECT_EQ(m.n_outline_discs, 0u);
+  EXPECT_NEAR(m.invariants.region_area, lx * (ly + 2 * dw), 1e-12 * lx * ly);
+  EXPECT_LT(m.invariants.virial_sum_residual, 1e-12);
+  EXPECT_LT(m.invariants.max_net_force_ratio, 1e-12);
+
+  const double middle_area = std::sqrt(3.0) / 2 * a * a, wall_area = std::sqrt(3.0) / 4 * a * a + 5 * a * r / 6;
+  const Eigen::Matrix2d middle_moment = 1.5 * a * fn * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d wall_moment = Eigen::Vector2d(1.25 * a * fn, (0.75 * a + std::sqrt(3.0) * r) * fn).asDiagonal();
+  Eigen::Matrix2d moment_sum = Eigen::Matrix2d::Zero();
+  for (std::size_t g = 0; g < p.discs.size(); ++g) {
+    const DiscMeasures& disc = m.discs[g];
+    const bool at_wall = g < static_cast<std::size_t>(nx) || g >= static_cast<std::size_t>(2 * nx);
+    EXPECT_EQ(disc.z, at_wall ? 5 : 6) << "disc " << g;
+    EXPECT_FALSE(disc.outline);
+    EXPECT_NEAR(disc.area, at_wall ? wall_area : middle_area, kTight) << "disc " << g;
+    EXPECT_LT((disc.moment - (at_wall ? wall_moment : middle_moment)).norm(), kTight) << "disc " << g;
+    moment_sum += disc.moment;
+  }
+  EXPECT_LT((moment_sum - Eigen::Matrix2d(Eigen::Vector2d(16 * a * fn, (12 * a + 8 * std::sqrt(3.0) * r) * fn).asDiagonal()))
+                .norm(),
+            kTight);
+  const Eigen::Matrix2d two_wall_discs = (2 * wall_moment + middle_moment) / (2 * wall_area + middle_area);
+  const Eigen::Matrix2d one_wall_disc = (wall_moment + 2 * middle_moment) / (wall_area + 2 * middle_area);
+  std::size_t with_two = 0, with_one = 0;
+  for (const CellMeasures& cell : m.cells) {
+    if (cell.kind == CellKind::open) {
+      EXPECT_TRUE(std::isnan(cell.area));
+      continue;
+    }
+    const Eigen::Matrix2d discs = principal_stress(cell.stress_discs).tensor;
+    const Eigen::Matrix2d boundary = principal_stress(cell.stress_boundary).tensor;
+    if (cell.kind == CellKind::wall) {
+      EXPECT_EQ(cell.order, 4u);
+      EXPECT_NEAR(cell.area, a * r, kTight);
+      EXPECT_LT((discs - wall_moment / wall_area).norm(), kTight);
+      EXPECT_NEAR(boundary(0, 0), fn / r, kTight);
+      EXPECT_NEAR(boundary(1, 1), 2 * std::sqrt(3.0) * fn / a, kTight);
+      EXPECT_NEAR(boundary(0, 1), 0, kTight);
+      const double below = cell.centre.y() < ly / 2 ? y0 - cell.centre.y() : cell.centre.y() - (ly - y0);
+      EXPECT_NEAR(below, 2 * r / 3, kTight);
+      continue;
+    }
+    EXPECT_EQ(cell.kind, CellKind::interior);
+    EXPECT_EQ(cell.order, 3u);
+    EXPECT_NEAR(cell.area, std::sqrt(3.0) / 4 * a * a, kTight);
+    expect_isotropic(boundary, 2 * std::sqrt(3.0) * fn / a, kTight);
+    with_two += (discs - two_wall_discs).norm() < kTight;
+    with_one += (discs - one_wall_disc).norm() < kTight;
+  }
+  EXPECT_EQ(with_two, static_cast<std::size_t>(2 * nx));
+  EXPECT_EQ(with_one, static_cast<std::size_t>(2 * nx));
+}
+
+// column_under_gravity: three discs of mass 1 and radius r stacked on a
+// floor under gravity (0, -1), touching (no overlap), their contacts listed:
+// the top pair carries 1, the lower pair 2, and the floor's force that
+// closes the bottom disc's balance is 3 (up), at the touching point (x, 0).
+// The moments -sum l (x) f along yy: the top disc r * 1, the middle r * 1 +
+// r * 2, the bottom r * 2 + r * 3; 4.5 in all for r = 0.5, nothing else.
+// The sum rule: -c (x) f_wall - sum_g x^g (x) b^g has yy 0 + (r + 3r + 5r)
+// = 4.5 and xy -3 x + 3 x = 0. The top disc has one contact: rattler
+// threshold 1. Every disc is on the outer face (the graph is a tree).
+// column_under_gravity_weights: the same with the weights listed as body
+// forces (0, -1) and no masses.
+TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
+  const double r = 0.5;
+  const io::Packing p = read_handmade("column_under_gravity");
+  ASSERT_EQ(p.discs.size(), 3u);
+  for (const io::Disc& disc : p.discs) EXPECT_EQ(disc.mass, 1.0);
+  ASSERT_TRUE(p.has_forces);
+  EXPECT_FALSE(p.has_wall_forces);
   Options options;
   options.rattler_threshold = 1;
   options.gravity = mechanics::Vector2{0, -1};
@@ -350,11 +442,12 @@ TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
   Options with_density = options;
   with_density.density = 1 / (M_PI * r * r);
   check(analyse_packing(without_masses, with_density));
-  io::Packing listed = p;
-  listed.body_forces.assign(3, mechanics::Vector2{0, -1});
+  const io::Packing weights = read_handmade("column_under_gravity_weights");
+  ASSERT_EQ(weights.body_forces.size(), 3u);
+  for (const io::Disc& disc : weights.discs) EXPECT_EQ(disc.mass, 0.0);
   Options no_gravity = options;
   no_gravity.gravity.reset();
-  check(analyse_packing(listed, no_gravity));
+  check(analyse_packing(weights, no_gravity));
 
   // Without its weight the column does not balance: the wall force closes
   // the bottom disc, the others are refused with a hint.
@@ -366,10 +459,12 @@ TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
   }
 }
 
-// A shear cell: periodic in x, walls at y = 0 and y = ly, random discs
-// from overlaps. The plane invariants hold, both walls carry cells, the
-// two open faces lie beyond the walls, and no interior cell meets a wall.
-TEST(BoundedPacking, ShearCellPeriodicInXWalledInY) {
+// A random shear cell: periodic in x, walls at y = 0 and y = ly, jittered
+// discs of many radii (three seeds), forces from overlaps: the disorder the
+// hand-made shear cell lacks. The plane invariants hold, both walls carry
+// cells, the two open faces lie beyond the walls, and no interior cell
+// meets a wall.
+TEST(BoundedPacking, RandomShearCellPeriodicInXWalledInY) {
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const io::Packing jittered = testing::jittered_packing(20, 16, 0.06, 0.47, 0.57, seed);
@@ -435,18 +530,13 @@ TEST(BoundedPacking, HertzForcesOfTwoAndThreeDiscsByHand) {
 }
 
 // Bad input: a wall on a periodic side, a listed wall contact on a disc
-// away from its wall.
+// away from its wall (disc 5, of the middle row, 1.48 above the floor).
 TEST(BoundedPacking, BadWallsAreRefused) {
-  io::Packing p = bounded_box(4, 4, true, false);
-  add_disc(p, 1, 0.49, 0.5);
-  add_disc(p, 1.99, 0.49, 0.5);
+  io::Packing p = read_handmade("square_between_walls");
   add_wall(p, io::BoxFace::xlo);
   EXPECT_THROW(analyse_packing(p, Options{}), io::InputError);
-  p.walls.clear();
-  add_wall(p, io::BoxFace::ylo);
-  add_disc(p, 3, 2, 0.5);
-  io::Packing listed = with_listed_forces(p, true);
-  listed.wall_contacts.push_back({2, 0, 0, 1, 7});
+  io::Packing listed = read_handmade("square_between_walls_loaded");
+  listed.wall_contacts.push_back({5, 0, 0, 1, 7});
   try {
     analyse_packing(listed, Options{});
     FAIL() << "a wall contact far from its wall accepted";

@@ -187,6 +187,53 @@ TEST(CellifyApp, BadInputExitsTwoAndWritesNoTable) {
   EXPECT_EQ(run_cellify(handmade + "/no_such_file.packing -o " + fresh_folder("missing").string()), 2);
 }
 
+// The bounded hand-made packings (data/handmade/README.md) end to end: exit
+// 0, the kinds of cells and wall forces the README gives, every invariant
+// of the summary. The free patch is not at rest (nothing holds its
+// outline): its net force ratio is the corner disc's 2, its virial sum rule
+// does not apply.
+TEST(CellifyApp, BoundedHandmadePackingsHoldEveryInvariant) {
+  struct Case {
+    const char* file;
+    const char* options;
+    int open_cells, wall_cells, outline_discs;
+    const char* wall_forces;  // "": no walls, no key
+    bool at_rest;
+  };
+  for (const Case& c : {Case{"hexagonal_patch_open", "", 1, 0, 12, "", false},
+                        Case{"square_between_walls", "", 2, 8, 0, "overlap", true},
+                        Case{"square_between_walls_loaded", "", 2, 8, 0, "listed", true},
+                        Case{"square_between_walls_disc_forces", "", 2, 8, 0, "balance", true},
+                        Case{"hexagonal_between_walls", "", 2, 8, 0, "overlap", true},
+                        Case{"column_under_gravity", " --gravity 0,-1 --rattler-threshold 1", 1, 0, 3, "balance", true},
+                        Case{"column_under_gravity_weights", " --rattler-threshold 1", 1, 0, 3, "balance", true}}) {
+    SCOPED_TRACE(c.file);
+    const fs::path out = fresh_folder(c.file);
+    ASSERT_EQ(run_cellify(handmade + "/" + c.file + ".packing -o " + out.string() + c.options), 0);
+    const nlohmann::json s = read_summary(out);
+    EXPECT_EQ(s["euler"], s["euler_expected"]);
+    EXPECT_EQ(s["euler_expected"], 2);
+    EXPECT_EQ(s["sum_order"], s["twice_edges"]);
+    EXPECT_LT(s["area_sum_residual"].get<double>(), 1e-12);
+    EXPECT_LT(s["stress_sum_residual"].get<double>(), 1e-12);
+    EXPECT_EQ(s["n_open_cells"], c.open_cells);
+    EXPECT_EQ(s["n_wall_cells"], c.wall_cells);
+    EXPECT_EQ(s["n_outline_discs"], c.outline_discs);
+    if (*c.wall_forces) {
+      EXPECT_EQ(s["wall_forces"], c.wall_forces);
+    } else {
+      EXPECT_FALSE(s.contains("wall_forces"));
+    }
+    if (c.at_rest) {
+      EXPECT_LT(s["virial_sum_residual"].get<double>(), 1e-12);
+      EXPECT_LT(s["max_net_force_ratio"].get<double>(), 1e-12);
+    } else {
+      EXPECT_NEAR(s["max_net_force_ratio"].get<double>(), 2, 1e-12);
+    }
+    fs::remove_all(out);
+  }
+}
+
 TEST(CellifyApp, PositionsOnlyWithoutKnExitsTwoNamingTheFileAndTheOption) {
   const fs::path out = fresh_folder("positions_only");
   const std::string atoms = std::string(CELLSTRESS_HANDMADE_DIR) + "/../lammps/discs.atoms";
