@@ -52,6 +52,8 @@ void add_wall(io::Packing& p, io::BoxFace face) {
   p.walls.push_back(w);
 }
 
+Eigen::Matrix2d diagonal(double xx, double yy) { return Eigen::Vector2d(xx, yy).asDiagonal(); }
+
 void expect_isotropic(const Eigen::Matrix2d& s, double value, double tolerance) {
   EXPECT_NEAR(s(0, 0), value, tolerance);
   EXPECT_NEAR(s(1, 1), value, tolerance);
@@ -171,9 +173,9 @@ TEST(BoundedPacking, HexagonalPatchWithAFreeOutline) {
 // + 2 nx wall cells + 2 open faces: V - E + F = 2. Every measured cell has
 // order 4.
 // A wall cell is the rectangle of two wall discs and their touching points,
-// a x r, order 4. Its centre is the mean of its disc contact (x + a/2, y0)
-// and its touching points (x, y0 - r), (x + a, y0 - r): 2r/3 below the
-// discs' centres. A wall disc's area: the upper half a^2/2 as in the
+// a x r, order 4 (aspect a/r, major axis along x). Its centre is the mean
+// of its disc contact (x + a/2, y0) and its touching points (x, y0 - r),
+// (x + a, y0 - r): 2r/3 below the discs' centres. A wall disc's area: the upper half a^2/2 as in the
 // lattice, the lower half the pentagon of its horizontal contacts, the two
 // wall cell centres and its touching point, a (r + 2r/3)/2: A_w = a^2/2 +
 // 5 a r/6. The triangle between a wall segment and its cell centre (base a,
@@ -219,6 +221,8 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
   EXPECT_LT(m.invariants.virial_sum_residual, 1e-12);
   EXPECT_LT(m.invariants.max_net_force_ratio, 1e-12);
   for (const WallContactEdge& w : d.walls.contacts) EXPECT_NEAR(w.force.norm(), fn, 1e-14);
+  // The system stress, disc contacts only: 3 rows of 4 along x, 2 x 4 along y, a fn each.
+  EXPECT_LT((m.system_stress - diagonal(12 * a * fn, 8 * a * fn) / (lx * ly)).norm(), kTight);
   // A wall cell's row lists its two discs (its touching points have no id).
   const io::CellTablesSource tables = cell_tables_source(p, d);
   std::vector<io::CellRow> rows(tables.n_cells);
@@ -241,7 +245,7 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
   std::filesystem::remove(svg);
 
   const double wall_area = a * a / 2 + 5 * a * r / 6;
-  const Eigen::Matrix2d wall_moment = Eigen::Vector2d(a * fn, (a / 2 + r) * fn).asDiagonal();
+  const Eigen::Matrix2d wall_moment = diagonal(a * fn, (a / 2 + r) * fn);
   for (std::size_t g = 0; g < p.discs.size(); ++g) {
     const DiscMeasures& disc = m.discs[g];
     const bool at_wall = g < static_cast<std::size_t>(nx) || g >= static_cast<std::size_t>(nx * (ny - 1));
@@ -268,6 +272,9 @@ TEST_P(SquareLatticeBetweenWalls, HasItsKnownWallCellsAndStresses) {
       // Centred between its discs, 2r/3 below their centres.
       const double below = cell.centre.y() < ly / 2 ? y0 - cell.centre.y() : cell.centre.y() - (ly - y0);
       EXPECT_NEAR(below, 2 * r / 3, kTight);
+      // Its centre polygon, the rectangle a x r: the major axis along x.
+      EXPECT_NEAR(cell.shape_centres.aspect, a / r, kTight);
+      EXPECT_NEAR(std::cos(2 * cell.shape_centres.theta), 1, kTight);
     } else {
       EXPECT_EQ(cell.kind, CellKind::interior);
       EXPECT_NEAR(cell.area, a * a, kTight);
@@ -292,9 +299,9 @@ INSTANTIATE_TEST_SUITE_P(BoundedPacking, SquareLatticeBetweenWalls, ::testing::V
 // 8 wall cells + 2 open faces; V - E + F = 2; orders 16 * 3 + 8 * 4 + 2 *
 // 4 (an open face runs along a wall's 4 segments) = 88 = 2E.
 // The wall cells are those of the square lattice (a x r, centre 2r/3 below
-// the discs). A wall disc: the upper half of the lattice's hexagon,
-// sqrt(3)/4 a^2, and the pentagon below, 5 a r/6: A_w = sqrt(3)/4 a^2 +
-// 5 a r/6; the middle discs the lattice's A_i = sqrt(3)/2 a^2. Moments
+// the discs, aspect a/r along x). A wall disc: the upper half of the
+// lattice's hexagon, sqrt(3)/4 a^2, and the pentagon below, 5 a r/6:
+// A_w = sqrt(3)/4 a^2 + 5 a r/6; the middle discs the lattice's A_i = sqrt(3)/2 a^2. Moments
 // (sum of arm (x) force, arms a/2 and r): a middle disc's six contacts
 // (3/2) a fn I; a wall disc's two along x a fn xx, two diagonals
 // (a/2) fn diag(1/2, 3/2), its wall r sqrt(3) fn yy: M_w = fn diag(5a/4,
@@ -338,10 +345,13 @@ TEST(BoundedPacking, HexagonalShearCellPeriodicInXWalledInY) {
   EXPECT_NEAR(m.invariants.region_area, lx * (ly + 2 * dw), 1e-12 * lx * ly);
   EXPECT_LT(m.invariants.virial_sum_residual, 1e-12);
   EXPECT_LT(m.invariants.max_net_force_ratio, 1e-12);
+  // The system stress, disc contacts only: 12 along x (a fn xx each), 16
+  // diagonals ((a fn / 4) xx, (3 a fn / 4) yy each).
+  EXPECT_LT((m.system_stress - diagonal(16 * a * fn, 12 * a * fn) / (lx * ly)).norm(), kTight);
 
   const double middle_area = std::sqrt(3.0) / 2 * a * a, wall_area = std::sqrt(3.0) / 4 * a * a + 5 * a * r / 6;
   const Eigen::Matrix2d middle_moment = 1.5 * a * fn * Eigen::Matrix2d::Identity();
-  const Eigen::Matrix2d wall_moment = Eigen::Vector2d(1.25 * a * fn, (0.75 * a + std::sqrt(3.0) * r) * fn).asDiagonal();
+  const Eigen::Matrix2d wall_moment = diagonal(1.25 * a * fn, (0.75 * a + std::sqrt(3.0) * r) * fn);
   Eigen::Matrix2d moment_sum = Eigen::Matrix2d::Zero();
   for (std::size_t g = 0; g < p.discs.size(); ++g) {
     const DiscMeasures& disc = m.discs[g];
@@ -352,9 +362,7 @@ TEST(BoundedPacking, HexagonalShearCellPeriodicInXWalledInY) {
     EXPECT_LT((disc.moment - (at_wall ? wall_moment : middle_moment)).norm(), kTight) << "disc " << g;
     moment_sum += disc.moment;
   }
-  EXPECT_LT((moment_sum - Eigen::Matrix2d(Eigen::Vector2d(16 * a * fn, (12 * a + 8 * std::sqrt(3.0) * r) * fn).asDiagonal()))
-                .norm(),
-            kTight);
+  EXPECT_LT((moment_sum - diagonal(16 * a * fn, (12 * a + 8 * std::sqrt(3.0) * r) * fn)).norm(), kTight);
   const Eigen::Matrix2d two_wall_discs = (2 * wall_moment + middle_moment) / (2 * wall_area + middle_area);
   const Eigen::Matrix2d one_wall_disc = (wall_moment + 2 * middle_moment) / (wall_area + 2 * middle_area);
   std::size_t with_two = 0, with_one = 0;
@@ -374,6 +382,9 @@ TEST(BoundedPacking, HexagonalShearCellPeriodicInXWalledInY) {
       EXPECT_NEAR(boundary(0, 1), 0, kTight);
       const double below = cell.centre.y() < ly / 2 ? y0 - cell.centre.y() : cell.centre.y() - (ly - y0);
       EXPECT_NEAR(below, 2 * r / 3, kTight);
+      // Its centre polygon, the rectangle a x r: the major axis along x.
+      EXPECT_NEAR(cell.shape_centres.aspect, a / r, kTight);
+      EXPECT_NEAR(std::cos(2 * cell.shape_centres.theta), 1, kTight);
       continue;
     }
     EXPECT_EQ(cell.kind, CellKind::interior);
@@ -395,7 +406,9 @@ TEST(BoundedPacking, HexagonalShearCellPeriodicInXWalledInY) {
 // r * 2, the bottom r * 2 + r * 3; 4.5 in all for r = 0.5, nothing else.
 // The sum rule: -c (x) f_wall - sum_g x^g (x) b^g has yy 0 + (r + 3r + 5r)
 // = 4.5 and xy -3 x + 3 x = 0. The top disc has one contact: rattler
-// threshold 1. Every disc is on the outer face (the graph is a tree).
+// threshold 1. Every disc is on the outer face (the graph is a tree). The
+// system stress sums the disc contacts only: |d| f = 1 * 2 + 1 * 1 over the
+// box's 36.
 // column_under_gravity_weights: the same with the weights listed as body
 // forces (0, -1) and no masses.
 TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
@@ -432,6 +445,9 @@ TEST(BoundedPacking, ColumnUnderGravityOnAFloor) {
     EXPECT_NEAR(m.discs[0].moment(1, 1), 2.5, kTight);
     EXPECT_EQ(m.discs[0].z, 2);
     EXPECT_EQ(m.discs[2].z, 1);
+    // The system stress, disc contacts only: (1 * 2 + 1 * 1) / (6 * 6) along yy.
+    EXPECT_NEAR(m.system_stress(1, 1), 1.0 / 12, kTight);
+    EXPECT_NEAR(m.system_stress(0, 0), 0, kTight);
   };
   check(analyse_packing(p, options));
 

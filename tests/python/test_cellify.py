@@ -9,11 +9,14 @@ import pytest
 import cellstress
 from conftest import BIN, DATA
 
-# Every hand-made packing with an answer, the samples, a LAMMPS dump with its contacts.
+# Every hand-made packing with an answer that cellify takes without options (the
+# columns under gravity need theirs), the samples, a LAMMPS dump with its contacts.
 GOOD = [DATA / "handmade" / name for name in (
     "hexagonal.packing", "square.packing", "hexagonal_vacancy.packing", "hexagonal_two_vacancies.packing",
     "square_triangle.packing", "centred_rectangular.packing", "hexagonal_shifted.packing", "self_contact.packing",
-    "hexagonal_loaded.packing")] + [DATA / "samples" / name for name in (
+    "hexagonal_loaded.packing", "hexagonal_patch_open.packing", "square_between_walls.packing",
+    "square_between_walls_loaded.packing", "square_between_walls_disc_forces.packing",
+    "hexagonal_between_walls.packing")] + [DATA / "samples" / name for name in (
     "aniso_mu0.5_N1000.packing", "lammps_discs40.packing")]
 
 
