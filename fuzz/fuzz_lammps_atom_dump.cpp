@@ -1,5 +1,6 @@
 // Fuzzes read_lammps_atom_dump (with the wall contacts of a fix "w"
-// dumped as f_w[1..8] when the input has them): any input must either
+// dumped as f_w[1..8] when the input has them, and the f faces read as
+// open when the input ends in a blank): any input must either
 // parse or throw InputError, and what parses must be a valid packing:
 // centres in the box (in the parallelogram when it is tilted, in [0, l]
 // along a bounded direction), walls on bounded faces, wall contacts
@@ -17,11 +18,14 @@
 using namespace cellstress::io;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::istringstream in(text);
   try {
-    const bool has_wall_columns = std::string(reinterpret_cast<const char*>(data), size).find("f_w[") != std::string::npos;
-    const Packing packing = read_lammps_atom_dump(in, "fuzz", has_wall_columns ? std::vector<std::string>{"w"}
-                                                                               : std::vector<std::string>{});
+    const bool has_wall_columns = text.find("f_w[") != std::string::npos;
+    const FixedFaces fixed_faces = !text.empty() && text.back() == ' ' ? FixedFaces::open : FixedFaces::walls;
+    const Packing packing = read_lammps_atom_dump(
+        in, "fuzz", has_wall_columns ? std::vector<std::string>{"w"} : std::vector<std::string>{}, fixed_faces);
+    if (fixed_faces == FixedFaces::open && !packing.walls.empty()) std::abort();
     const cellstress::mechanics::Box& box = packing.box;
     if (!(box.lx() > 0 && box.ly() > 0) || !std::isfinite(box.lx()) || !std::isfinite(box.ly()) || !std::isfinite(box.xy()))
       std::abort();
