@@ -23,13 +23,14 @@ void check_packing(const io::Packing& p) {
   const auto inside = [](double f, double length, bool periodic) {
     return f >= 0 && (periodic ? f < length : f <= length);
   };
+  const double narrowest = std::min(box.width_x(), box.width_y());
   for (const io::Disc& d : p.discs) {
     if (!(d.r > 0 && std::isfinite(d.r)))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " has a radius that is not positive");
     const mechanics::Vector2 f = box.fractional({d.x, d.y});
     if (!(inside(f.x, box.lx(), box.periodic_x()) && inside(f.y, box.ly(), box.periodic_y())))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " lies outside the box");
-    if (!(d.r < std::min(box.width_x(), box.width_y())))
+    if (!(d.r < narrowest))
       throw io::InputError(p.source, d.line,
                            "disc " + std::to_string(d.id) +
                                " has a radius not smaller than the box: a disc may overlap its first periodic images, "

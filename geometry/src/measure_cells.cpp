@@ -19,13 +19,22 @@ struct HalfEdgeView {
   bool contact;            // false for a wall segment, which has no contact point
 };
 
+// Plane: whether the graph may have wall vertices and open faces (a box
+// with a bounded direction); measure_cells says why it is a template
+// parameter.
+template <bool Plane>
+bool is_wall_vertex(const PlaneGraph& graph, std::size_t v) {
+  return Plane && graph.is_wall_vertex(v);
+}
+
+template <bool Plane>
 HalfEdgeView view(const io::Packing& p, const PlaneGraph& graph, const Embedding& em, std::size_t h) {
   const ContactEdge& e = em.edge(graph.edges, h);
   const bool at_j = Embedding::reversed(h);
   const Eigen::Vector2d branch = at_j ? Eigen::Vector2d(-e.branch) : e.branch;
   const Eigen::Vector2d force = at_j ? Eigen::Vector2d(-e.force) : e.force;
   const std::size_t source = em.source[h], target = em.target(h);
-  if (std::max(source, target) < graph.n_discs) {
+  if (!Plane || std::max(source, target) < graph.n_discs) {
     const mechanics::PairGeometry g = mechanics::pair_geometry(branch.x(), branch.y(), p.discs[source].r, p.discs[target].r);
     return {branch, {g.contact_x, g.contact_y}, force, true};
   }
@@ -35,10 +44,11 @@ HalfEdgeView view(const io::Packing& p, const PlaneGraph& graph, const Embedding
   return {branch, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), false};
 }
 
+template <bool Plane>
 Eigen::Vector2d position(const io::Packing& p, const PlaneGraph& graph, const mechanics::Box& box, std::size_t vertex,
                          mechanics::Image image) {
   const mechanics::Vector2 t = box.translation(image);
-  if (graph.is_wall_vertex(vertex)) return graph.wall_vertices[vertex - graph.n_discs] + Eigen::Vector2d(t.x, t.y);
+  if (is_wall_vertex<Plane>(graph, vertex)) return graph.wall_vertices[vertex - graph.n_discs] + Eigen::Vector2d(t.x, t.y);
   return {p.discs[vertex].x + t.x, p.discs[vertex].y + t.y};
 }
 
@@ -86,7 +96,15 @@ ChosenMeasures chosen_measures(const CellMeasures& cell, const Options& options,
   return choose(cell, options, options.cell_stress == CellStress::discs ? discs : boundary);
 }
 
-Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const PlaneGraph& graph,
+namespace {
+
+// measure_cells for a box with a bounded direction (Plane) or the torus.
+// A template parameter rather than a run-time test: a periodic packing has
+// no wall vertices and no open faces, and the tests for them at every
+// half-edge of every walk and ring cost it about 1 % of cellify's
+// instructions; with Plane false they compile away.
+template <bool Plane>
+Measures measure(const io::Packing& p, const ContactNetwork& net, const PlaneGraph& graph,
                        const mechanics::Backbone& backbone, const Embedding& em, const Faces& faces,
                        const std::vector<Eigen::Vector2d>& body, const Options& options) {
   Measures out;
@@ -94,9 +112,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
   const mechanics::Box& box = p.box;
   // On the torus every face is measured (a face that is not a topological
   // disc is flagged, as it always was); on the plane an open face is not.
-  const bool plane = !box.fully_periodic();
-  // An open face (only on the plane: testing that first spares the torus a read).
-  const auto unmeasured = [&](std::size_t f) { return plane && out.cells[f].kind == CellKind::open; };
+  const auto unmeasured = [&](std::size_t f) { return Plane && out.cells[f].kind == CellKind::open; };
 
   // Cell geometry and boundary stress.
   out.cells.resize(n_faces);
@@ -106,7 +122,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
   // On the plane: per face, the area between its walk and the wall
   // segments' cell centre (wall cells), or the area its outline walk
   // encloses (open faces).
-  std::vector<double> uncovered_area(plane ? n_faces : 0, 0.0), outline_area(plane ? n_faces : 0, 0.0);
+  std::vector<double> uncovered_area(Plane ? n_faces : 0, 0.0), outline_area(Plane ? n_faces : 0, 0.0);
 #pragma omp parallel if (n_faces >= parallel_threshold)
   {
     std::vector<Eigen::Vector2d> centres_polygon, contacts_polygon;
@@ -120,12 +136,12 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       bool at_wall = false;
       for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
         const std::size_t h = faces.walk[w];
-        const HalfEdgeView v = view(p, graph, em, h);
-        const Eigen::Vector2d at = position(p, graph, box, em.source[h], faces.source_image[h]);
+        const HalfEdgeView v = view<Plane>(p, graph, em, h);
+        const Eigen::Vector2d at = position<Plane>(p, graph, box, em.source[h], faces.source_image[h]);
         centres_polygon.push_back(at);
         if (v.contact) contacts_polygon.push_back(at + v.arm);
         boundary_moment -= v.branch * v.force.transpose();
-        at_wall |= graph.is_wall_vertex(em.source[h]);
+        at_wall |= is_wall_vertex<Plane>(graph, em.source[h]);
       }
       cell.order = static_cast<std::uint32_t>(faces.face_start[f + 1] - faces.face_start[f]);
       cell.area = signed_area(centres_polygon);
@@ -133,7 +149,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       // counterclockwise. The walk around the outside of a backbone closes
       // too, but clockwise (or with zero area).
       cell.contractible = faces.net_image[f] == mechanics::Image{} && cell.area > 0;
-      cell.kind = !plane || (cell.contractible && !at_wall) ? CellKind::interior
+      cell.kind = !Plane || (cell.contractible && !at_wall) ? CellKind::interior
                   : cell.contractible                          ? CellKind::wall
                                                                : CellKind::open;
       if (contacts_polygon.empty()) {
@@ -169,7 +185,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
         for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
           const std::size_t h = faces.walk[w];
           if (!graph.is_segment(em.edge_ids[h / 2])) continue;
-          const Eigen::Vector2d a = position(p, graph, box, em.source[h], faces.source_image[h]) - walk_centre[f];
+          const Eigen::Vector2d a = position<Plane>(p, graph, box, em.source[h], faces.source_image[h]) - walk_centre[f];
           uncovered_area[f] += cross(a, a + em.branch(graph.edges, h)) / 2;
         }
       cell.shape_centres = second_moment_ellipse(centres_polygon);
@@ -187,7 +203,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
   out.discs.resize(p.discs.size());
   // A disc on an open face has no area; its part of the measured faces
   // still counts in the area sum.
-  std::vector<double> outline_share(plane ? p.discs.size() : 0, 0.0);
+  std::vector<double> outline_share(Plane ? p.discs.size() : 0, 0.0);
 #pragma omp parallel if (p.discs.size() >= parallel_threshold)
   {
     std::vector<Eigen::Vector2d> disc_polygon;
@@ -203,11 +219,11 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       double torque = 0, torque_scale = 0;
       for (std::size_t r = em.ring_start[g]; r < em.ring_start[g + 1]; ++r) {
         const std::size_t h = em.ring[r];
-        const HalfEdgeView v = view(p, graph, em, h);
+        const HalfEdgeView v = view<Plane>(p, graph, em, h);
         // The cell to the left of h lies between h and the next contact
         // counterclockwise.
         disc_polygon.push_back(v.arm);
-        disc_polygon.push_back(walk_centre[faces.face_of[h]] - position(p, graph, box, g, faces.source_image[h]));
+        disc_polygon.push_back(walk_centre[faces.face_of[h]] - position<Plane>(p, graph, box, g, faces.source_image[h]));
         disc.outline |= unmeasured(faces.face_of[h]);
         disc.moment -= v.arm * v.force.transpose();
         net_force += v.force;
@@ -254,7 +270,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       CellMeasures& cell = out.cells[f];
       around.clear();
       for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w)
-        if (!graph.is_wall_vertex(em.source[faces.walk[w]])) around.push_back(em.source[faces.walk[w]]);
+        if (!is_wall_vertex<Plane>(graph, em.source[faces.walk[w]])) around.push_back(em.source[faces.walk[w]]);
       std::sort(around.begin(), around.end());
       const auto distinct_end = std::unique(around.begin(), around.end());
       cell.simple = distinct_end == around.end();
@@ -262,7 +278,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
       if (options.disc_weighting == DiscWeighting::per_occurrence) {
         around.clear();
         for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w)
-          if (!graph.is_wall_vertex(em.source[faces.walk[w]])) around.push_back(em.source[faces.walk[w]]);
+          if (!is_wall_vertex<Plane>(graph, em.source[faces.walk[w]])) around.push_back(em.source[faces.walk[w]]);
       } else {
         around.erase(distinct_end, around.end());
       }
@@ -273,17 +289,20 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
         weight += out.discs[g].area;
       }
       cell.stress_discs = symmetric_part(moment / weight);
-      if (!(chosen_measures(cell, options).stress.p > 0)) ++n_p_nonpositive;
+      // The chosen stress's p alone (chosen_measures would also fit the
+      // shape's angle to it, a sine per cell for nothing).
+      const SymmetricTensor& chosen = options.cell_stress == CellStress::discs ? cell.stress_discs : cell.stress_boundary;
+      if (!(principal_stress(chosen).p > 0)) ++n_p_nonpositive;
     }
   }
   out.n_cells_p_nonpositive = n_p_nonpositive;
-  double region_area = plane ? 0 : box.area();
+  double region_area = Plane ? 0 : box.area();
   for (std::size_t f = 0; f < n_faces; ++f) {
     const CellMeasures& cell = out.cells[f];
     if (!cell.contractible) ++out.invariants.n_noncontractible_faces;
     if (cell.kind == CellKind::open) ++out.n_open_cells;
     if (cell.kind == CellKind::wall) ++out.n_wall_cells;
-    if (plane) {
+    if (Plane) {
       region_area += outline_area[f];
       area_sum += uncovered_area[f];
     }
@@ -324,7 +343,7 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
   // The torus; the plane, or a cylinder (a box periodic in one direction:
   // a sphere with two points removed), for the one component the walls
   // join the backbone into: 1 + C.
-  inv.euler_expected = plane ? 2 : 0;
+  inv.euler_expected = Plane ? 2 : 0;
   inv.sum_order = faces.walk.size();
   inv.twice_edges = 2 * graph.embedded.size();
   inv.region_area = region_area;
@@ -351,6 +370,15 @@ Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const Pl
     out.z_std = std::sqrt(std::max(0.0, z2_sum / n - out.z_mean * out.z_mean));
   }
   return out;
+}
+
+}  // namespace
+
+Measures measure_cells(const io::Packing& p, const ContactNetwork& net, const PlaneGraph& graph,
+                       const mechanics::Backbone& backbone, const Embedding& em, const Faces& faces,
+                       const std::vector<Eigen::Vector2d>& body, const Options& options) {
+  if (p.box.fully_periodic()) return measure<false>(p, net, graph, backbone, em, faces, body, options);
+  return measure<true>(p, net, graph, backbone, em, faces, body, options);
 }
 
 }  // namespace cellstress::geometry

@@ -12,11 +12,9 @@
 namespace cellstress::geometry {
 
 std::vector<std::size_t> PlaneGraph::edges_to_check() const {
-  std::vector<std::size_t> out;
-  out.reserve(embedded.size());
-  for (const std::size_t edge : embedded)
-    if (!is_segment(edge)) out.push_back(edge);
-  return out;
+  // The segments are the last edges, and embedded last (plane_graph).
+  const auto n_segments = static_cast<std::ptrdiff_t>(edges.size() - first_segment);
+  return {embedded.begin(), embedded.end() - n_segments};
 }
 namespace {
 

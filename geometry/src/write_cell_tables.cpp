@@ -51,12 +51,13 @@ void fill_cells(const io::Packing& p, const CellDecomposition& d, std::size_t fi
     row.h_boundary = boundary.h;
     // The discs of the walk; its wall vertices have no id.
     const std::size_t walk_begin = d.faces.face_start[c];
-    row.discs.resize(d.faces.face_start[c + 1] - walk_begin);
+    const std::size_t order = d.faces.face_start[c + 1] - walk_begin;
+    row.discs.resize(order);
     std::size_t n_discs = 0;
-    for (std::size_t k = 0; k < row.discs.size(); ++k)
+    for (std::size_t k = 0; k < order; ++k)
       if (const std::size_t v = d.embedding.source[d.faces.walk[walk_begin + k]]; !d.graph.is_wall_vertex(v))
         row.discs[n_discs++] = p.discs[v].id;
-    row.discs.resize(n_discs);
+    if (n_discs < order) row.discs.resize(n_discs);
   }
 }
 
