@@ -3,6 +3,8 @@
 #include <charconv>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -45,14 +47,40 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   return fields;
 }
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "find_blank takes the first byte of a word as its lowest");
+
+namespace {
+
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+// The position of the first blank in [from, size) of text, or size. Eight
+// bytes at a time while they are there (a token of a packing file is about
+// 18 characters, and this scan is most of reading one): a byte of a word is
+// a blank where its XOR with ' ' or '\t' is zero, and the classic zero-byte
+// test marks the first zero byte exactly (a false mark only ever lies above
+// a true one).
+std::size_t find_blank(const char* text, std::size_t from, std::size_t size) {
+  constexpr std::uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+  const auto zero_bytes = [](std::uint64_t v) { return (v - ones) & ~v & highs; };
+  for (; from + 8 <= size; from += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, text + from, 8);
+    if (const std::uint64_t blanks = zero_bytes(word ^ (' ' * ones)) | zero_bytes(word ^ ('\t' * ones)))
+      return from + static_cast<std::size_t>(__builtin_ctzll(blanks)) / 8;  // little-endian: the first byte is lowest
+  }
+  while (from < size && !is_blank(text[from])) ++from;
+  return from;
+}
+
+}  // namespace
+
 void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
   fields.clear();
   std::size_t pos = 0;
   while (pos < line.size()) {
-    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    while (pos < line.size() && is_blank(line[pos])) ++pos;
     if (pos == line.size()) break;
-    std::size_t end = pos;
-    while (end < line.size() && line[end] != ' ' && line[end] != '\t') ++end;
+    const std::size_t end = find_blank(line.data(), pos, line.size());
     fields.push_back(line.substr(pos, end - pos));
     pos = end;
   }
