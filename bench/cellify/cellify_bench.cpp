@@ -195,11 +195,11 @@ int main(int argc, char** argv) {
       }, cpu);
       t["planarity"] = seconds_of([&] {
         d.graph = geometry::plane_graph(p, d.network, d.backbone, backbone_wall_edges, d.walls);
-        geometry::check_planarity(p, d.graph.edges, d.graph.edges_to_check(), d.graph.wall_vertices);
+        geometry::check_planarity(p, d.graph.edges(d.network), d.graph.edges_to_check(), d.graph.wall_vertices);
       }, cpu);
       t["faces"] = seconds_of([&] {
-        d.embedding = geometry::build_embedding(p.discs.size() + d.graph.wall_vertices.size(), d.graph.edges, d.graph.embedded);
-        d.faces = geometry::trace_faces(d.embedding, d.graph.edges);
+        d.embedding = geometry::build_embedding(p.discs.size() + d.graph.wall_vertices.size(), d.graph.edges(d.network), d.graph.embedded);
+        d.faces = geometry::trace_faces(d.embedding, d.graph.edges(d.network));
       }, cpu);
       t["measures"] = seconds_of([&] {
         d.measures = geometry::measure_cells(p, d.network, d.graph, d.backbone, d.embedding, d.faces, d.body, options);

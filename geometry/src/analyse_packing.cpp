@@ -158,12 +158,13 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   progress.update(2, "rattlers");
 
   out.graph = plane_graph(packing, net, out.backbone, backbone_wall_edges, out.walls);
-  check_planarity(packing, out.graph.edges, out.graph.edges_to_check(), out.graph.wall_vertices);
+  const std::vector<ContactEdge>& graph_edges = out.graph.edges(net);
+  check_planarity(packing, graph_edges, out.graph.edges_to_check(), out.graph.wall_vertices);
   progress.update(3, "planarity");
 
-  out.embedding = build_embedding(packing.discs.size() + out.graph.wall_vertices.size(), out.graph.edges,
+  out.embedding = build_embedding(packing.discs.size() + out.graph.wall_vertices.size(), graph_edges,
                                   out.graph.embedded);
-  out.faces = trace_faces(out.embedding, out.graph.edges);
+  out.faces = trace_faces(out.embedding, graph_edges);
   progress.update(4, "faces");
 
   out.measures = measure_cells(packing, net, out.graph, out.backbone, out.embedding, out.faces, out.body, options);

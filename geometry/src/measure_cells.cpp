@@ -28,8 +28,9 @@ bool is_wall_vertex(const PlaneGraph& graph, std::size_t v) {
 }
 
 template <bool Plane>
-HalfEdgeView view(const io::Packing& p, const PlaneGraph& graph, const Embedding& em, std::size_t h) {
-  const ContactEdge& e = em.edge(graph.edges, h);
+HalfEdgeView view(const io::Packing& p, const PlaneGraph& graph, const std::vector<ContactEdge>& edges,
+                  const Embedding& em, std::size_t h) {
+  const ContactEdge& e = em.edge(edges, h);
   const bool at_j = Embedding::reversed(h);
   const Eigen::Vector2d branch = at_j ? Eigen::Vector2d(-e.branch) : e.branch;
   const Eigen::Vector2d force = at_j ? Eigen::Vector2d(-e.force) : e.force;
@@ -101,15 +102,16 @@ namespace {
 // measure_cells for a box with a bounded direction (Plane) or the torus.
 // A template parameter rather than a run-time test: a periodic packing has
 // no wall vertices and no open faces, and the tests for them at every
-// half-edge of every walk and ring cost it about 1 % of cellify's
-// instructions; with Plane false they compile away.
+// half-edge of every walk and ring cost it 5 M of cellify's 1.47 G
+// instructions at 5e4 discs; with Plane false they compile away.
 template <bool Plane>
 Measures measure(const io::Packing& p, const ContactNetwork& net, const PlaneGraph& graph,
-                       const mechanics::Backbone& backbone, const Embedding& em, const Faces& faces,
-                       const std::vector<Eigen::Vector2d>& body, const Options& options) {
+                 const mechanics::Backbone& backbone, const Embedding& em, const Faces& faces,
+                 const std::vector<Eigen::Vector2d>& body, const Options& options) {
   Measures out;
   const std::size_t n_faces = faces.n_faces();
   const mechanics::Box& box = p.box;
+  const std::vector<ContactEdge>& edges = graph.edges(net);
   // On the torus every face is measured (a face that is not a topological
   // disc is flagged, as it always was); on the plane an open face is not.
   const auto unmeasured = [&](std::size_t f) { return Plane && out.cells[f].kind == CellKind::open; };
@@ -136,7 +138,7 @@ Measures measure(const io::Packing& p, const ContactNetwork& net, const PlaneGra
       bool at_wall = false;
       for (std::size_t w = faces.face_start[f]; w < faces.face_start[f + 1]; ++w) {
         const std::size_t h = faces.walk[w];
-        const HalfEdgeView v = view<Plane>(p, graph, em, h);
+        const HalfEdgeView v = view<Plane>(p, graph, edges, em, h);
         const Eigen::Vector2d at = position<Plane>(p, graph, box, em.source[h], faces.source_image[h]);
         centres_polygon.push_back(at);
         if (v.contact) contacts_polygon.push_back(at + v.arm);
@@ -186,7 +188,7 @@ Measures measure(const io::Packing& p, const ContactNetwork& net, const PlaneGra
           const std::size_t h = faces.walk[w];
           if (!graph.is_segment(em.edge_ids[h / 2])) continue;
           const Eigen::Vector2d a = position<Plane>(p, graph, box, em.source[h], faces.source_image[h]) - walk_centre[f];
-          uncovered_area[f] += cross(a, a + em.branch(graph.edges, h)) / 2;
+          uncovered_area[f] += cross(a, a + em.branch(edges, h)) / 2;
         }
       cell.shape_centres = second_moment_ellipse(centres_polygon);
       cell.shape_contacts = second_moment_ellipse(contacts_polygon);
@@ -219,7 +221,7 @@ Measures measure(const io::Packing& p, const ContactNetwork& net, const PlaneGra
       double torque = 0, torque_scale = 0;
       for (std::size_t r = em.ring_start[g]; r < em.ring_start[g + 1]; ++r) {
         const std::size_t h = em.ring[r];
-        const HalfEdgeView v = view<Plane>(p, graph, em, h);
+        const HalfEdgeView v = view<Plane>(p, graph, edges, em, h);
         // The cell to the left of h lies between h and the next contact
         // counterclockwise.
         disc_polygon.push_back(v.arm);
@@ -328,7 +330,7 @@ Measures measure(const io::Packing& p, const ContactNetwork& net, const PlaneGra
     virial -= Eigen::Vector2d(t.x, t.y) * e.force.transpose();
   }
   for (std::size_t k = graph.first_wall_edge; k < graph.first_segment; ++k) {
-    const ContactEdge& e = graph.edges[k];
+    const ContactEdge& e = edges[k];
     backbone_moment -= e.branch * e.force.transpose();
     virial -= graph.wall_vertices[e.j - graph.n_discs] * e.force.transpose();
   }

@@ -13,7 +13,7 @@ namespace cellstress::geometry {
 
 std::vector<std::size_t> PlaneGraph::edges_to_check() const {
   // The segments are the last edges, and embedded last (plane_graph).
-  const auto n_segments = static_cast<std::ptrdiff_t>(edges.size() - first_segment);
+  const auto n_segments = static_cast<std::ptrdiff_t>(wall_vertices.empty() ? 0 : edges_with_walls.size() - first_segment);
   return {embedded.begin(), embedded.end() - n_segments};
 }
 namespace {
@@ -233,10 +233,11 @@ PlaneGraph plane_graph(const io::Packing& p, const ContactNetwork& net, const me
                        const std::vector<std::size_t>& wall_edges, const WallContacts& walls) {
   PlaneGraph g;
   g.n_discs = p.discs.size();
-  g.edges = net.edges;
   g.embedded = backbone.edges;
-  g.first_wall_edge = g.first_segment = g.edges.size();
+  g.first_wall_edge = g.first_segment = net.edges.size();
   if (wall_edges.empty()) return g;
+  std::vector<ContactEdge>& edges = g.edges_with_walls;
+  edges = net.edges;
   // Each wall's vertices with their coordinate along it.
   std::vector<std::vector<std::pair<double, std::size_t>>> chain(p.walls.size());
   const auto add_vertex = [&](const Eigen::Vector2d& at) {
@@ -253,8 +254,8 @@ PlaneGraph plane_graph(const io::Packing& p, const ContactNetwork& net, const me
     e.force = c.force;
     e.overlap = c.overlap;
     e.line = c.line;
-    g.edges.push_back(e);
-    g.embedded.push_back(g.edges.size() - 1);
+    edges.push_back(e);
+    g.embedded.push_back(edges.size() - 1);
     chain[c.wall].emplace_back(along_x(p.walls[c.wall].face) ? c.point.x() : c.point.y(), v);
   }
   // A corner joins the chains of two walls that meet there.
@@ -267,7 +268,7 @@ PlaneGraph plane_graph(const io::Packing& p, const ContactNetwork& net, const me
       chain[a].emplace_back(x, v);
       chain[b].emplace_back(y, v);
     }
-  g.first_segment = g.edges.size();
+  g.first_segment = edges.size();
   for (std::size_t w = 0; w < p.walls.size(); ++w) {
     std::vector<std::pair<double, std::size_t>>& vertices = chain[w];
     std::sort(vertices.begin(), vertices.end());
@@ -278,8 +279,8 @@ PlaneGraph plane_graph(const io::Packing& p, const ContactNetwork& net, const me
       e.image = image;
       const mechanics::Vector2 t = p.box.translation(image);
       e.branch = g.wall_vertices[to - g.n_discs] + Eigen::Vector2d(t.x, t.y) - g.wall_vertices[from - g.n_discs];
-      g.edges.push_back(e);
-      g.embedded.push_back(g.edges.size() - 1);
+      edges.push_back(e);
+      g.embedded.push_back(edges.size() - 1);
     };
     for (std::size_t k = 1; k < vertices.size(); ++k) join(vertices[k - 1].second, vertices[k].second, {});
     // Along a periodic direction the chain closes through the next image.

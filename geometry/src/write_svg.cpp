@@ -157,8 +157,9 @@ void write_picture(std::ostream& out, const io::Packing& p, const CellDecomposit
           << "\" y2=\"" << b.y() + shift.y() << '"' << colour << "/>\n";
   }
   // Wall contacts and the wall segments between them.
-  for (std::size_t k = d.graph.first_wall_edge; k < d.graph.edges.size(); ++k) {
-    const ContactEdge& e = d.graph.edges[k];
+  const std::vector<ContactEdge>& graph_edges = d.graph.edges(d.network);
+  for (std::size_t k = d.graph.first_wall_edge; k < graph_edges.size(); ++k) {
+    const ContactEdge& e = graph_edges[k];
     const Eigen::Vector2d a = d.graph.is_wall_vertex(e.i) ? d.graph.wall_vertices[e.i - d.graph.n_discs]
                                                           : Eigen::Vector2d(p.discs[e.i].x, p.discs[e.i].y);
     const Eigen::Vector2d b = a + e.branch;

@@ -84,12 +84,19 @@ BackboneWithWalls find_backbone_with_walls(const io::Packing& packing, const Con
 struct PlaneGraph {
   std::size_t n_discs = 0;
   std::vector<Eigen::Vector2d> wall_vertices;  // the position of vertex n_discs + k
-  // The contacts, then the disc-to-wall edges (i the disc, j its touching
-  // point, force the wall's on the disc), then the wall segments (force 0).
-  std::vector<ContactEdge> edges;
+  // The edges (edges()) when the graph has wall vertices: the contacts, then
+  // the disc-to-wall edges (i the disc, j its touching point, force the
+  // wall's on the disc), then the wall segments (force 0). Empty otherwise.
+  std::vector<ContactEdge> edges_with_walls;
   std::size_t first_wall_edge = 0, first_segment = 0;
   std::vector<std::size_t> embedded;  // the edges to embed: backbone contacts, then every wall edge
 
+  // The graph's edges, indexed as embedded and the Embedding index them:
+  // without walls the network's own (network: the one plane_graph was given),
+  // which a copy would only repeat, at 7 MB per 1e5 contacts.
+  const std::vector<ContactEdge>& edges(const ContactNetwork& network) const {
+    return wall_vertices.empty() ? network.edges : edges_with_walls;
+  }
   bool is_wall_vertex(std::size_t v) const { return v >= n_discs; }
   bool is_segment(std::size_t edge) const { return edge >= first_segment; }
   bool is_wall_edge(std::size_t edge) const { return edge >= first_wall_edge && edge < first_segment; }
