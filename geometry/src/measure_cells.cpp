@@ -27,8 +27,10 @@ bool is_wall_vertex(const PlaneGraph& graph, std::size_t v) {
   return Plane && graph.is_wall_vertex(v);
 }
 
+// Forced inline: it runs twice per half-edge, and a call returns the view
+// through memory.
 template <bool Plane>
-HalfEdgeView view(const io::Packing& p, const PlaneGraph& graph, const std::vector<ContactEdge>& edges,
+[[gnu::always_inline]] inline HalfEdgeView view(const io::Packing& p, const PlaneGraph& graph, const std::vector<ContactEdge>& edges,
                   const Embedding& em, std::size_t h) {
   const ContactEdge& e = em.edge(edges, h);
   const bool at_j = Embedding::reversed(h);
