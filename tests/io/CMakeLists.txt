@@ -13,8 +13,11 @@ add_executable(io_tests
   number_text_test.cpp
   cell_tables_test.cpp
   content_hash_test.cpp
+  text_input_test.cpp
 )
 target_link_libraries(io_tests PRIVATE cellstress::io GTest::gtest_main)
+# text_input_test tests a reader helper of io's own (io/src/text_input.hpp).
+target_include_directories(io_tests PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
 target_compile_definitions(io_tests PRIVATE CELLSTRESS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(io_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
