@@ -23,13 +23,14 @@ void check_packing(const io::Packing& p) {
   const auto inside = [](double f, double length, bool periodic) {
     return f >= 0 && (periodic ? f < length : f <= length);
   };
+  const double narrowest = std::min(box.width_x(), box.width_y());
   for (const io::Disc& d : p.discs) {
     if (!(d.r > 0 && std::isfinite(d.r)))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " has a radius that is not positive");
     const mechanics::Vector2 f = box.fractional({d.x, d.y});
     if (!(inside(f.x, box.lx(), box.periodic_x()) && inside(f.y, box.ly(), box.periodic_y())))
       throw io::InputError(p.source, d.line, "disc " + std::to_string(d.id) + " lies outside the box");
-    if (!(d.r < std::min(box.width_x(), box.width_y())))
+    if (!(d.r < narrowest))
       throw io::InputError(p.source, d.line,
                            "disc " + std::to_string(d.id) +
                                " has a radius not smaller than the box: a disc may overlap its first periodic images, "
@@ -157,12 +158,13 @@ CellDecomposition analyse_packing(const io::Packing& packing, const Options& opt
   progress.update(2, "rattlers");
 
   out.graph = plane_graph(packing, net, out.backbone, backbone_wall_edges, out.walls);
-  check_planarity(packing, out.graph.edges, out.graph.edges_to_check(), out.graph.wall_vertices);
+  const std::vector<ContactEdge>& graph_edges = out.graph.edges(net);
+  check_planarity(packing, graph_edges, out.graph.edges_to_check(), out.graph.wall_vertices);
   progress.update(3, "planarity");
 
-  out.embedding = build_embedding(packing.discs.size() + out.graph.wall_vertices.size(), out.graph.edges,
+  out.embedding = build_embedding(packing.discs.size() + out.graph.wall_vertices.size(), graph_edges,
                                   out.graph.embedded);
-  out.faces = trace_faces(out.embedding, out.graph.edges);
+  out.faces = trace_faces(out.embedding, graph_edges);
   progress.update(4, "faces");
 
   out.measures = measure_cells(packing, net, out.graph, out.backbone, out.embedding, out.faces, out.body, options);
