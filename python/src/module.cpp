@@ -125,11 +125,10 @@ Array rows_of_two(const char* name, const Array& values, py::ssize_t m, const ch
 
 // ---------------------------------------------------------------- packings
 
-// The face of a wall from its name, as the native format and the CSV of
-// discs spell it.
+// The face of a wall from its name (io::face_named), or a ValueError.
 io::BoxFace face_named(const std::string& name) {
-  return pick<io::BoxFace>("walls", name,
-                           {{"xlo", io::BoxFace::xlo}, {"xhi", io::BoxFace::xhi}, {"ylo", io::BoxFace::ylo}, {"yhi", io::BoxFace::yhi}});
+  if (const auto face = io::face_named(name)) return *face;
+  throw py::value_error("walls must be one of xlo, xhi, ylo, yhi, got '" + name + "'");
 }
 
 io::Packing packing_from_arrays(const Doubles& x_in, const Doubles& y_in, const Doubles& r_in,
@@ -868,7 +867,7 @@ PYBIND11_MODULE(_cellstress, m) {
       .def_property_readonly("periodic", [](const io::Packing& p) { return std::make_pair(p.box.periodic_x(), p.box.periodic_y()); })
       .def_property_readonly("walls", [](const io::Packing& p) {
         std::vector<std::string> faces;
-        for (const io::Wall& wall : p.walls) faces.push_back(face_name(wall.face));
+        for (const io::Wall& wall : p.walls) faces.push_back(io::face_name(wall.face));
         return faces;
       })
       .def_property_readonly("masses", [](py::object self) { return strided_view(self.cast<const io::Packing&>().discs, &io::Disc::mass, self); })
