@@ -68,7 +68,7 @@ int run(int argc, char** argv) {
       ("out,o", po::value(&config.out_dir), "output folder (required)")
       ("compare", po::value(&compared)->multitoken(),
        "instead of running: the published quantities of these finished study folders side by side "
-       "(e.g. N = 1,000, 5,000, 50,000), written to --table")
+       "(e.g. N = 1,000, 5,000, 50,000, or one N under other --compress-option), written to --table")
       ("table", po::value(&table), "Markdown file of --compare");
   const po::variables_map vm = cli::parse_command_line(argc, argv, options);
   if (vm.count("help")) {
@@ -80,7 +80,7 @@ int run(int argc, char** argv) {
     const std::vector<fs::path> dirs(compared.begin(), compared.end());
     for (const fs::path& dir : dirs)
       if (!fs::is_directory(dir)) throw cli::UsageError("--compare: " + dir.string() + " is not a folder");
-    const std::string markdown = finite_size_markdown(dirs);
+    const std::string markdown = studies_side_by_side_markdown(dirs);
     cellstress::io::write_file_atomically(table, [&](std::ostream& out) { out << markdown; });
     std::cerr << "[study] wrote " << table << "\n";
     return cli::exit_success;

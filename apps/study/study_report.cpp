@@ -180,8 +180,21 @@ std::vector<InvariantCheck> write_study_report(const StudyConfig& config, const 
      << "- `packings/LABEL/packing.txt`: the packings (native format, data/FORMATS.md)\n"
      << "- `cells/LABEL/`: cellify's tables for each packing (docs/cell-tables.md)\n"
      << "- `stats/`: stresscorr's tables, figures and `fits.json`\n"
-     << "- `packings.csv`: the table of packings above, for scripts\n";
+     << "- `packings.csv`: the table of packings above, for scripts\n"
+     << "- `study.json`: what made this folder (N, seeds, systems, compress options, command)\n";
 
+  // What made this folder, for `study --compare` and other scripts.
+  const json study = {{"format", 1},
+                      {"program_version", cellstress::version},
+                      {"command", command_line},
+                      {"preset", config.preset},
+                      {"n_discs", config.n_discs},
+                      {"first_seed", config.first_seed},
+                      {"seeds", config.seeds},
+                      {"protocols", config.protocols},
+                      {"mu", config.mus},
+                      {"compress_options", config.compress_options}};
+  io::write_file_atomically((out / "study.json").string(), [&](std::ostream& o) { o << study.dump(2) << "\n"; });
   io::write_file_atomically((out / "packings.csv").string(), [&](std::ostream& o) { o << csv.str(); });
   io::write_file_atomically((out / "REPORT.md").string(), [&](std::ostream& o) { o << md.str(); });
   return checks;

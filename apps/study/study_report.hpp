@@ -1,8 +1,9 @@
 #pragma once
-// write_study_report: OUTDIR/REPORT.md (and OUTDIR/packings.csv, the same
-// per-packing table for scripts) from the files the jobs left: packing
-// metadata, each cellify summary.json, stresscorr's tables and figures, and
-// the jobs' run times. Reads files only; computes no physics.
+// write_study_report: OUTDIR/REPORT.md, OUTDIR/packings.csv (the same
+// per-packing table for scripts) and OUTDIR/study.json (the study's
+// settings) from the settings and the files the jobs left: packing metadata,
+// each cellify summary.json, stresscorr's tables and figures, and the jobs'
+// run times. Reads files only; computes no physics.
 
 #include <string>
 #include <vector>

@@ -446,36 +446,58 @@ std::string comparison_markdown(const PublishedComparison& c) {
   return md.str();
 }
 
-std::string finite_size_markdown(const std::vector<fs::path>& study_dirs) {
+std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dirs) {
   struct Run {
-    std::string name;
+    std::string folder;
+    std::optional<std::int64_t> n_discs;
+    std::string options;  // the compress options, space-separated ("" for none)
     PublishedComparison comparison;
   };
   std::vector<Run> runs;
   for (const fs::path& dir : study_dirs) {
     Run run;
-    const fs::path packings = dir / "packings.csv";
-    const auto n_discs = fs::exists(packings) ? io::CsvTable::read(packings.string()).integers("n_discs")
-                                              : std::vector<std::int64_t>{};
-    run.name = n_discs.empty() ? dir.filename().string() : "N = " + std::to_string(n_discs.front());
+    run.folder = dir.filename().string();
+    const json settings = read_json(dir / "study.json");
+    if (settings.is_object()) {
+      if (settings.contains("n_discs") && settings["n_discs"].is_number_integer())
+        run.n_discs = settings["n_discs"].get<std::int64_t>();
+      if (settings.contains("compress_options") && settings["compress_options"].is_array())
+        for (const json& option : settings["compress_options"])
+          if (option.is_string()) run.options += (run.options.empty() ? "" : " ") + option.get<std::string>();
+    }
     run.comparison = compare_with_published(dir / "stats");
     runs.push_back(std::move(run));
   }
-  // Rows in the order of their first appearance.
+  const auto differs = [&](auto field) {
+    return std::any_of(runs.begin(), runs.end(), [&](const Run& run) { return field(run) != field(runs.front()); });
+  };
+  const bool by_n = differs([](const Run& run) { return run.n_discs; });
+  const bool by_options = differs([](const Run& run) { return run.options; });
+  // A column names what sets it apart: N, the compress options, or both.
+  const auto column_name = [&](const Run& run) {
+    std::string name;
+    if (by_n || !by_options) name = run.n_discs ? "N = " + std::to_string(*run.n_discs) : run.folder;
+    if (by_options) name += (name.empty() ? "" : ", ") + (run.options.empty() ? "defaults" : "`" + run.options + "`");
+    return name;
+  };
+
+  // Rows in the order of their first appearance, where some folder measured them.
   std::vector<std::pair<std::string, std::string>> keys;
   for (const Run& run : runs)
     for (const Comparison& row : run.comparison.rows)
-      if (std::find(keys.begin(), keys.end(), std::make_pair(row.quantity, row.system)) == keys.end())
+      if (row.value && std::find(keys.begin(), keys.end(), std::make_pair(row.quantity, row.system)) == keys.end())
         keys.emplace_back(row.quantity, row.system);
 
   std::ostringstream md;
-  md << "# Finite size: the published quantities at each N\n\n"
+  md << (by_n && !by_options   ? "# Finite size: the published quantities at each N\n\n"
+         : by_options && !by_n ? "# Protocol: the published quantities under each compress option\n\n"
+                               : "# The published quantities, study folder by study folder\n\n")
      << "Each cell: this run's value ± its statistical error, then (in brackets) its difference from the "
         "published value in combined standard errors; **bold** where it differs by more than "
      << agreement_sigmas << ". Made by `study --compare` from the study folders";
-  for (const fs::path& dir : study_dirs) md << " `" << dir.filename().string() << "`";
-  md << ".\n\n| quantity | system | published |";
-  for (const Run& run : runs) md << " " << run.name << " |";
+  for (const Run& run : runs) md << " `" << run.folder << "`";
+  md << " (their `study.json` gives N and the options handed to compress).\n\n| quantity | system | published |";
+  for (const Run& run : runs) md << " " << column_name(run) << " |";
   md << "\n|---|---|---|";
   for (std::size_t k = 0; k < runs.size(); ++k) md << "---|";
   md << "\n";
@@ -491,15 +513,20 @@ std::string finite_size_markdown(const std::vector<fs::path>& study_dirs) {
         cells << " — |";
         continue;
       }
-      const std::string sigmas = "[" + fixed(*found->sigmas, 1) + "]";
-      cells << " " << with_error(*found->value, found->error) << " " << (found->agrees ? sigmas : "**" + sigmas + "**")
-            << " |";
+      cells << " " << with_error(*found->value, found->error);
+      if (found->sigmas) {
+        const std::string sigmas = "[" + fixed(*found->sigmas, 1) + "]";
+        cells << " " << (found->agrees ? sigmas : "**" + sigmas + "**");
+      }
+      cells << " |";
     }
     md << "| " << quantity_name(quantity) << " | " << system << " | " << (first ? published_text(*first) : "")
        << " |" << cells.str() << "\n";
   }
-  for (const Run& run : runs)
-    if (!run.comparison.problem.empty()) md << "\n" << run.name << ": " << run.comparison.problem << ".\n";
+  for (const Run& run : runs) {
+    if (!run.n_discs) md << "\n`" << run.folder << "`: no `study.json` with its N (not a finished study folder?).\n";
+    if (!run.comparison.problem.empty()) md << "\n`" << run.folder << "`: " << run.comparison.problem << ".\n";
+  }
   return md.str();
 }
 

@@ -83,11 +83,13 @@ PublishedComparison compare_with_published(const std::filesystem::path& stats_di
 
 std::string comparison_markdown(const PublishedComparison& comparison);
 
-// The finite-size question: the published quantities of several finished
-// study folders (study_dirs, e.g. N = 1,000, 5,000 and 50,000) side by side,
-// each with its difference from the published value, so that a reader sees
-// which differences shrink with N. Each folder's N is read from its
-// packings.csv; the folders are shown in the order given.
-std::string finite_size_markdown(const std::vector<std::filesystem::path>& study_dirs);
+// Several finished study folders side by side: the published quantities of
+// each, with its difference from the published value. For the finite-size
+// question (folders at N = 1,000, 5,000 and 50,000) and the protocol one
+// (one N, other compress options). Each folder's N and compress options are
+// read from its study.json; a column is named by those of them that differ
+// between the folders. Folders are shown in the order given; a quantity no
+// folder measured is left out.
+std::string studies_side_by_side_markdown(const std::vector<std::filesystem::path>& study_dirs);
 
 }  // namespace cellstress::study

@@ -136,6 +136,12 @@ TEST(StudyEndToEnd, TinyStudyReportsItsFilesAndAKilledRunResumesToTheSamePacking
   for (const auto& label : labels) cells_in_tables += read_json(out / "cells" / label / "summary.json")["n_cells"].get<long>();
   EXPECT_EQ(cells_in_fits, cells_in_tables);
 
+  // study.json says what made the folder, for `study --compare`.
+  const json settings = read_json(out / "study.json");
+  EXPECT_EQ(settings["n_discs"].get<long>(), read_json(out / "cells" / labels[0] / "summary.json")["n_discs"].get<long>());
+  EXPECT_EQ(settings["protocols"].size(), 2u);
+  EXPECT_TRUE(settings["compress_options"].is_array());
+
   // Killed in the middle, then run again.
   const fs::path killed = root / "killed";
   const fs::path log = root / "killed.log";

@@ -136,12 +136,37 @@ TEST(Verdict, FiniteSizeTablePutsTheRunsSideBySide) {
   const fs::path small = fresh_folder("n1000"), large = fresh_folder("n5000");
   for (const auto& [dir, n] : {std::pair{small, 1000}, std::pair{large, 5000}}) {
     fs::copy(write_stats_folder(), dir / "stats");
-    put(dir / "packings.csv", "packing,n_discs\nx," + std::to_string(n) + "\n");
+    put(dir / "study.json", R"({"n_discs": )" + std::to_string(n) + R"(, "compress_options": []})");
   }
-  const std::string table = finite_size_markdown({small, large});
+  const std::string table = studies_side_by_side_markdown({small, large});
+  EXPECT_NE(table.find("# Finite size"), std::string::npos) << table;
   EXPECT_NE(table.find("| quantity | system | published | N = 1000 | N = 5000 |"), std::string::npos) << table;
   // z of aniso mu = 10 differs by 18.4 combined errors in both runs.
   EXPECT_NE(table.find("| z̄ (backbone) | aniso mu=10 | 3.07 | 3.2000 ± 0.0050 **[18.4]** | 3.2000 ± 0.0050 **[18.4]** |"),
             std::string::npos)
       << table;
+}
+
+TEST(Verdict, ProtocolTableNamesEachColumnByItsCompressOptions) {
+  const fs::path base = fresh_folder("base"), fast = fresh_folder("fast");
+  for (const auto& [dir, options] : {std::pair{base, std::string("[]")},
+                                     std::pair{fast, std::string(R"(["--inertial-number=1e-2"])")}}) {
+    fs::copy(write_stats_folder(), dir / "stats");
+    put(dir / "study.json", R"({"n_discs": 5000, "compress_options": )" + options + "}");
+  }
+  const std::string table = studies_side_by_side_markdown({base, fast});
+  EXPECT_NE(table.find("# Protocol"), std::string::npos) << table;
+  EXPECT_NE(table.find("| quantity | system | published | defaults | `--inertial-number=1e-2` |"), std::string::npos)
+      << table;
+  // Systems the folders did not run (no value anywhere) are left out rather than shown as dashes.
+  EXPECT_EQ(table.find("| — | — |"), std::string::npos) << table;
+}
+
+TEST(Verdict, AFolderWithoutItsSettingsIsNamedAndSaidSo) {
+  const fs::path bare = fresh_folder("bare");
+  fs::copy(write_stats_folder(), bare / "stats");
+  const std::string table = studies_side_by_side_markdown({bare});
+  const std::string name = bare.filename().string();
+  EXPECT_NE(table.find("| published | " + name + " |"), std::string::npos) << table;
+  EXPECT_NE(table.find("`" + name + "`: no `study.json`"), std::string::npos) << table;
 }
