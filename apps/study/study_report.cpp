@@ -92,7 +92,7 @@ std::vector<InvariantCheck> write_study_report(const StudyConfig& config, const 
   double job_seconds = 0;
   for (const JobResult& result : results) job_seconds += result.seconds;
   md << "\n- wall time of this run: " << io::format_duration(wall_seconds) << " with " << config.jobs
-     << " jobs at once; the jobs' own wall times (each over the runs it was resumed from; per packing below) sum to "
+     << (config.jobs == 1 ? " job" : " jobs") << " at once; the jobs' own wall times (each over the runs it was resumed from; per packing below) sum to "
      << io::format_duration(job_seconds) << "\n\n";
   md << comparison_markdown(compare_with_published(out / "stats"));
 
