@@ -120,6 +120,7 @@ TrendCheck falls_with_mu(const std::string& quantity, const std::vector<std::pai
     t.run = "fewer than two friction values measured";
     return t;
   }
+  t.measured = true;
   bool rises = false;
   for (std::size_t k = 0; k < by_mu.size(); ++k) {
     const auto& [mu, value] = by_mu[k];
@@ -405,7 +406,8 @@ std::string comparison_markdown(const PublishedComparison& c) {
        << " combined errors and the last value lies below the first by more than that):\n\n"
        << "| quantity | published | this run (μ: value) | verdict |\n|---|---|---|---|\n";
     for (const TrendCheck& t : c.trends)
-      md << "| " << t.quantity << " | " << t.published << " | " << t.run << " | " << verdict(t.agrees) << " |\n";
+      md << "| " << t.quantity << " | " << t.published << " | " << t.run << " | "
+         << (t.measured ? verdict(t.agrees) : "not measured") << " |\n";
     md << "\n";
   }
   if (c.slopes) {

@@ -49,6 +49,7 @@ struct TrendCheck {
   std::string quantity;  // "stress_ratio (aniso)", "k (iso)", ...
   std::string published;  // "falls with mu"
   std::string run;        // the values in mu order
+  bool measured = false;  // at least two friction values: a trend to judge
   bool agrees = false;
 };
 

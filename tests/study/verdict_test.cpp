@@ -95,6 +95,11 @@ TEST(Verdict, TrendsSlopeConsistencyAndDefinitionRanges) {
   ASSERT_EQ(c.trends.size(), 3u);
   EXPECT_TRUE(c.trends[0].agrees) << c.trends[0].run;
   EXPECT_FALSE(c.trends[2].agrees) << c.trends[2].run;
+  EXPECT_TRUE(c.trends[2].measured);
+  // No iso system: the iso trend of k is not measured, which is not a disagreement.
+  EXPECT_FALSE(c.trends[1].measured);
+  EXPECT_NE(comparison_markdown(c).find("| fewer than two friction values measured | not measured |"),
+            std::string::npos);
   // Slopes -0.016 +- 0.001 and -0.010 +- 0.0005: weighted mean -0.0112, chi2 = 28.8 for 1 dof.
   ASSERT_TRUE(c.slopes);
   EXPECT_NEAR(c.slopes->weighted_mean, (-0.016 * 1e6 + -0.010 * 4e6) / 5e6, 1e-12);
