@@ -53,6 +53,7 @@ struct SystemNumbers {
   std::optional<double> mu;
   json fits;
   std::optional<double> z_mean_error, stress_ratio_error, backbone_discs, slope_error;
+  std::string stress_ratio_error_source;  // how stress_ratio_error was measured
 };
 
 std::optional<double> number_at(const json& object, const char* key) {
@@ -199,6 +200,8 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
   }
   const auto z_mean_err = column_by_system(stats_dir / "coordination.csv", "z_mean_err");
   const auto ratio_err = column_by_system(stats_dir / "coordination.csv", "stress_ratio_err");
+  const auto ratio_block_err = column_by_system(stats_dir / "coordination.csv", "stress_ratio_block_err");
+  const auto folders = column_by_system(stats_dir / "coordination.csv", "folders");
   const auto backbone = column_by_system(stats_dir / "coordination.csv", "backbone_discs");
   const auto slope_fit_err = column_by_system(stats_dir / "hbar_slope.csv", "slope_err");
   const auto slope_boot_err = column_by_system(stats_dir / "hbar_slope.csv", "slope_err_bootstrap");
@@ -211,7 +214,16 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
     s.mu = number_at(entry, "mu");
     s.fits = entry;
     s.z_mean_error = find(z_mean_err, label);
-    s.stress_ratio_error = find(ratio_err, label);
+    // Over seeds where there are several; within the one packing (spatial blocks) otherwise.
+    const auto seeds = find(folders, label);
+    const auto block_error = find(ratio_block_err, label);
+    if (seeds && *seeds < 2 && block_error && *block_error > 0) {
+      s.stress_ratio_error = block_error;
+      s.stress_ratio_error_source = "one packing: jackknife over its spatial blocks";
+    } else {
+      s.stress_ratio_error = find(ratio_err, label);
+      s.stress_ratio_error_source = "standard error over seeds";
+    }
     s.backbone_discs = find(backbone, label);
     // The larger of the fit's and the bootstrap's error: the fit's assumes independent classes.
     const auto fit_error = find(slope_fit_err, label), boot_error = find(slope_boot_err, label);
@@ -242,7 +254,7 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
       }
       if (p->quantity == "stress_ratio")
         result.rows.push_back(compare(*p, s.label, number_at(s.fits, "stress_ratio"), s.stress_ratio_error,
-                                      "standard error over seeds"));
+                                      s.stress_ratio_error_source));
       if (p->quantity == "k") {
         const json kgamma = s.fits.value("kgamma", json());
         result.rows.push_back(compare(*p, s.label, number_at(kgamma, "k"), number_at(kgamma, "k_err"),

@@ -175,3 +175,22 @@ TEST(Verdict, AFolderWithoutItsSettingsIsNamedAndSaidSo) {
   EXPECT_NE(table.find("| published | " + name + " |"), std::string::npos) << table;
   EXPECT_NE(table.find("`" + name + "`: no `study.json`"), std::string::npos) << table;
 }
+
+TEST(Verdict, AStressRatioOfOnePackingTakesItsBlockError) {
+  const fs::path dir = write_stats_folder();
+  // aniso mu=0.01 from one packing (block error 0.002), aniso mu=10 from two seeds (over seeds 0.001).
+  put(dir / "coordination.csv",
+      "system,protocol,mu,folders,backbone_discs,z_mean,z_std,z_mean_err,stress_ratio,stress_ratio_err,"
+      "stress_ratio_block_err,cells\n"
+      "aniso mu=0.01,aniso,0.01,1,1000,3.99,0.85,0.005,0.950,0,0.002,500\n"
+      "aniso mu=10,aniso,10,2,1000,3.20,0.82,0.005,0.90,0.001,0.003,500\n");
+  const PublishedComparison c = compare_with_published(dir);
+  const Comparison& one = row(c, "stress_ratio", "aniso mu=0.01");
+  EXPECT_DOUBLE_EQ(*one.error, 0.002);
+  EXPECT_NE(one.note.find("spatial blocks"), std::string::npos) << one.note;
+  // (0.950 - 0.948) / hypot(0.002, 0.0005)
+  EXPECT_NEAR(*one.sigmas, 0.002 / std::hypot(0.002, 0.0005), 1e-9);
+  const Comparison& seeds = row(c, "stress_ratio", "aniso mu=10");
+  EXPECT_DOUBLE_EQ(*seeds.error, 0.001);
+  EXPECT_EQ(seeds.note, "standard error over seeds");
+}
