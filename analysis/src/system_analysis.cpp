@@ -88,6 +88,14 @@ double stress_ratio_block_error(const CellFolder& folder, std::size_t blocks) {
   return leave_one_out.size() < 2 ? 0 : st::jackknife_error(leave_one_out);
 }
 
+// The error of the mean of the folders' ratios from each one's block error.
+double mean_stress_ratio_block_error(const std::vector<const CellFolder*>& folders, std::size_t blocks) {
+  if (folders.empty()) return 0;
+  double variance_sum = 0;
+  for (const CellFolder* folder : folders) variance_sum += std::pow(stress_ratio_block_error(*folder, blocks), 2);
+  return std::sqrt(variance_sum) / static_cast<double>(folders.size());
+}
+
 std::vector<double> select(const std::vector<double>& values, const std::vector<std::size_t>& rows) {
   std::vector<double> out(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) out[k] = values[rows[k]];
@@ -352,11 +360,7 @@ SystemResult analyse_system(const System& system, const Options& options) {
   result.protocol = system.protocol;
   result.mu = system.mu;
   result.folders = system.folders.size();
-  double variance_sum = 0;
-  for (const CellFolder* folder : system.folders)
-    variance_sum += std::pow(stress_ratio_block_error(*folder, options.stress_ratio_blocks), 2);
-  if (!system.folders.empty())
-    result.stress_ratio_block_error = std::sqrt(variance_sum) / static_cast<double>(system.folders.size());
+  result.stress_ratio_block_error = mean_stress_ratio_block_error(system.folders, options.stress_ratio_blocks);
   return result;
 }
 
@@ -366,6 +370,7 @@ SystemResult analyse_pooled_cells(const std::vector<System>& systems, const Opti
   SystemResult pooled = analyse_cells(pool(folders), options, false);
   pooled.label = "pooled";
   pooled.folders = folders.size();
+  pooled.stress_ratio_block_error = mean_stress_ratio_block_error(folders, options.stress_ratio_blocks);
   pooled.protocol = systems.empty() ? "" : systems.front().protocol;
   pooled.mu = systems.empty() ? std::nullopt : systems.front().mu;
   for (const auto& s : systems) {
