@@ -349,17 +349,19 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
                                   number_at(entry, "err"), "cellify's default definitions; jackknife error"));
   }
 
-  // Phi over every definition of cell shape and cell stress (robustness.csv, pooled cells).
+  // Phi, and the other measures of the angle correlation, over every definition of cell shape and cell stress
+  // (robustness.csv, pooled cells).
   const fs::path robustness = stats_dir / "robustness.csv";
   if (fs::exists(robustness)) {
     const io::CsvTable table = io::CsvTable::read(robustness.string());
     const auto system = table.strings("system"), shape = table.strings("shape"), stress = table.strings("stress");
     const auto order = table.integers("n");
-    const auto value = table.numbers("phi"), error = table.numbers("phi_err");
-    for (const bool triangles : {true, false}) {
-      PhiDefinitionRange range;
-      range.orders = triangles ? "n = 3" : "n ≥ 4";
+    const auto range_of = [&](const std::string& measure, bool triangles) {
+      const auto value = table.numbers(measure), error = table.numbers(measure + "_err");
       const auto& target = *published(triangles ? "phi_n3" : "phi_n4plus", "", std::nullopt);
+      PhiDefinitionRange range;
+      range.measure = measure;
+      range.orders = triangles ? "n = 3" : "n ≥ 4";
       bool any = false;
       std::map<std::string, bool> reaches;
       for (std::size_t row = 0; row < table.rows(); ++row) {
@@ -377,7 +379,12 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
       }
       for (const auto& [definition, close] : reaches)
         if (close) range.reaching.push_back(definition);
-      if (any) result.phi_ranges.push_back(range);
+      return any ? std::optional<PhiDefinitionRange>(range) : std::nullopt;
+    };
+    for (const std::string measure : {"phi", "phi_axial", "alignment"}) {
+      if (!table.has_column(measure) || !table.has_column(measure + "_err")) continue;
+      for (const bool triangles : {true, false})
+        if (auto range = range_of(measure, triangles)) result.phi_ranges.push_back(std::move(*range));
     }
   }
   return result;
@@ -432,14 +439,18 @@ std::string comparison_markdown(const PublishedComparison& c) {
   }
   if (!c.phi_ranges.empty()) {
     md << "Φ depends on definitions the study leaves open (which polygon gives the cell's shape, which contacts its "
-          "stress): over every definition (pooled cells, the robustness table)\n\n"
-       << "| orders | Φ over the definitions | definitions within " << agreement_sigmas
-       << " errors of the published value |\n|---|---|---|\n";
+          "stress): over every definition (pooled cells, the robustness table). The rows after Φ's are other "
+          "measures of the same angles (METHOD.md section 6), not the study's Φ: they show whether the published "
+          "value belongs to the angles under another measure.\n\n"
+       << "| measure | orders | over the definitions | definitions within " << agreement_sigmas
+       << " errors of the published Φ |\n|---|---|---|---|\n";
+    const std::map<std::string, std::string> measure_names{
+        {"phi", "Φ"}, {"phi_axial", "axial correlation"}, {"alignment", "alignment ⟨cos 2Δθ⟩"}};
     for (const PhiDefinitionRange& r : c.phi_ranges) {
       std::string reaching;
       for (const auto& d : r.reaching) reaching += (reaching.empty() ? "" : ", ") + d;
-      md << "| " << r.orders << " | " << fixed(r.low, 3) << " to " << fixed(r.high, 3) << " | "
-         << (reaching.empty() ? "none" : reaching) << " |\n";
+      md << "| " << measure_names.at(r.measure) << " | " << r.orders << " | " << fixed(r.low, 3) << " to "
+         << fixed(r.high, 3) << " | " << (reaching.empty() ? "none" : reaching) << " |\n";
     }
     md << "\n";
   }

@@ -58,9 +58,15 @@ struct SlopeConsistency {  // "roughly the same rate in all the systems"
   double weighted_mean = 0, weighted_mean_error = 0, chi2 = 0, p_value = 0;
 };
 
-struct PhiDefinitionRange {  // Phi over every cell-shape x cell-stress definition (pooled cells)
+// Phi over every cell-shape x cell-stress definition (pooled cells), and the
+// same for the other measures of the angle correlation stresscorr writes
+// beside it (robustness.csv): the axial correlation and the alignment
+// <cos 2 dtheta>. Those are not the study's Phi; they show whether the
+// published value is a property of the angles under another measure.
+struct PhiDefinitionRange {
+  std::string measure;        // "phi" (the study's), "phi_axial" or "alignment"
   std::string orders;         // "n = 3" or "n >= 4"
-  double low = 0, high = 0;   // range of Phi over definitions (and over the orders, for n >= 4)
+  double low = 0, high = 0;   // range over definitions (and over the orders, for n >= 4)
   std::vector<std::string> reaching;  // definitions within 2 combined errors of the published value
 };
 

@@ -52,7 +52,7 @@ fs::path write_stats_folder() {
       "system,shape,stress,n,pairs,phi,phi_err,phi_axial,phi_axial_err,alignment,alignment_err\n"
       "pooled,centres,discs,3,900,0.56,0.01,0.5,0.01,0.5,0.01\n"
       "pooled,contacts,discs,3,900,0.20,0.01,0.5,0.01,0.5,0.01\n"
-      "pooled,centres,discs,4,800,0.70,0.02,0.5,0.01,0.5,0.01\n"
+      "pooled,centres,discs,4,800,0.70,0.02,0.5,0.01,0.72,0.01\n"
       "pooled,contacts,discs,4,800,0.40,0.02,0.5,0.01,0.5,0.01\n"
       "aniso mu=10,contacts,discs,4,800,0.73,0.02,0.5,0.01,0.5,0.01\n");
   return dir;
@@ -106,7 +106,16 @@ TEST(Verdict, TrendsSlopeConsistencyAndDefinitionRanges) {
   EXPECT_NEAR(c.slopes->chi2, std::pow(0.0048 / 0.001, 2) + std::pow(0.0012 / 0.0005, 2), 1e-6);
   EXPECT_LT(c.slopes->p_value, 1e-4);
   // Phi over definitions, pooled rows only: n = 3 from 0.20 to 0.56, reached by centres x discs only.
-  ASSERT_EQ(c.phi_ranges.size(), 2u);
+  // Then the axial correlation and the alignment, each for n = 3 and n >= 4.
+  ASSERT_EQ(c.phi_ranges.size(), 6u);
+  EXPECT_EQ(c.phi_ranges[0].measure, "phi");
+  // The alignment at n = 4: 0.72 +- 0.01 (centres x discs) is within 2 x hypot(0.01, 0.03) of 0.73; 0.5 is not.
+  EXPECT_EQ(c.phi_ranges[5].measure, "alignment");
+  EXPECT_EQ(c.phi_ranges[5].orders, "n ≥ 4");
+  EXPECT_DOUBLE_EQ(c.phi_ranges[5].low, 0.5);
+  EXPECT_DOUBLE_EQ(c.phi_ranges[5].high, 0.72);
+  EXPECT_EQ(c.phi_ranges[5].reaching, std::vector<std::string>{"centres × discs"});
+  EXPECT_TRUE(c.phi_ranges[3].reaching.empty());
   EXPECT_DOUBLE_EQ(c.phi_ranges[0].low, 0.20);
   EXPECT_DOUBLE_EQ(c.phi_ranges[0].high, 0.56);
   EXPECT_EQ(c.phi_ranges[0].reaching, std::vector<std::string>{"centres × discs"});
