@@ -474,7 +474,7 @@ std::string comparison_markdown(const PublishedComparison& c) {
 std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dirs) {
   struct Run {
     std::string folder;
-    std::optional<std::int64_t> n_discs;
+    std::optional<std::int64_t> n_discs, seeds;
     std::string options;  // the compress options, space-separated ("" for none)
     PublishedComparison comparison;
   };
@@ -486,6 +486,8 @@ std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dir
     if (settings.is_object()) {
       if (settings.contains("n_discs") && settings["n_discs"].is_number_integer())
         run.n_discs = settings["n_discs"].get<std::int64_t>();
+      if (settings.contains("seeds") && settings["seeds"].is_number_integer())
+        run.seeds = settings["seeds"].get<std::int64_t>();
       if (settings.contains("compress_options") && settings["compress_options"].is_array())
         for (const json& option : settings["compress_options"])
           if (option.is_string()) run.options += (run.options.empty() ? "" : " ") + option.get<std::string>();
@@ -498,11 +500,12 @@ std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dir
   };
   const bool by_n = differs([](const Run& run) { return run.n_discs; });
   const bool by_options = differs([](const Run& run) { return run.options; });
-  // A column names what sets it apart: N, the compress options, or both.
+  // A column names what sets it apart (N, the compress options, or both), then its seeds.
   const auto column_name = [&](const Run& run) {
     std::string name;
     if (by_n || !by_options) name = run.n_discs ? "N = " + std::to_string(*run.n_discs) : run.folder;
     if (by_options) name += (name.empty() ? "" : ", ") + (run.options.empty() ? "defaults" : "`" + run.options + "`");
+    if (run.seeds) name += ", " + std::to_string(*run.seeds) + (*run.seeds == 1 ? " seed" : " seeds");
     return name;
   };
 

@@ -150,11 +150,12 @@ TEST(Verdict, FiniteSizeTablePutsTheRunsSideBySide) {
   const fs::path small = fresh_folder("n1000"), large = fresh_folder("n5000");
   for (const auto& [dir, n] : {std::pair{small, 1000}, std::pair{large, 5000}}) {
     fs::copy(write_stats_folder(), dir / "stats");
-    put(dir / "study.json", R"({"n_discs": )" + std::to_string(n) + R"(, "compress_options": []})");
+    put(dir / "study.json", R"({"n_discs": )" + std::to_string(n) + R"(, "seeds": 2, "compress_options": []})");
   }
   const std::string table = studies_side_by_side_markdown({small, large});
   EXPECT_NE(table.find("# Finite size"), std::string::npos) << table;
-  EXPECT_NE(table.find("| quantity | system | published | N = 1000 | N = 5000 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| quantity | system | published | N = 1000, 2 seeds | N = 5000, 2 seeds |"), std::string::npos)
+      << table;
   // z of aniso mu = 10 differs by 18.4 combined errors in both runs.
   EXPECT_NE(table.find("| z̄ (backbone) | aniso mu=10 | 3.07 | 3.2000 ± 0.0050 **[18.4]** | 3.2000 ± 0.0050 **[18.4]** |"),
             std::string::npos)
