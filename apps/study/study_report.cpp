@@ -68,6 +68,24 @@ InvariantCheck check_invariants(const std::string& label, const json& summary) {
   return check;
 }
 
+// What the command line changed of the preset: ", with -N 5000 and --seeds 3" or "".
+std::string preset_overrides(const StudyConfig& config) {
+  StudyConfig preset;
+  preset.preset = config.preset;
+  preset = resolve_preset(preset);
+  std::vector<std::string> changed;
+  if (config.n_discs != preset.n_discs) changed.push_back("-N " + std::to_string(config.n_discs));
+  if (config.seeds != preset.seeds) changed.push_back("--seeds " + std::to_string(config.seeds));
+  if (config.first_seed != preset.first_seed) changed.push_back("--first-seed " + std::to_string(config.first_seed));
+  if (config.protocols != preset.protocols) changed.push_back("--protocols");
+  if (config.mus != preset.mus) changed.push_back("--mu");
+  if (!config.compress_options.empty()) changed.push_back("--compress-option");
+  std::string text;
+  for (std::size_t k = 0; k < changed.size(); ++k)
+    text += (k == 0 ? ", with " : k + 1 == changed.size() ? " and " : ", ") + changed[k];
+  return text;
+}
+
 }  // namespace
 
 std::vector<InvariantCheck> write_study_report(const StudyConfig& config, const std::string& command_line,
@@ -84,7 +102,7 @@ std::vector<InvariantCheck> write_study_report(const StudyConfig& config, const 
      << "- program version: " << cellstress::version << "\n"
      << "- made: " << date << "\n"
      << "- command: `" << command_line << "`\n"
-     << "- preset: " << config.preset << "; N = " << config.n_discs << " discs; seeds " << config.first_seed << ".."
+     << "- preset: " << config.preset << preset_overrides(config) << "; N = " << config.n_discs << " discs; seeds " << config.first_seed << ".."
      << config.first_seed + config.seeds - 1 << "; protocols";
   for (const auto& p : config.protocols) md << " " << p;
   md << "; mu";

@@ -102,6 +102,8 @@ TEST(StudyEndToEnd, TinyStudyReportsItsFilesAndAKilledRunResumesToTheSamePacking
   const auto labels = packing_labels(out);
   ASSERT_EQ(labels.size(), 4u) << "tiny: iso and aniso at two friction values, one seed";
   const std::string report = slurp(out / "REPORT.md");
+  // The preset, and what the command line changed of it.
+  EXPECT_NE(report.find("- preset: tiny, with --compress-option; N = 300 discs"), std::string::npos) << report;
 
   std::map<std::string, std::vector<std::string>> rows;
   std::istringstream lines(report);
