@@ -144,30 +144,39 @@ std::string histogram_block(const st::Histogram& h) {
   return out.str();
 }
 
-void coordination_figure(Figure& f, const std::vector<SystemResult>& systems) {
+// A logarithmic mu axis a little wider than the values, so that the error bars at its ends stand clear of the
+// borders.
+std::string mu_axis(const std::set<double>& mus) {
+  return "set logscale x\nset xrange [" + number(*mus.begin() / 1.5) + ":" + number(*mus.rbegin() * 1.5) + "]\n";
+}
+
+void coordination_figure(Figure& f, const std::vector<SystemResult>& systems, const std::set<double>& mus) {
   std::map<std::string, std::vector<const SystemResult*>> by_protocol;
   for (const auto& s : systems)
     if (s.mu && *s.mu > 0) by_protocol[s.protocol].push_back(&s);
   std::ostringstream data;
-  data << "# mu\tz_mean\tz_std\tbackbone_discs\tstress_ratio\tstress_ratio_err\tfolders\n";
+  // The bars of Sxx/Syy: the error over seeds, or for a system of one packing its spatial-block error.
+  data << "# mu\tz_mean\tz_std\tbackbone_discs\tstress_ratio\tstress_ratio_err (over seeds; one seed: over blocks)"
+          "\tfolders\n";
   std::vector<std::string> titles;
   for (const auto& [protocol, list] : by_protocol) {
     data << "# protocol " << protocol << "\n";
     for (const auto* s : list)
       data << number(*s->mu) << "\t" << number(s->z.mean) << "\t" << number(s->z.std_dev) << "\t" << s->z.n << "\t"
-           << number(s->stress_ratio.mean) << "\t" << number(s->stress_ratio.error) << "\t" << s->folders << "\n";
+           << number(s->stress_ratio.mean) << "\t"
+           << number(s->folders > 1 ? s->stress_ratio.error : s->stress_ratio_block_error) << "\t" << s->folders << "\n";
     data << "\n\n";
     titles.push_back(protocol);
   }
   const std::string file = f.data("", data.str());
   auto& b = f.body;
-  b << "set multiplot layout 1,2\nset logscale x\nset xlabel 'friction coefficient μ'\nset mxtics 10\n"
+  b << "set multiplot layout 1,2\n" << mu_axis(mus) << "set xlabel 'friction coefficient μ'\nset mxtics 10\n"
     << "set ylabel 'mean contact number z̄ (backbone discs)'\nset key top right\n"
     << "set title '(a) coordination, bars: standard deviation of z'\nplot ";
   for (std::size_t i = 0; i < titles.size(); ++i)
     b << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:2:3 with yerrorlines lw 2 pt " << (i ? 6 : 7)
       << " ps 1.3 title " << quoted(titles[i]);
-  b << "\nset ylabel 'Σ_{xx}/Σ_{yy}'\nset title '(b) system stress ratio'\nplot ";
+  b << "\nset ylabel 'Σ_{xx}/Σ_{yy}'\nset title '(b) system stress ratio, bars: standard error'\nplot ";
   for (std::size_t i = 0; i < titles.size(); ++i)
     b << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:5:6 with yerrorlines lw 2 pt " << (i ? 6 : 7)
       << " ps 1.3 title " << quoted(titles[i]);
@@ -191,7 +200,7 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
   // Coordination and stress ratio against mu.
   if (against_mu) {
     figures.emplace_back(figdir, "coordination", 1400, 600);
-    coordination_figure(figures.back(), systems);
+    coordination_figure(figures.back(), systems, mus);
   }
 
   // Q(n).
@@ -253,7 +262,7 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
     data << "# mu\tk\tk_err\tpairs\n";
     for (auto& [protocol, block] : blocks) data << "# " << protocol << "\n" << block.str() << "\n\n";
     const std::string file = f.data("", data.str());
-    f.body << "set logscale x\nset xlabel 'friction coefficient μ'\nset ylabel 'k-Gamma parameter k'\nset key top right\nplot ";
+    f.body << mu_axis(mus) << "set xlabel 'friction coefficient μ'\nset ylabel 'k-Gamma parameter k'\nset key top right\nplot ";
     std::size_t i = 0;
     for (const auto& [protocol, block] : blocks)
       f.body << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:2:3 with yerrorlines lw 2 pt " << (i ? 6 : 7) << " ps 1.3 title " << quoted(protocol), ++i;
@@ -346,25 +355,31 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       }
     }
     const std::string file = f.data("", data.str());
-    f.body << "set xlabel 'scaled stress ratio ĥ = h / h̄(n)'\nset ylabel 'P(ĥ | n)'\nset key top right opaque box\nset xrange [0:*]\nset samples 500\n";
+    // The key outside, and the fit's parameters in the title: inside, the key of a dozen orders ran over the
+    // points of the peak and the tick labels.
+    f.body << "set xlabel 'scaled stress ratio ĥ = h / h̄(n)'\nset ylabel 'P(ĥ | n)'\nset key outside right top\nset xrange [0:*]\nset samples 500\n";
     if (pooled.weibull) {
       const auto& w = pooled.weibull->model;
+      f.body << "set title " << quoted("truncated Weibull fit of every ĥ: λ = " +
+                                        format_with_error(w.lambda, pooled.weibull->lambda_error) +
+                                        ", m = " + format_with_error(w.m, pooled.weibull->m_error))
+             << "\n";
       f.body << "lambda = " << number(w.lambda) << "\nm = " << number(w.m) << "\nhmax = " << number(w.hmax) << "\n"
              << "C = 1/(1 - exp(-(hmax/lambda)**m))\n"
              << "weibull(x) = (x > 0 && x <= hmax) ? C*(m/lambda)*(x/lambda)**(m-1)*exp(-(x/lambda)**m) : 1/0\n";
     }
     f.body << "plot ";
     std::size_t k = 0;
+    // Past the palette's eight colours the point shape changes, so that no two orders look alike.
+    const int point_types[] = {7, 5, 9, 11};
     for (const auto& [n, blocks] : blocks_of_order) {
       for (std::size_t j = 0; j < blocks.size(); ++j)
-        f.body << (k || j ? ", " : "") << "'" << file << "' index " << blocks[j] << " using 1:2 with points pt 7 ps 0.8 lc rgb '"
-               << palette[k % 8] << "' " << (j == 0 ? "title 'n = " + std::to_string(n) + "'" : std::string("notitle"));
+        f.body << (k || j ? ", " : "") << "'" << file << "' index " << blocks[j] << " using 1:2 with points pt "
+               << point_types[(k / 8) % 4] << " ps 0.8 lc rgb '" << palette[k % 8] << "' "
+               << (j == 0 ? "title 'n = " + std::to_string(n) + "'" : std::string("notitle"));
       ++k;
     }
-    if (pooled.weibull)
-      f.body << (k ? ", " : "") << "weibull(x) with lines lw 3 lc rgb 'black' title "
-             << quoted("truncated Weibull, all: λ = " + format_with_error(pooled.weibull->model.lambda, pooled.weibull->lambda_error) +
-                       ", m = " + format_with_error(pooled.weibull->model.m, pooled.weibull->m_error));
+    if (pooled.weibull) f.body << (k ? ", " : "") << "weibull(x) with lines lw 3 lc rgb 'black' title 'fit'";
     if (blocks_of_order.empty() && !pooled.weibull) f.body << "NaN notitle";
     f.body << "\n";
   }
