@@ -456,10 +456,13 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       data << "\n\n";
     }
     const std::string file = f.data("", data.str());
-    f.body << "set multiplot layout 1,3\nset xlabel 'cell order n'\nset xtics 1\nset offsets 0.4, 0.4, 0, 0\nset key off\n";
+    // Three panels of one width, the key in the margin on their right: drawn outside the last panel, it took
+    // that panel's width.
+    f.body << "set multiplot layout 1,3 margins 0.05,0.84,0.15,0.88 spacing 0.05\nset xlabel 'cell order n'\n"
+              "set xtics 1\nset offsets 0.4, 0.4, 0, 0\nset key off\n";
     const char* titles[] = {"(a) Pearson Φ(n)", "(b) axial (Fisher–Lee) correlation", "(c) alignment ⟨cos 2(θ_σ − θ_c)⟩"};
     for (int panel = 0; panel < 3; ++panel) {
-      if (panel == 2) f.body << "set key outside right\n";
+      if (panel == 2) f.body << "set key at screen 0.995, 0.88 right top\n";
       f.body << "set title '" << titles[panel] << "'\nset ylabel ''\nplot ";
       for (std::size_t i = 0; i < systems.size(); ++i)
         f.body << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:" << 2 + 2 * panel << ":" << 3 + 2 * panel
