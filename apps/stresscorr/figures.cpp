@@ -325,13 +325,15 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
       }
     }
     const std::string file = f.data("", data.str());
-    f.body << "set multiplot layout " << rows << "," << columns << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',12'\nset xrange [0:*]\n";
+    f.body << "set multiplot layout " << rows << "," << columns
+           << "\nset xlabel 'h'\nset ylabel 'P(h | n)'\nset key top right font ',12'\nset xrange [0:*]\nset xtics 0.2\n";
     for (std::size_t i = 0; i < systems.size(); ++i) {
       f.body << "set title " << quoted(systems[i].label) << "\nplot ";
       if (orders_of[i].empty()) f.body << "NaN notitle";
       for (std::size_t k = 0; k < orders_of[i].size(); ++k)
+        // Past the palette's eight colours the dash changes, so that no two orders look alike.
         f.body << (k ? ", " : "") << "'" << file << "' index " << block_of[i][k] << " using 1:2 with lines lw 2 lc rgb '"
-               << palette[k % 8] << "' title 'n = " << orders_of[i][k] << "'";
+               << palette[k % 8] << "' dt " << 1 + k / 8 << " title 'n = " << orders_of[i][k] << "'";
       f.body << "\n";
     }
   }
