@@ -208,14 +208,22 @@ std::vector<std::string> write_figure_scripts(const std::string& figdir, const s
     Figure& f = figures.emplace_back(figdir, "order_distribution");
     std::ostringstream data;
     data << "# n\tQ\tQ_err\tcount\n";
+    double smallest = 1;
     for (const auto& s : systems) {
       data << "# " << s.label << "\n";
-      for (const auto& [n, count] : s.order.counts)
+      for (const auto& [n, count] : s.order.counts) {
         data << n << "\t" << number(s.order.probability(n)) << "\t" << number(s.order.probability_error(n)) << "\t" << count << "\n";
+        if (count > 0) smallest = std::min(smallest, s.order.probability(n));
+      }
       data << "\n\n";
     }
     const std::string file = f.data("", data.str());
-    f.body << "set xlabel 'cell order n'\nset ylabel 'Q(n)'\nset logscale y\nset format y '10^{%L}'\nset key top right\nset xtics 1\nset offsets 0.4, 0.4, 0, 0\nplot ";
+    // The log axis ends a decade below the smallest Q: an error as large as its value (a class of a cell or two)
+    // runs down to the axis instead of to 10^-8. The key sits outside, clear of the tails.
+    const double floor = std::pow(10.0, std::floor(std::log10(smallest)) - 1);
+    f.body << "set xlabel 'cell order n'\nset ylabel 'Q(n)'\nset logscale y\nset format y '10^{%L}'\n"
+           << "set yrange [" << number(floor) << ":1]\nset key outside right top\nset xtics 1\nset offsets 0.4, 0.4, 0, 0\n"
+           << "set title 'bars: standard errors; a bar that meets the lower axis reaches 0'\nplot ";
     for (std::size_t i = 0; i < systems.size(); ++i)
       f.body << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:2:3 with yerrorlines "
              << styles.of(systems[i]).spec() << " title " << quoted(systems[i].label);
