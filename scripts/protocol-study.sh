@@ -2,7 +2,8 @@
 # Protocol sensitivity of the published quantities: iso, mu 0.5 and 10,
 # N = 5,000, 3 seeds, under the default protocol and one change at a time
 # of the compression rate (inertial number 1e-2, 1e-4; default 1e-3) and
-# of the restitution (0.1, 0.5; default 0.2). Five studies, one after the
+# of the restitution (0.14, 0.5; default 0.2: the cut dashpot reaches no
+# lower than exp(-2) = 0.135, critical damping). Five studies, one after the
 # other (each resumable: rerun the same command), then the table:
 #
 #   scripts/protocol-study.sh OUTDIR [TABLE] [BIN_DIR]
@@ -20,8 +21,8 @@ out=$1
 table=${2:-$out/protocol.md}
 bin=${3:-$(cd "$(dirname "$0")/.." && pwd)/build/release/bin}
 
-names=(base inertial1e-2 inertial1e-4 restitution0.1 restitution0.5)
-options=("" --inertial-number=1e-2 --inertial-number=1e-4 --restitution=0.1 --restitution=0.5)
+names=(base inertial1e-2 inertial1e-4 restitution0.14 restitution0.5)
+options=("" --inertial-number=1e-2 --inertial-number=1e-4 --restitution=0.14 --restitution=0.5)
 mkdir -p "$out"
 for k in "${!names[@]}"; do
   extra=()
