@@ -242,7 +242,13 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
     for (const SystemNumbers& s : systems) {
       if (!s.mu) continue;
       const auto* p = published(quantity, s.protocol, s.mu);
-      if (!p) continue;
+      if (!p) {
+        const json kgamma = s.fits.value("kgamma", json());
+        if (std::string(quantity) == "k" && number_at(kgamma, "k"))
+          result.unpublished.push_back(
+              {quantity, s.label, *number_at(kgamma, "k"), number_at(kgamma, "k_err"), result.rows.size()});
+        continue;
+      }
       if (p->quantity == "z_mean")
         result.rows.push_back(compare(*p, s.label, number_at(s.fits, "z_mean"), s.z_mean_error,
                                       "standard error over backbone discs"));
@@ -509,12 +515,23 @@ std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dir
     return name;
   };
 
-  // Rows in the order of their first appearance, where some folder measured them.
+  // Rows in the order of their first appearance, where some folder measured them (the values without a
+  // published one in their place among the others).
   std::vector<std::pair<std::string, std::string>> keys;
-  for (const Run& run : runs)
-    for (const Comparison& row : run.comparison.rows)
-      if (row.value && std::find(keys.begin(), keys.end(), std::make_pair(row.quantity, row.system)) == keys.end())
-        keys.emplace_back(row.quantity, row.system);
+  const auto add_key = [&keys](const std::string& quantity, const std::string& system) {
+    if (std::find(keys.begin(), keys.end(), std::make_pair(quantity, system)) == keys.end())
+      keys.emplace_back(quantity, system);
+  };
+  for (const Run& run : runs) {
+    const auto& unpublished = run.comparison.unpublished;
+    std::size_t next = 0;
+    for (std::size_t k = 0; k <= run.comparison.rows.size(); ++k) {
+      for (; next < unpublished.size() && unpublished[next].before_row == k; ++next)
+        add_key(unpublished[next].quantity, unpublished[next].system);
+      if (k < run.comparison.rows.size() && run.comparison.rows[k].value)
+        add_key(run.comparison.rows[k].quantity, run.comparison.rows[k].system);
+    }
+  }
 
   std::ostringstream md;
   md << (by_n && !by_options   ? "# Finite size: the published quantities at each N\n\n"
@@ -522,7 +539,9 @@ std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dir
                                : "# The published quantities, study folder by study folder\n\n")
      << "Each cell: this run's value ± its statistical error, then (in brackets) its difference from the "
         "published value in combined standard errors; **bold** where it differs by more than "
-     << agreement_sigmas << ". Made by `study --compare` from the study folders";
+     << agreement_sigmas
+     << ". Where the study publishes no value (k between μ = 0.01 and 10) the row has none to differ from. "
+        "Made by `study --compare` from the study folders";
   for (const Run& run : runs) md << " `" << run.folder << "`";
   md << " (their `study.json` gives N and the options handed to compress).\n\n| quantity | system | published |";
   for (const Run& run : runs) md << " " << column_name(run) << " |";
@@ -537,6 +556,13 @@ std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dir
       for (const Comparison& row : run.comparison.rows)
         if (row.quantity == quantity && row.system == system) found = &row;
       if (!first) first = found;
+      const UnpublishedValue* unpublished = nullptr;
+      for (const UnpublishedValue& value : run.comparison.unpublished)
+        if (value.quantity == quantity && value.system == system) unpublished = &value;
+      if (unpublished) {
+        cells << " " << with_error(unpublished->value, unpublished->error) << " |";
+        continue;
+      }
       if (!found || !found->value) {
         cells << " — |";
         continue;
@@ -548,7 +574,7 @@ std::string studies_side_by_side_markdown(const std::vector<fs::path>& study_dir
       }
       cells << " |";
     }
-    md << "| " << quantity_name(quantity) << " | " << system << " | " << (first ? published_text(*first) : "")
+    md << "| " << quantity_name(quantity) << " | " << system << " | " << (first ? published_text(*first) : "none")
        << " |" << cells.str() << "\n";
   }
   for (const Run& run : runs) {

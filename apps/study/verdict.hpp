@@ -77,8 +77,19 @@ struct KEstimatorRange {  // k over the estimators stresscorr fits (fits.json kg
   std::vector<std::string> reaching;  // estimators within 2 combined errors of the published value
 };
 
+// A quantity this run measured where the study publishes none (k at the
+// friction values between 0.01 and 10): no verdict, but a row of the
+// side-by-side tables, where the protocol's effect on it is the question.
+struct UnpublishedValue {
+  std::string quantity, system;
+  double value = 0;
+  std::optional<double> error;
+  std::size_t before_row = 0;  // its place among PublishedComparison::rows (the system order)
+};
+
 struct PublishedComparison {
   std::vector<Comparison> rows;
+  std::vector<UnpublishedValue> unpublished;
   std::vector<KEstimatorRange> k_ranges;
   std::vector<TrendCheck> trends;
   std::optional<SlopeConsistency> slopes;

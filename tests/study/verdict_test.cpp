@@ -4,6 +4,7 @@
 #include "verdict.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
@@ -203,4 +204,21 @@ TEST(Verdict, AStressRatioOfOnePackingTakesItsBlockError) {
   const Comparison& seeds = row(c, "stress_ratio", "aniso mu=10");
   EXPECT_DOUBLE_EQ(*seeds.error, 0.001);
   EXPECT_EQ(seeds.note, "standard error over seeds");
+}
+
+TEST(Verdict, AKWithoutAPublishedValueIsARowOfTheSideBySideTablesButNoVerdict) {
+  const fs::path study = fresh_folder("unpublished_k");
+  fs::copy(write_stats_folder(), study / "stats");
+  put(study / "study.json", R"({"n_discs": 5000, "seeds": 3, "compress_options": []})");
+  nlohmann::json fits = nlohmann::json::parse(std::ifstream(study / "stats" / "fits.json"));
+  fits["systems"]["iso mu=0.5"] = {{"protocol", "iso"}, {"mu", 0.5}, {"kgamma", {{"k", 3.6}, {"k_err", 0.03}}}};
+  put(study / "stats" / "fits.json", fits.dump());
+  const PublishedComparison c = compare_with_published(study / "stats");
+  for (const Comparison& r : c.rows) EXPECT_FALSE(r.quantity == "k" && r.system == "iso mu=0.5");
+  ASSERT_EQ(c.unpublished.size(), 1u);
+  EXPECT_EQ(c.unpublished[0].system, "iso mu=0.5");
+  const std::string table = studies_side_by_side_markdown({study});
+  EXPECT_NE(table.find("| k (k-Gamma of Q(n | n')) | iso mu=0.5 | none | 3.600 ± 0.030 |"), std::string::npos) << table;
+  // In the system order: iso before aniso.
+  EXPECT_LT(table.find("| iso mu=0.5 | none"), table.find("| aniso mu=0.01 | 4.20"));
 }
