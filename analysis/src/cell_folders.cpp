@@ -35,7 +35,7 @@ CellFolder read_cell_folder(const std::string& dir, const FolderOptions& options
   columns.cells = {"contractible", "kind", "area", "h", "theta_c", "theta_s", "dtheta", "tau_over_p"};
   for (const auto& shape : shape_definitions) columns.cells.push_back(io::theta_c_column(shape));
   for (const auto& stress : stress_definitions) columns.cells.push_back(io::theta_s_column(stress));
-  columns.discs = {"x", "y", "z", "rattler", "area", "sxx", "syy"};
+  columns.discs = {"z", "rattler"};
   return cell_folder_from_tables(io::read_cell_tables(dir, columns), dir, options);
 }
 
@@ -111,13 +111,8 @@ CellFolder cell_folder_from_tables(const io::CellTables& tables, const std::stri
     folder.neighbour_orders.emplace_back(order_of_id[a], order_of_id[b]);
   }
 
-  folder.disc_stresses.reserve(tables.discs.size());
-  for (const io::DiscRow& disc : tables.discs) {
+  for (const io::DiscRow& disc : tables.discs)
     if (!disc.rattler) folder.backbone_z.push_back(static_cast<double>(disc.z));
-    // Outline discs of an open face enclose no area (area 0 or nan): they carry no part of the sum.
-    if (std::isfinite(disc.area) && disc.area > 0)
-      folder.disc_stresses.push_back({disc.x, disc.y, disc.area * disc.sxx, disc.area * disc.syy});
-  }
   if (folder.backbone_z.empty())
     throw InputError(in_dir(dir, io::discs_file), "no backbone disc (every disc is a rattler)");
   return folder;

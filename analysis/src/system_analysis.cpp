@@ -55,47 +55,6 @@ PooledCells pool(const std::vector<const CellFolder*>& folders) {
   return cells;
 }
 
-// The jackknife error of one packing's Sigma_xx / Sigma_yy over blocks x blocks
-// spatial blocks of the discs' bounding box: each leave-one-block-out ratio
-// is that of the sums of A^g sigma^g over the other blocks' discs. Blocks
-// without discs are not counted; 0 when fewer than two blocks hold discs.
-double stress_ratio_block_error(const CellFolder& folder, std::size_t blocks) {
-  const auto& discs = folder.disc_stresses;
-  if (discs.empty() || blocks < 2) return 0;
-  const auto [x_low, x_high] = std::minmax_element(discs.begin(), discs.end(),
-                                                   [](const auto& a, const auto& b) { return a.x < b.x; });
-  const auto [y_low, y_high] = std::minmax_element(discs.begin(), discs.end(),
-                                                   [](const auto& a, const auto& b) { return a.y < b.y; });
-  const auto block_of = [blocks](double value, double low, double high) {
-    if (!(high > low)) return std::size_t{0};
-    const auto b = static_cast<std::size_t>((value - low) / (high - low) * static_cast<double>(blocks));
-    return std::min(b, blocks - 1);
-  };
-  std::vector<double> sxx(blocks * blocks, 0), syy(blocks * blocks, 0);
-  std::vector<std::size_t> count(blocks * blocks, 0);
-  double total_xx = 0, total_yy = 0;
-  for (const auto& d : discs) {
-    const std::size_t b = block_of(d.y, y_low->y, y_high->y) * blocks + block_of(d.x, x_low->x, x_high->x);
-    sxx[b] += d.area_sxx;
-    syy[b] += d.area_syy;
-    ++count[b];
-    total_xx += d.area_sxx;
-    total_yy += d.area_syy;
-  }
-  std::vector<double> leave_one_out;
-  for (std::size_t b = 0; b < sxx.size(); ++b)
-    if (count[b] > 0) leave_one_out.push_back((total_xx - sxx[b]) / (total_yy - syy[b]));
-  return leave_one_out.size() < 2 ? 0 : st::jackknife_error(leave_one_out);
-}
-
-// The error of the mean of the folders' ratios from each one's block error.
-double mean_stress_ratio_block_error(const std::vector<const CellFolder*>& folders, std::size_t blocks) {
-  if (folders.empty()) return 0;
-  double variance_sum = 0;
-  for (const CellFolder* folder : folders) variance_sum += std::pow(stress_ratio_block_error(*folder, blocks), 2);
-  return std::sqrt(variance_sum) / static_cast<double>(folders.size());
-}
-
 std::vector<double> select(const std::vector<double>& values, const std::vector<std::size_t>& rows) {
   std::vector<double> out(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) out[k] = values[rows[k]];
@@ -360,7 +319,6 @@ SystemResult analyse_system(const System& system, const Options& options) {
   result.protocol = system.protocol;
   result.mu = system.mu;
   result.folders = system.folders.size();
-  result.stress_ratio_block_error = mean_stress_ratio_block_error(system.folders, options.stress_ratio_blocks);
   return result;
 }
 
@@ -370,7 +328,6 @@ SystemResult analyse_pooled_cells(const std::vector<System>& systems, const Opti
   SystemResult pooled = analyse_cells(pool(folders), options, false);
   pooled.label = "pooled";
   pooled.folders = folders.size();
-  pooled.stress_ratio_block_error = mean_stress_ratio_block_error(folders, options.stress_ratio_blocks);
   pooled.protocol = systems.empty() ? "" : systems.front().protocol;
   pooled.mu = systems.empty() ? std::nullopt : systems.front().mu;
   for (const auto& s : systems) {

@@ -155,16 +155,13 @@ void coordination_figure(Figure& f, const std::vector<SystemResult>& systems, co
   for (const auto& s : systems)
     if (s.mu && *s.mu > 0) by_protocol[s.protocol].push_back(&s);
   std::ostringstream data;
-  // The bars of Sxx/Syy: the error over seeds, or for a system of one packing its spatial-block error.
-  data << "# mu\tz_mean\tz_std\tbackbone_discs\tstress_ratio\tstress_ratio_err (over seeds; one seed: over blocks)"
-          "\tfolders\n";
+  data << "# mu\tz_mean\tz_std\tbackbone_discs\tstress_ratio\tstress_ratio_err\tfolders\n";
   std::vector<std::string> titles;
   for (const auto& [protocol, list] : by_protocol) {
     data << "# protocol " << protocol << "\n";
     for (const auto* s : list)
       data << number(*s->mu) << "\t" << number(s->z.mean) << "\t" << number(s->z.std_dev) << "\t" << s->z.n << "\t"
-           << number(s->stress_ratio.mean) << "\t"
-           << number(s->folders > 1 ? s->stress_ratio.error : s->stress_ratio_block_error) << "\t" << s->folders << "\n";
+           << number(s->stress_ratio.mean) << "\t" << number(s->stress_ratio.error) << "\t" << s->folders << "\n";
     data << "\n\n";
     titles.push_back(protocol);
   }
@@ -176,7 +173,7 @@ void coordination_figure(Figure& f, const std::vector<SystemResult>& systems, co
   for (std::size_t i = 0; i < titles.size(); ++i)
     b << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:2:3 with yerrorlines lw 2 pt " << (i ? 6 : 7)
       << " ps 1.3 title " << quoted(titles[i]);
-  b << "\nset ylabel 'Σ_{xx}/Σ_{yy}'\nset title '(b) system stress ratio, bars: standard error'\nplot ";
+  b << "\nset ylabel 'Σ_{xx}/Σ_{yy}'\nset title '(b) system stress ratio, bars: standard error over seeds'\nplot ";
   for (std::size_t i = 0; i < titles.size(); ++i)
     b << (i ? ", " : "") << "'" << file << "' index " << i << " using 1:5:6 with yerrorlines lw 2 pt " << (i ? 6 : 7)
       << " ps 1.3 title " << quoted(titles[i]);

@@ -60,7 +60,6 @@ int run(int argc, char** argv) {
       ("bins", po::value(&options.bins)->default_value(0), "bins of the PDFs (0: Freedman-Diaconis)")
       ("angle-bins", po::value(&options.angle_bins)->default_value(options.angle_bins), "bins per angle of the joint PDFs (0: sqrt(cells/10), 3 to 12)")
       ("bootstrap", po::value(&options.bootstrap_resamples)->default_value(options.bootstrap_resamples), "bootstrap resamples for the slope error")
-      ("stress-ratio-blocks", po::value(&options.stress_ratio_blocks)->default_value(options.stress_ratio_blocks), "blocks per side of each packing for the jackknife error of its Sxx/Syy (the error of a system of one packing)")
       ("seed", po::value(&options.seed)->default_value(options.seed), "seed of the bootstrap and of the scatter subsample")
       ("gnuplot", po::value(&gnuplot), "gnuplot executable (default: gnuplot from PATH)")
       ("require-figures", po::bool_switch(&require_figures), "fail when the figures cannot be made")
@@ -83,8 +82,8 @@ int run(int argc, char** argv) {
   }
   if (dirs.empty() || outdir.empty()) throw cli::UsageError("give at least one cellify output folder and -o OUTDIR");
   cli::set_input(dirs.size() == 1 ? dirs[0] : dirs[0] + " and " + std::to_string(dirs.size() - 1) + " other folders");
-  if (options.min_cells < 3 || options.bootstrap_resamples < 2 || options.stress_ratio_blocks < 2)
-    throw cli::UsageError("--min-cells must be >= 3, --bootstrap >= 2 and --stress-ratio-blocks >= 2");
+  if (options.min_cells < 3 || options.bootstrap_resamples < 2)
+    throw cli::UsageError("--min-cells must be >= 3 and --bootstrap >= 2");
 
   Grouping grouping;
   if (!protocol.empty()) grouping.protocol = protocol;

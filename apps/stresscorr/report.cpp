@@ -196,26 +196,20 @@ void write_tables(const std::string& outdir, const std::vector<SystemResult>& sy
 
   // Coordination and stress ratio.
   write(outdir, "coordination.csv", [&](std::ostream& out) {
-    out << "system,protocol,mu,folders,backbone_discs,z_mean,z_std,z_mean_err,stress_ratio,stress_ratio_err,stress_ratio_block_err,cells\n";
+    out << "system,protocol,mu,folders,backbone_discs,z_mean,z_std,z_mean_err,stress_ratio,stress_ratio_err,cells\n";
     for (const auto* r : rows)
       out << r->label << "," << r->protocol << "," << mu_text(*r) << "," << r->folders << "," << r->z.n << ","
           << number(r->z.mean) << "," << number(r->z.std_dev) << "," << number(r->z.error) << ","
-          << number(r->stress_ratio.mean) << "," << number(r->stress_ratio.error) << ","
-          << number(r->stress_ratio_block_error) << "," << r->n_cells << "\n";
+          << number(r->stress_ratio.mean) << "," << number(r->stress_ratio.error) << "," << r->n_cells << "\n";
   });
   md << "\n### Coordination and stress ratio\n\nz over backbone discs (mean ± standard error; std = standard "
-        "deviation); Σxx/Σyy of the system stress, mean ± standard error over the folders (seeds); its block "
-        "error is that of the jackknife over "
-     << options.stress_ratio_blocks << " × " << options.stress_ratio_blocks
-     << " spatial blocks of each packing (--stress-ratio-blocks), combined over the folders: the error of a "
-        "system of one packing.\n\n"
-        "| system | protocol | μ | folders | backbone discs | z̄ | std z | Σxx/Σyy | block error | cells |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
+        "deviation); Σxx/Σyy of the system stress, mean ± standard error over the folders (seeds).\n\n"
+        "| system | protocol | μ | folders | backbone discs | z̄ | std z | Σxx/Σyy | cells |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto* r : rows)
     md << "| " << r->label << " | " << r->protocol << " | " << mu_text(*r) << " | " << r->folders << " | " << r->z.n
        << " | " << format_with_error(r->z.mean, r->z.error) << " | " << fixed(r->z.std_dev, 4) << " | "
-       << format_with_error(r->stress_ratio.mean, r->stress_ratio.error) << " | "
-       << fixed(r->stress_ratio_block_error, 4) << " | " << r->n_cells << " |\n";
+       << format_with_error(r->stress_ratio.mean, r->stress_ratio.error) << " | " << r->n_cells << " |\n";
 
   figure_links("coordination", "z̄ and Σxx/Σyy against μ");
 

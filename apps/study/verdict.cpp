@@ -53,7 +53,6 @@ struct SystemNumbers {
   std::optional<double> mu;
   json fits;
   std::optional<double> z_mean_error, stress_ratio_error, backbone_discs, slope_error;
-  std::string stress_ratio_error_source;  // how stress_ratio_error was measured
 };
 
 std::optional<double> number_at(const json& object, const char* key) {
@@ -95,6 +94,11 @@ Comparison compare(const PublishedValue& published, const std::string& system, s
   c.note = note;
   if (value) {
     const double run_error = error && *error > 0 ? *error : 0;
+    if (!(run_error > 0) && published.rounding) {
+      c.note += (c.note.empty() ? "" : "; ") +
+                std::string("not judged: no error for this run (one seed), and the study gives none");
+      return c;
+    }
     const double combined = std::hypot(run_error, published.error);
     c.sigmas = combined > 0 ? (*value - published.value) / combined : 0;
     c.agrees = std::abs(*c.sigmas) <= agreement_sigmas;
@@ -200,8 +204,6 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
   }
   const auto z_mean_err = column_by_system(stats_dir / "coordination.csv", "z_mean_err");
   const auto ratio_err = column_by_system(stats_dir / "coordination.csv", "stress_ratio_err");
-  const auto ratio_block_err = column_by_system(stats_dir / "coordination.csv", "stress_ratio_block_err");
-  const auto folders = column_by_system(stats_dir / "coordination.csv", "folders");
   const auto backbone = column_by_system(stats_dir / "coordination.csv", "backbone_discs");
   const auto slope_fit_err = column_by_system(stats_dir / "hbar_slope.csv", "slope_err");
   const auto slope_boot_err = column_by_system(stats_dir / "hbar_slope.csv", "slope_err_bootstrap");
@@ -214,16 +216,7 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
     s.mu = number_at(entry, "mu");
     s.fits = entry;
     s.z_mean_error = find(z_mean_err, label);
-    // Over seeds where there are several; within the one packing (spatial blocks) otherwise.
-    const auto seeds = find(folders, label);
-    const auto block_error = find(ratio_block_err, label);
-    if (seeds && *seeds < 2 && block_error && *block_error > 0) {
-      s.stress_ratio_error = block_error;
-      s.stress_ratio_error_source = "one packing: jackknife over its spatial blocks";
-    } else {
-      s.stress_ratio_error = find(ratio_err, label);
-      s.stress_ratio_error_source = "standard error over seeds";
-    }
+    s.stress_ratio_error = find(ratio_err, label);
     s.backbone_discs = find(backbone, label);
     // The larger of the fit's and the bootstrap's error: the fit's assumes independent classes.
     const auto fit_error = find(slope_fit_err, label), boot_error = find(slope_boot_err, label);
@@ -260,7 +253,7 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
       }
       if (p->quantity == "stress_ratio")
         result.rows.push_back(compare(*p, s.label, number_at(s.fits, "stress_ratio"), s.stress_ratio_error,
-                                      s.stress_ratio_error_source));
+                                      "standard error over seeds"));
       if (p->quantity == "k") {
         const json kgamma = s.fits.value("kgamma", json());
         result.rows.push_back(compare(*p, s.label, number_at(kgamma, "k"), number_at(kgamma, "k_err"),
@@ -404,13 +397,20 @@ std::string comparison_markdown(const PublishedComparison& c) {
     return md.str();
   }
   std::size_t agree = 0, measured = 0;
+  std::size_t not_judged = 0;
   for (const Comparison& row : c.rows)
-    if (row.value) {
+    if (row.value && !row.sigmas) {
+      ++not_judged;
+    } else if (row.value) {
       ++measured;
       if (row.agrees) ++agree;
     }
   md << agree << " of " << measured << " published values agree with this run within " << agreement_sigmas
-     << " combined standard errors; the others differ. A published value without an error carries half a unit of "
+     << " combined standard errors; the others differ.";
+  if (not_judged > 0)
+    md << " " << not_judged << (not_judged == 1 ? " value is" : " values are")
+       << " not judged: neither this run (one seed) nor the study gives an error for them.";
+  md << " A published value without an error carries half a unit of "
         "its last digit (its rounding). σ: the difference (run − published) in combined standard errors. The "
         "errors of this run are statistical only: they do not contain the finite size or the protocol, whose "
         "effect the tables in `results/` show.\n\n"
@@ -422,8 +422,12 @@ std::string comparison_markdown(const PublishedComparison& c) {
       md << "— | " << published_text(row) << " | | not measured | " << row.note << " |\n";
       continue;
     }
-    md << with_error(*row.value, row.error) << " | " << published_text(row) << " | "
-       << fixed(*row.sigmas, 1) << " | " << verdict(row.agrees) << " | " << row.note << " |\n";
+    md << with_error(*row.value, row.error) << " | " << published_text(row) << " | ";
+    if (row.sigmas)
+      md << fixed(*row.sigmas, 1) << " | " << verdict(row.agrees);
+    else
+      md << " | not judged";
+    md << " | " << row.note << " |\n";
   }
   md << "\n";
   if (!c.trends.empty()) {

@@ -13,7 +13,9 @@
 // - difference in sigmas = (run - published) / sqrt(run_err^2 + pub_err^2);
 //   the verdict is "agrees" within 2 combined standard errors, "differs"
 //   beyond. A run value without an error (one seed) is judged on the
-//   published error alone, and says so.
+//   published error alone, and says so; when the study gives no error
+//   either (only its rounding), there is nothing to weigh the difference
+//   against and the value is not judged (a one-packing Sxx/Syy).
 
 #include <filesystem>
 #include <optional>
@@ -40,7 +42,7 @@ struct Comparison {
   std::optional<double> value, error;  // this run; no value: not measured
   double published = 0, published_error = 0;
   bool published_rounding = false;  // as PublishedValue::rounding
-  std::optional<double> sigmas;  // difference in combined standard errors
+  std::optional<double> sigmas;  // difference in combined standard errors; none when not judged
   bool agrees = false;
   std::string note;  // how the value was measured, or why it is missing
 };

@@ -196,15 +196,13 @@ def compress(*, start=None, progress=None, progress_interval=2000, **options):
 compress.defaults = _cellstress.compress_defaults()
 
 
-def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=200, seed=1, keep_wall_cells=False,
-          stress_ratio_blocks=4):
+def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=200, seed=1, keep_wall_cells=False):
     """stresscorr's statistics of one system, its seeds pooled.
 
     tables: a CellifyResult or a list of them (seeds of one system). The
     options are stresscorr's, with its defaults. Returns a dict: z and
-    stress_ratio (mean, error over seeds), stress_ratio_block_error (from
-    stress_ratio_blocks^2 spatial blocks of each packing), order and
-    neighbour_order (Q(n), Q(n | n') with errors), kgamma (k, k_error), classes (per order n: cells, h mean
+    stress_ratio (mean, error), order and neighbour_order (Q(n), Q(n | n')
+    with errors), kgamma (k, k_error), classes (per order n: cells, h mean
     and error, Weibull fit of h / hbar(n), angle correlations), hbar_slope
     (slope, slope_error, bootstrap_error, ...), weibull (the collapse:
     lambda, m with errors, KS), rayleigh (test of m = 2), hazard, notes (what
@@ -219,4 +217,4 @@ def stats(tables, *, label=None, min_cells=50, bins=0, angle_bins=0, bootstrap=2
         label = (f"{summary['protocol']} mu={summary['mu']}" if "protocol" in summary and "mu" in summary
                  else names[0] if tables else "")
     return _cellstress.system_statistics([t._tables for t in tables], names, label, min_cells, bins, angle_bins,
-                                         bootstrap, seed, keep_wall_cells, stress_ratio_blocks)
+                                         bootstrap, seed, keep_wall_cells)

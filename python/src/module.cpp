@@ -726,7 +726,6 @@ py::dict system_dict(const analysis::SystemResult& s) {
   d["n_cells"] = s.n_cells;
   d["z"] = mean_dict(s.z);
   d["stress_ratio"] = mean_dict(s.stress_ratio);
-  d["stress_ratio_block_error"] = s.stress_ratio_block_error;
   d["order"] = distribution_dict(s.order);
   py::dict neighbour_order;
   for (const auto& [n, q] : s.neighbour_order) neighbour_order[py::int_(n)] = distribution_dict(q);
@@ -812,18 +811,15 @@ py::dict system_dict(const analysis::SystemResult& s) {
 // stresscorr's analysis of one system: the tables are its seeds, pooled.
 py::dict system_statistics(const std::vector<const CellTablesHolder*>& tables, const std::vector<std::string>& names,
                            const std::string& label, std::size_t min_cells, std::size_t bins, std::size_t angle_bins,
-                           std::size_t bootstrap, std::uint64_t seed, bool keep_wall_cells,
-                           std::size_t stress_ratio_blocks) {
+                           std::size_t bootstrap, std::uint64_t seed, bool keep_wall_cells) {
   if (tables.empty()) throw py::value_error("stats: no tables given");
-  if (min_cells < 3 || bootstrap < 2 || stress_ratio_blocks < 2)
-    throw py::value_error("min_cells must be >= 3, bootstrap >= 2 and stress_ratio_blocks >= 2");
+  if (min_cells < 3 || bootstrap < 2) throw py::value_error("min_cells must be >= 3 and bootstrap >= 2");
   analysis::Options options;
   options.min_cells = min_cells;
   options.bins = bins;
   options.angle_bins = angle_bins;
   options.bootstrap_resamples = bootstrap;
   options.seed = seed;
-  options.stress_ratio_blocks = stress_ratio_blocks;
   analysis::SystemResult result;
   {
     py::gil_scoped_release release;
@@ -964,5 +960,5 @@ PYBIND11_MODULE(_cellstress, m) {
 
   m.def("system_statistics", &system_statistics, py::arg("tables"), py::arg("names"), py::arg("label"),
         py::arg("min_cells"), py::arg("bins"), py::arg("angle_bins"), py::arg("bootstrap"), py::arg("seed"),
-        py::arg("keep_wall_cells"), py::arg("stress_ratio_blocks"));
+        py::arg("keep_wall_cells"));
 }

@@ -176,20 +176,3 @@ TEST(SystemAnalysis, NonContractibleFacesAndSelfEdgesAreNoted) {
 }
 
 }  // namespace
-
-TEST(SystemAnalysis, StressRatioBlockErrorIsTheJackknifeOverSpatialBlocks) {
-  // Four discs, one in each of 2 x 2 blocks: A sigma_xx = 1, 2, 3, 4 and A sigma_yy = 2 each. Leaving one block
-  // out gives 9/6, 8/6, 7/6, 6/6 (mean 1.25); the jackknife error is sqrt(3/4 * sum of squared deviations).
-  CellFolder folder = folder_with_orders({{4, 60}, {5, 60}}, 0.05);
-  folder.disc_stresses = {{0, 0, 1, 2}, {1, 0, 2, 2}, {0, 1, 3, 2}, {1, 1, 4, 2}};
-  Options options;
-  options.stress_ratio_blocks = 2;
-  const double expected = std::sqrt(0.75 * (2 * 0.25 * 0.25 + 2 * (1.0 / 12) * (1.0 / 12)));
-  EXPECT_NEAR(analyse_system(system_of({&folder}), options).stress_ratio_block_error, expected, 1e-15);
-  // Two such packings: the error of the mean of their ratios.
-  EXPECT_NEAR(analyse_system(system_of({&folder, &folder}), options).stress_ratio_block_error, expected / std::sqrt(2.0),
-              1e-15);
-  // One block per disc of equal stress: no spread, no error.
-  for (auto& disc : folder.disc_stresses) disc.area_sxx = 1;
-  EXPECT_EQ(analyse_system(system_of({&folder}), options).stress_ratio_block_error, 0);
-}

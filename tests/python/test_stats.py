@@ -1,5 +1,4 @@
 """stresscorr's statistics on tables in memory: the numbers stresscorr writes."""
-import csv
 import json
 import subprocess
 
@@ -28,10 +27,6 @@ def test_fits_equal_stresscorr(tmp_path):
     by_order = {c["n"]: c for c in stats["classes"]}
     for n, phi in fits["phi"].items():
         assert by_order[int(n)]["angles"][""]["phi"]["value"] == phi["value"]
-    with open(tmp_path / "stats" / "coordination.csv") as table:
-        row = next(csv.DictReader(table))
-    assert stats["stress_ratio_block_error"] > 0
-    assert stats["stress_ratio_block_error"] == pytest.approx(float(row["stress_ratio_block_err"]), rel=1e-9)
 
 
 def test_folders_read_back_give_the_same_statistics(tmp_path):

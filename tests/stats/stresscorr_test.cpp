@@ -615,13 +615,6 @@ TEST(StresscorrOnCellify, HandMadePackingsAgreeWithCellifysSummary) {
     EXPECT_EQ(rows, summary["order_histogram"].size()) << name;
   }
   EXPECT_EQ(j["pooled"]["n_cells"], all_cells);
-  // Every disc of the loaded lattice carries the same stress: the spatial blocks do not scatter.
-  const auto coordination = CsvTable::read((run.out / "coordination.csv").string());
-  const auto systems = coordination.strings("system");
-  const auto block_errors = coordination.numbers("stress_ratio_block_err");
-  const auto loaded = std::find(systems.begin(), systems.end(), "hexagonal_loaded");
-  ASSERT_NE(loaded, systems.end());
-  EXPECT_LT(block_errors[static_cast<std::size_t>(loaded - systems.begin())], 1e-12);
   const std::string tables = slurp(run.out / "tables.md");
   EXPECT_EQ(tables.find("nan"), std::string::npos);
   fs::remove_all(cells);

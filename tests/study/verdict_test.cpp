@@ -187,25 +187,6 @@ TEST(Verdict, AFolderWithoutItsSettingsIsNamedAndSaidSo) {
   EXPECT_NE(table.find("`" + name + "`: no `study.json`"), std::string::npos) << table;
 }
 
-TEST(Verdict, AStressRatioOfOnePackingTakesItsBlockError) {
-  const fs::path dir = write_stats_folder();
-  // aniso mu=0.01 from one packing (block error 0.002), aniso mu=10 from two seeds (over seeds 0.001).
-  put(dir / "coordination.csv",
-      "system,protocol,mu,folders,backbone_discs,z_mean,z_std,z_mean_err,stress_ratio,stress_ratio_err,"
-      "stress_ratio_block_err,cells\n"
-      "aniso mu=0.01,aniso,0.01,1,1000,3.99,0.85,0.005,0.950,0,0.002,500\n"
-      "aniso mu=10,aniso,10,2,1000,3.20,0.82,0.005,0.90,0.001,0.003,500\n");
-  const PublishedComparison c = compare_with_published(dir);
-  const Comparison& one = row(c, "stress_ratio", "aniso mu=0.01");
-  EXPECT_DOUBLE_EQ(*one.error, 0.002);
-  EXPECT_NE(one.note.find("spatial blocks"), std::string::npos) << one.note;
-  // (0.950 - 0.948) / hypot(0.002, 0.0005)
-  EXPECT_NEAR(*one.sigmas, 0.002 / std::hypot(0.002, 0.0005), 1e-9);
-  const Comparison& seeds = row(c, "stress_ratio", "aniso mu=10");
-  EXPECT_DOUBLE_EQ(*seeds.error, 0.001);
-  EXPECT_EQ(seeds.note, "standard error over seeds");
-}
-
 TEST(Verdict, AKWithoutAPublishedValueIsARowOfTheSideBySideTablesButNoVerdict) {
   const fs::path study = fresh_folder("unpublished_k");
   fs::copy(write_stats_folder(), study / "stats");
@@ -221,4 +202,22 @@ TEST(Verdict, AKWithoutAPublishedValueIsARowOfTheSideBySideTablesButNoVerdict) {
   EXPECT_NE(table.find("| k (k-Gamma of Q(n | n')) | iso mu=0.5 | none | 3.600 ± 0.030 |"), std::string::npos) << table;
   // In the system order: iso before aniso.
   EXPECT_LT(table.find("| iso mu=0.5 | none"), table.find("| aniso mu=0.01 | 4.20"));
+}
+
+TEST(Verdict, AOneSeedValueWithoutAnyErrorIsNotJudged) {
+  const fs::path dir = write_stats_folder();
+  // aniso mu=0.01 from one packing: no error over seeds; the study gives Sxx/Syy = 0.948 without an error.
+  put(dir / "coordination.csv",
+      "system,protocol,mu,folders,backbone_discs,z_mean,z_std,z_mean_err,stress_ratio,stress_ratio_err,cells\n"
+      "aniso mu=0.01,aniso,0.01,1,1000,3.99,0.85,0.005,0.950,0,500\n"
+      "aniso mu=10,aniso,10,2,1000,3.20,0.82,0.005,0.90,0.001,500\n");
+  const PublishedComparison c = compare_with_published(dir);
+  const Comparison& one = row(c, "stress_ratio", "aniso mu=0.01");
+  EXPECT_FALSE(one.sigmas.has_value());
+  EXPECT_NE(one.note.find("not judged"), std::string::npos) << one.note;
+  // Two seeds: judged as before, (0.90 - 0.815) / hypot(0.001, 0.0005).
+  EXPECT_TRUE(row(c, "stress_ratio", "aniso mu=10").sigmas.has_value());
+  const std::string text = comparison_markdown(c);
+  EXPECT_NE(text.find("1 value is not judged"), std::string::npos) << text;
+  EXPECT_NE(text.find("| Σxx/Σyy | aniso mu=0.01 | 0.9500 | 0.948 |  | not judged |"), std::string::npos) << text;
 }

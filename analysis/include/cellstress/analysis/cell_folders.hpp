@@ -60,13 +60,6 @@ struct CellFolder {
   // Contact numbers of the backbone discs (rattler == 0).
   std::vector<double> backbone_z;
   double stress_ratio = 0;  // system_stress xx / yy
-  // Every disc's position and area-weighted stress A^g sigma^g (xx, yy):
-  // they add up to the box's area times the system stress (METHOD.md
-  // section 3), so blocks of them give the stress of parts of the packing.
-  struct DiscStress {
-    double x = 0, y = 0, area_sxx = 0, area_syy = 0;
-  };
-  std::vector<DiscStress> disc_stresses;
 };
 
 // Which cells of a folder the statistics use besides the interior ones.

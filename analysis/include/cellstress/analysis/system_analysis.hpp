@@ -32,9 +32,6 @@ struct Options {
   std::size_t bootstrap_resamples = 200;
   std::uint64_t seed = 1;
   std::size_t scatter_points = 2000;  // cells drawn for the (dtheta, tau/p) scatter
-  // Blocks per side of each packing for the jackknife error of its
-  // Sigma_xx / Sigma_yy (the error of a system of one packing).
-  std::size_t stress_ratio_blocks = 4;
 };
 
 struct AngleStatistics {
@@ -107,12 +104,6 @@ struct SystemResult {
   std::size_t folders = 0, n_cells = 0;
   st::MeanWithError z;             // over backbone discs
   st::MeanWithError stress_ratio;  // over folders (seeds)
-  // The error of stress_ratio.mean from within each packing: every folder's
-  // Sigma_xx / Sigma_yy has a jackknife error over Options::stress_ratio_blocks^2
-  // spatial blocks (the sums of A^g sigma^g of the discs whose centres lie in
-  // each); this is sqrt(sum of their squares) / folders. The error of a system
-  // of one packing, and a check of the error over seeds where there are several.
-  double stress_ratio_block_error = 0;
   st::DiscreteDistribution order;
   std::map<std::int64_t, st::DiscreteDistribution> neighbour_order;  // n' -> Q(n | n')
   std::vector<double> scaled_neighbour_order;  // x = (n-2)/mean(n-2 | n'), every neighbour pair
