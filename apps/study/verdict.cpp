@@ -126,6 +126,7 @@ TrendCheck falls_with_mu(const std::string& quantity, const std::vector<std::pai
     return t;
   }
   t.measured = true;
+  t.judged = std::all_of(by_mu.begin(), by_mu.end(), [](const auto& point) { return point.second.second > 0; });
   bool rises = false;
   for (std::size_t k = 0; k < by_mu.size(); ++k) {
     const auto& [mu, value] = by_mu[k];
@@ -138,7 +139,7 @@ TrendCheck falls_with_mu(const std::string& quantity, const std::vector<std::pai
   const auto& first = by_mu.front().second;
   const auto& last = by_mu.back().second;
   const bool falls = first.first - last.first > agreement_sigmas * std::hypot(first.second, last.second);
-  t.agrees = falls && !rises;
+  t.agrees = t.judged && falls && !rises;
   return t;
 }
 
@@ -436,7 +437,8 @@ std::string comparison_markdown(const PublishedComparison& c) {
        << "| quantity | published | this run (μ: value) | verdict |\n|---|---|---|---|\n";
     for (const TrendCheck& t : c.trends)
       md << "| " << t.quantity << " | " << t.published << " | " << t.run << " | "
-         << (t.measured ? verdict(t.agrees) : "not measured") << " |\n";
+         << (!t.measured ? "not measured" : !t.judged ? "not judged (values without errors: one seed)" : verdict(t.agrees))
+         << " |\n";
     md << "\n";
   }
   if (c.slopes) {

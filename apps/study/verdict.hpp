@@ -52,6 +52,7 @@ struct TrendCheck {
   std::string published;  // "falls with mu"
   std::string run;        // the values in mu order
   bool measured = false;  // at least two friction values: a trend to judge
+  bool judged = false;    // every value has an error to weigh its steps against (not one seed)
   bool agrees = false;
 };
 

@@ -99,6 +99,7 @@ TEST(Verdict, TrendsSlopeConsistencyAndDefinitionRanges) {
   EXPECT_TRUE(c.trends[2].measured);
   // No iso system: the iso trend of k is not measured, which is not a disagreement.
   EXPECT_FALSE(c.trends[1].measured);
+  EXPECT_TRUE(c.trends[0].judged && c.trends[2].judged);
   EXPECT_NE(comparison_markdown(c).find("| fewer than two friction values measured | not measured |"),
             std::string::npos);
   // Slopes -0.016 +- 0.001 and -0.010 +- 0.0005: weighted mean -0.0112, chi2 = 28.8 for 1 dof.
@@ -220,4 +221,10 @@ TEST(Verdict, AOneSeedValueWithoutAnyErrorIsNotJudged) {
   const std::string text = comparison_markdown(c);
   EXPECT_NE(text.find("1 value is not judged"), std::string::npos) << text;
   EXPECT_NE(text.find("| Σxx/Σyy | aniso mu=0.01 | 0.9500 | 0.948 |  | not judged |"), std::string::npos) << text;
+  // Its trend with friction has a value without an error: a step cannot be weighed, so it is not judged either.
+  ASSERT_FALSE(c.trends.empty());
+  EXPECT_EQ(c.trends[0].quantity.find("Σxx/Σyy"), 0u) << c.trends[0].quantity;
+  EXPECT_TRUE(c.trends[0].measured);
+  EXPECT_FALSE(c.trends[0].judged);
+  EXPECT_NE(text.find("| not judged (values without errors: one seed) |"), std::string::npos) << text;
 }
