@@ -237,10 +237,11 @@ PublishedComparison compare_with_published(const fs::path& stats_dir) {
       if (!s.mu) continue;
       const auto* p = published(quantity, s.protocol, s.mu);
       if (!p) {
+        // k where the study publishes none: a row of the side-by-side tables only.
+        if (std::string(quantity) != "k") continue;
         const json kgamma = s.fits.value("kgamma", json());
-        if (std::string(quantity) == "k" && number_at(kgamma, "k"))
-          result.unpublished.push_back(
-              {quantity, s.label, *number_at(kgamma, "k"), number_at(kgamma, "k_err"), result.rows.size()});
+        if (const auto k = number_at(kgamma, "k"))
+          result.unpublished.push_back({quantity, s.label, *k, number_at(kgamma, "k_err"), result.rows.size()});
         continue;
       }
       if (p->quantity == "z_mean")
